@@ -1,0 +1,57 @@
+"""shaderlab: write GLSL shaders against real 3D scenes, in a window or headless.
+
+The pure layers (``geometry``, ``math``, ``scene``, ``shaders``, ``assets``) need no GPU; ``gl``
+owns every GPU object and takes the context explicitly; ``render`` draws a scene into any
+framebuffer. The names below are the common entry points::
+
+    import shaderlab
+    scene = shaderlab.load_scene("default")
+    pixels = shaderlab.render_image(scene, size=(640, 360))
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from shaderlab.errors import (
+    AssetError,
+    ContextError,
+    GeometryError,
+    SceneError,
+    ShaderError,
+    ShaderlabError,
+    UniformError,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "AssetError",
+    "ContextError",
+    "GeometryError",
+    "SceneError",
+    "ShaderError",
+    "ShaderlabError",
+    "UniformError",
+    "__version__",
+    "load_scene",
+    "render_image",
+    "render_to_png",
+]
+
+if TYPE_CHECKING:
+    from shaderlab.render import render_image, render_to_png
+    from shaderlab.scene import load_scene
+
+
+def __getattr__(name: str) -> Any:
+    # Lazy, so `import shaderlab` costs nothing and pure code never pulls in moderngl.
+    if name == "load_scene":
+        from shaderlab.scene import load_scene
+
+        return load_scene
+    if name in ("render_image", "render_to_png"):
+        from shaderlab import render
+
+        return getattr(render, name)
+    raise AttributeError(f"module 'shaderlab' has no attribute {name!r}")

@@ -1,0 +1,46 @@
+"""2D textures and cube maps from decoded images."""
+
+from __future__ import annotations
+
+import moderngl
+
+from shaderlab.assets import CubeFaces, ImageData
+
+__all__ = ["cube_map", "texture_2d"]
+
+# Grey images keep one or two channels on the GPU; the swizzle makes them sample as grey RGB.
+_SWIZZLE = {1: "RRR1", 2: "RRRG"}
+
+
+def texture_2d(
+    ctx: moderngl.Context, image: ImageData, *, mipmaps: bool = True, anisotropy: float = 16.0
+) -> moderngl.Texture:
+    """Upload ``image`` (rows bottom first, as ``assets.load_image`` gives them) with trilinear
+    filtering and anisotropy (clamped to what the driver offers), repeating at the edges."""
+    tex = ctx.texture((image.width, image.height), image.components, image.pixels.tobytes(), alignment=1)
+    if image.components in _SWIZZLE:
+        tex.swizzle = _SWIZZLE[image.components]
+    if mipmaps:
+        tex.build_mipmaps()
+        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        tex.anisotropy = min(float(anisotropy), float(ctx.max_anisotropy))
+    else:
+        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    tex.repeat_x = tex.repeat_y = True
+    return tex
+
+
+def cube_map(ctx: moderngl.Context, faces: CubeFaces, *, mipmaps: bool = True) -> moderngl.TextureCube:
+    """Upload six faces in +X, -X, +Y, -Y, +Z, -Z order, each first image row at t = 0 as the
+    OpenGL major-axis table expects (so the faces are not flipped). Seamless filtering is enabled
+    on the context when it is created."""
+    data = b"".join(face.pixels.tobytes() for face in faces.faces)
+    tex = ctx.texture_cube((faces.size, faces.size), faces.components, data, alignment=1)
+    if faces.components in _SWIZZLE:
+        tex.swizzle = _SWIZZLE[faces.components]
+    if mipmaps:
+        tex.build_mipmaps()
+        tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+    else:
+        tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+    return tex

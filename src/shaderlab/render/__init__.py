@@ -1,0 +1,8 @@
+"""Rendering: a Scene drawn into a framebuffer, on a window or headless."""
+
+from __future__ import annotations
+
+from shaderlab.render._headless import Offscreen, read_pixels, render_image, render_to_png, save_png
+from shaderlab.render._renderer import FrameStats, Renderer
+
+__all__ = ["FrameStats", "Offscreen", "Renderer", "read_pixels", "render_image", "render_to_png", "save_png"]

@@ -1,0 +1,89 @@
+"""Headless rendering: a scene to pixels or a PNG, with no display."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import moderngl
+import numpy as np
+from PIL import Image
+
+from shaderlab.errors import ShaderlabError
+from shaderlab.gl import create_headless_context
+from shaderlab.render._renderer import FrameStats, Renderer
+from shaderlab.scene import Camera, Scene
+
+__all__ = ["Offscreen", "read_pixels", "render_image", "render_to_png", "save_png"]
+
+
+class Offscreen:
+    """An RGBA8 colour + 24-bit depth framebuffer of ``size`` (width, height) pixels."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int]) -> None:
+        width, height = size
+        if width < 1 or height < 1:
+            raise ShaderlabError(f"render size must be at least 1x1 pixels, got {width}x{height}")
+        self.ctx = ctx
+        self.size = (width, height)
+        self.color = ctx.renderbuffer(self.size, components=4)
+        self.depth = ctx.depth_renderbuffer(self.size)
+        self.framebuffer = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
+
+    def read(self) -> np.ndarray:
+        return read_pixels(self.framebuffer)
+
+    def release(self) -> None:
+        self.framebuffer.release()
+        self.color.release()
+        self.depth.release()
+
+
+def read_pixels(framebuffer: moderngl.Framebuffer) -> np.ndarray:
+    """(H, W, 3) uint8 RGB, top row first (as images are stored), from a framebuffer."""
+    width, height = framebuffer.size
+    data = framebuffer.read(components=3, alignment=1)
+    return np.frombuffer(data, dtype=np.uint8).reshape(height, width, 3)[::-1].copy()
+
+
+def render_image(
+    scene: Scene,
+    *,
+    size: tuple[int, int] | None = None,
+    camera: Camera | None = None,
+    ctx: moderngl.Context | None = None,
+) -> np.ndarray:
+    """Render ``scene`` once into an (H, W, 3) uint8 array, top row first.
+
+    ``size`` defaults to the scene's ``[render] size``. Without ``ctx`` a headless EGL context is
+    made for this call and released after it.
+    """
+    own = ctx is None
+    context = create_headless_context() if ctx is None else ctx
+    try:
+        renderer = Renderer(context, scene)
+        target = Offscreen(context, size or scene.render.size)
+        try:
+            renderer.draw(target.framebuffer, camera)
+            return target.read()
+        finally:
+            target.release()
+            renderer.release()
+    finally:
+        if own:
+            context.release()
+
+
+def save_png(pixels: np.ndarray, path: str | Path) -> Path:
+    """Write (H, W, 3|4) uint8 pixels as a PNG, creating the folder; returns the path."""
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(pixels).save(out, format="PNG")
+    return out
+
+
+def render_to_png(scene: Scene, path: str | Path, *, size: tuple[int, int] | None = None,
+                  ctx: moderngl.Context | None = None) -> Path:
+    """Render ``scene`` headless and write it to ``path`` as a PNG; returns the path."""
+    return save_png(render_image(scene, size=size, ctx=ctx), path)
+
+

@@ -1,0 +1,305 @@
+"""Drawing a scene into a framebuffer: the one draw loop the viewer and headless renders share.
+
+Per frame the renderer sets the camera and light uniforms once per program, then per node only
+writes bytes it packed earlier: the node's matrices, material, texture flags and extra uniforms are
+packed when they change (compared by value), not every frame.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import moderngl
+import numpy as np
+
+from shaderlab.assets import load_cube_faces, load_image
+from shaderlab.errors import GeometryError, SceneError, ShaderError, UniformError
+from shaderlab.gl import GpuMesh, Program, UniformInfo, cube_map, pack_uniform, texture_2d, upload
+from shaderlab.math import compose, normal_matrix
+from shaderlab.scene import SHAPES, Camera, Node, ProgramSpec, Scene, ShapeSpec, builtin_programs
+
+__all__ = ["FrameStats", "Renderer"]
+
+log = logging.getLogger(__name__)
+
+# Uniforms the renderer owns; everything else is the scene's or the user's.
+FRAME_UNIFORMS = ("vertex_world_to_clip", "camera_position", "light_position")
+NODE_UNIFORMS = ("vertex_model_to_world", "normal_model_to_world")
+# Material fields -> the uniform names shaders use for them (course names, then older names).
+MATERIAL_UNIFORMS = {
+    "ambient": ("ambient_colour", "ambient"),
+    "diffuse": ("diffuse_colour", "diffuse"),
+    "specular": ("specular_colour", "specular"),
+    "emissive": ("emissive_colour", "emissive"),
+    "shininess": ("shininess_value", "shininess"),
+}
+DEFAULT_UNIFORMS: dict[str, Any] = {"use_normal_mapping": 1}
+
+
+
+@dataclass
+class FrameStats:
+    """What one ``Renderer.draw`` did."""
+
+    draw_calls: int = 0
+    triangles: int = 0
+
+
+@dataclass
+class _NodeState:
+    """Cached per-node GPU state; ``key`` says which node values it was packed from."""
+
+    transform_key: Any = None
+    parent_version: int = -1
+    version: int = 0
+    world: np.ndarray = field(default_factory=lambda: np.eye(4))
+    matrix_bytes: tuple[bytes, bytes] = (b"", b"")
+    draw_key: Any = None
+    writes: list[tuple[moderngl.Uniform, bytes]] = field(default_factory=list)
+    textures: list[tuple[Any, int]] = field(default_factory=list)
+    vao: moderngl.VertexArray | None = None
+    triangles: int = 0
+
+
+class Renderer:
+    """Turns a Scene into GPU objects once and draws it into any framebuffer.
+
+    Programs, textures and meshes are created in the constructor: a compile error, a missing
+    texture or bad shape parameters raise here (ShaderError, AssetError, SceneError), before any
+    frame. Nodes may be edited between frames; new shapes, programs or textures are loaded on use.
+    """
+
+    def __init__(self, ctx: moderngl.Context, scene: Scene) -> None:
+        self.ctx = ctx
+        self.scene = scene
+        self.programs: dict[str, Program] = {}
+        self.textures: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
+        self.meshes: dict[ShapeSpec, GpuMesh] = {}
+        self._states: dict[int, _NodeState] = {}
+        for node in scene.all_nodes():
+            self._prepare(node)
+
+    # -- resources ----------------------------------------------------------------------------
+
+    def program_specs(self) -> dict[str, ProgramSpec]:
+        """Every program a node may use: the built-ins, then the scene's (which win)."""
+        return {**builtin_programs(), **self.scene.programs}
+
+    def program(self, name: str) -> Program:
+        """The compiled program ``name``, compiling it on first use (raises ShaderError)."""
+        prog = self.programs.get(name)
+        if prog is None:
+            spec = self.program_specs().get(name)
+            if spec is None:
+                known = ", ".join(sorted(self.program_specs()))
+                raise SceneError(f"program '{name}' is not defined; known programs: {known}")
+            prog = Program(self.ctx, spec.vertex, spec.fragment, name)
+            self.programs[name] = prog
+        return prog
+
+    def reload(self, *, only_if_changed: bool = False) -> dict[str, ShaderError]:
+        """Recompile every loaded program; those that fail keep drawing their last good version."""
+        errors: dict[str, ShaderError] = {}
+        for name, prog in self.programs.items():
+            err = prog.reload(only_if_changed=only_if_changed)
+            if err is not None:
+                errors[name] = err
+        return errors
+
+    def texture(self, name: str) -> moderngl.Texture | moderngl.TextureCube:
+        tex = self.textures.get(name)
+        if tex is None:
+            spec = self.scene.textures.get(name)
+            if spec is None:
+                raise SceneError(f"texture '{name}' is not defined; known textures: {', '.join(sorted(self.scene.textures)) or 'none'}")
+            if spec.kind == "2d":
+                assert spec.file is not None  # the loader guarantees it
+                tex = texture_2d(self.ctx, load_image(spec.file))
+            else:
+                source: Path | dict[str, Path] = spec.cube_folder if spec.cube_folder else dict(spec.cube_faces)
+                tex = cube_map(self.ctx, load_cube_faces(source))
+            self.textures[name] = tex
+        return tex
+
+    def mesh(self, shape: ShapeSpec, node_name: str = "") -> GpuMesh:
+        gpu = self.meshes.get(shape)
+        if gpu is None:
+            make = SHAPES.get(shape.type)
+            if make is None:
+                raise SceneError(f"node '{node_name}': unknown shape type '{shape.type}'; shapes: {', '.join(SHAPES)}")
+            try:
+                data = make(**shape.kwargs())
+            except GeometryError as exc:
+                where = self.scene.path or self.scene.name
+                raise SceneError(f"{where}: node '{node_name}': shape: {exc}") from None
+            gpu = upload(self.ctx, data)
+            self.meshes[shape] = gpu
+        return gpu
+
+    def _prepare(self, node: Node) -> None:
+        self.program(node.program)
+        self.mesh(node.shape, node.name)
+        for tex in node.textures.values():
+            self.texture(tex)
+
+    def release(self) -> None:
+        for mesh in self.meshes.values():
+            mesh.release()
+        for tex in self.textures.values():
+            tex.release()
+        for prog in self.programs.values():
+            prog.release()
+        self.meshes.clear()
+        self.textures.clear()
+        self.programs.clear()
+        self._states.clear()
+
+    # -- drawing ------------------------------------------------------------------------------
+
+    def draw(self, framebuffer: moderngl.Framebuffer, camera: Camera | None = None) -> FrameStats:
+        """Clear ``framebuffer`` to the scene's background and draw every visible node into it.
+
+        ``camera`` overrides the scene's camera (the viewer's free camera). Raises UniformError
+        when a node's extra uniform does not fit the program's type for it.
+        """
+        ctx = self.ctx
+        scene = self.scene
+        cam = camera or scene.camera
+        framebuffer.use()
+        width, height = framebuffer.size
+        ctx.viewport = (0, 0, width, height)
+        bg = scene.render.background
+        framebuffer.clear(bg[0], bg[1], bg[2], 1.0, depth=1.0)
+        stats = FrameStats()
+        if width == 0 or height == 0:
+            return stats
+        ctx.enable(moderngl.DEPTH_TEST)
+
+        clip = cam.world_to_clip(width / height).T.astype(np.float32).tobytes()
+        eye = np.asarray(cam.position, dtype=np.float32).tobytes()
+        light = np.asarray(scene.light.position, dtype=np.float32).tobytes()
+        frame = (clip, eye, light)
+        prepared: set[int] = set()
+
+        cull: str | None = None
+        for node, state in self._visible(scene.nodes):
+            prog = self.programs.get(node.program) or self.program(node.program)
+            if id(prog) not in prepared:
+                for name, data in zip(FRAME_UNIFORMS, frame):
+                    info = prog.uniforms.get(name)
+                    if info is not None:
+                        info.member.write(data)
+                prepared.add(id(prog))
+            draw_key = (prog.generation, node.program, node.shape, _material_key(node),
+                        tuple(node.uniforms.items()), tuple(node.textures.items()), state.version)
+            if draw_key != state.draw_key:
+                self._pack(node, state, prog)
+                state.draw_key = draw_key
+            if node.cull != cull:
+                if node.cull == "none":
+                    ctx.disable(moderngl.CULL_FACE)
+                else:
+                    ctx.enable(moderngl.CULL_FACE)
+                    ctx.cull_face = "back" if node.cull == "back" else "front"
+                cull = node.cull
+            for tex, unit in state.textures:
+                tex.use(unit)
+            for member, data in state.writes:
+                member.write(data)
+            assert state.vao is not None
+            state.vao.render(moderngl.TRIANGLES)
+            stats.draw_calls += 1
+            stats.triangles += state.triangles
+        ctx.disable(moderngl.CULL_FACE)
+        return stats
+
+    def _visible(self, nodes: Iterable[Node], parent: _NodeState | None = None) -> Iterable[tuple[Node, _NodeState]]:
+        """Visible nodes with their states, world matrices brought up to date, parents first."""
+        for node in nodes:
+            if not node.visible:
+                continue
+            state = self._states.get(id(node))
+            if state is None:
+                state = self._states[id(node)] = _NodeState()
+            key = (node.translate, node.rotate, node.scale)
+            parent_version = parent.version if parent is not None else 0
+            if key != state.transform_key or parent_version != state.parent_version:
+                local = compose(node.translate, node.rotate, node.scale)
+                state.world = parent.world @ local if parent is not None else local
+                state.matrix_bytes = (
+                    state.world.T.astype(np.float32).tobytes(),
+                    normal_matrix(state.world).T.astype(np.float32).tobytes(),
+                )
+                state.transform_key = key
+                state.parent_version = parent_version
+                state.version += 1
+            yield node, state
+            if node.children:
+                yield from self._visible(node.children, state)
+
+    def _pack(self, node: Node, state: _NodeState, prog: Program) -> None:
+        """Pack everything this node writes per draw, for the current program generation."""
+        for tex in node.textures.values():
+            self.texture(tex)
+        mesh = self.mesh(node.shape, node.name)
+        writes: dict[str, bytes] = {}
+        uniforms = prog.uniforms
+
+        def put(name: str, value: Any) -> None:
+            info = uniforms.get(name)
+            if info is not None:
+                writes[name] = _packed(info, value, node, prog)
+
+        for name, data in zip(NODE_UNIFORMS, state.matrix_bytes):
+            if name in uniforms:
+                writes[name] = data
+        m = node.material
+        for field_name, names in MATERIAL_UNIFORMS.items():
+            for name in names:
+                put(name, getattr(m, field_name))
+        for name in uniforms:
+            if name.startswith("has_"):
+                put(name, 1 if name[4:] in node.textures else 0)
+        for name, value in DEFAULT_UNIFORMS.items():
+            put(name, value)
+        for name, value in node.uniforms.items():
+            info = uniforms.get(name)
+            if info is not None and not info.is_sampler:
+                writes[name] = _packed(info, value, node, prog)
+
+        textures = []
+        for sampler, tex_name in node.textures.items():
+            bound = prog.samplers.get(sampler)
+            if bound is None:
+                continue  # the program does not sample it (or the driver stripped it)
+            info, unit = bound
+            tex = self.textures[tex_name]
+            is_cube = isinstance(tex, moderngl.TextureCube)
+            if is_cube and not info.is_cube_sampler or not is_cube and not info.is_2d_sampler:
+                kind = "a cube map" if is_cube else "a 2D texture"
+                raise SceneError(
+                    f"node '{node.name}': sampler '{sampler}' is a {info.type_name} in program "
+                    f"'{prog.name}', but texture '{tex_name}' is {kind}; bind a "
+                    f"{'2D texture' if is_cube else 'cube map'} or change the sampler's type"
+                )
+            textures.append((tex, unit))
+        state.writes = [(uniforms[name].member, data) for name, data in writes.items()]
+        state.textures = textures
+        state.vao = mesh.vertex_array(prog)
+        state.triangles = mesh.triangle_count
+
+
+def _material_key(node: Node) -> tuple[Any, ...]:
+    m = node.material
+    return (m.ambient, m.diffuse, m.specular, m.emissive, m.shininess)
+
+
+def _packed(info: UniformInfo, value: Any, node: Node, prog: Program) -> bytes:
+    try:
+        return pack_uniform(info, value)
+    except UniformError as exc:
+        raise UniformError(f"node '{node.name}', program '{prog.name}': {exc}") from None

@@ -1,0 +1,56 @@
+"""Scene description and scene files (pure; no GL).
+
+``load_scene("default")`` or ``load_scene("my.toml")`` gives a :class:`Scene` of plain dataclasses
+that the renderer turns into GPU objects.
+"""
+
+from __future__ import annotations
+
+from shaderlab.scene._builtins import builtin_programs, builtin_scene_path, builtin_scenes, glsl_dir
+from shaderlab.scene._loader import (
+    SHAPES,
+    apply_overrides,
+    load_scene,
+    parse_scene,
+    parse_uniform_value,
+    resolve_scene_source,
+    validate_scene,
+)
+from shaderlab.scene._model import (
+    Camera,
+    CullMode,
+    Light,
+    Material,
+    Node,
+    ProgramSpec,
+    RenderSettings,
+    Scene,
+    ShapeSpec,
+    TextureSpec,
+    UniformValue,
+)
+
+__all__ = [
+    "SHAPES",
+    "Camera",
+    "CullMode",
+    "Light",
+    "Material",
+    "Node",
+    "ProgramSpec",
+    "RenderSettings",
+    "Scene",
+    "ShapeSpec",
+    "TextureSpec",
+    "UniformValue",
+    "apply_overrides",
+    "builtin_programs",
+    "builtin_scene_path",
+    "builtin_scenes",
+    "glsl_dir",
+    "load_scene",
+    "parse_scene",
+    "parse_uniform_value",
+    "resolve_scene_source",
+    "validate_scene",
+]

@@ -1,0 +1,498 @@
+"""Scene files: TOML in, validated dataclasses out.
+
+Every mistake raises SceneError with the file, the line where it can be found, the key, the value
+and what would be valid. TOML's parser gives no line numbers for values, so ``_Locator`` finds them
+in the text; a line is a pointer for the reader, the key path is what identifies the value.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import re
+import tomllib
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from shaderlab import geometry
+from shaderlab.assets import BUILTIN_PREFIX, CUBE_FACES, resolve_builtin
+from shaderlab.errors import AssetError, SceneError
+from shaderlab.scene._builtins import builtin_programs, builtin_scene_path, builtin_scenes, glsl_dir
+from shaderlab.scene._model import (
+    Camera,
+    Light,
+    Material,
+    Node,
+    ProgramSpec,
+    RenderSettings,
+    Scene,
+    ShapeSpec,
+    TextureSpec,
+    UniformValue,
+)
+
+__all__ = [
+    "SHAPES",
+    "apply_overrides",
+    "load_scene",
+    "parse_scene",
+    "parse_uniform_value",
+    "resolve_scene_source",
+    "validate_scene",
+]
+
+SHAPES: dict[str, Callable[..., geometry.MeshData]] = {
+    "sphere": geometry.sphere,
+    "torus": geometry.torus,
+    "quad": geometry.quad,
+    "circle_ring": geometry.circle_ring,
+}
+
+_TOP_KEYS = ("name", "camera", "light", "render", "programs", "textures", "nodes")
+_CAMERA_KEYS = ("position", "target", "up", "fov_y", "near", "far")
+_NODE_KEYS = (
+    "name", "shape", "program", "textures", "material", "uniforms",
+    "translate", "rotate", "scale", "cull", "visible", "children",
+)
+_MATERIAL_KEYS = ("ambient", "diffuse", "specular", "emissive", "shininess")
+_CULL_MODES = ("none", "back", "front")
+
+
+def resolve_scene_source(source: str | Path) -> Path:
+    """A scene file path, or the file of a built-in scene name (``default``, ``shapes``...)."""
+    path = Path(source)
+    if path.is_file():
+        return path.resolve()
+    if isinstance(source, str) and "/" not in source and not source.endswith(".toml"):
+        builtin = builtin_scene_path(source)
+        if builtin is not None:
+            return builtin
+        raise SceneError(
+            f"no scene file '{source}' and no built-in scene of that name; "
+            f"built-in scenes: {', '.join(builtin_scenes())}"
+        )
+    if path.is_dir():
+        raise SceneError(f"{path}: is a folder; give a scene .toml file")
+    raise SceneError(f"scene file not found: {path.resolve()}")
+
+
+def load_scene(source: str | Path, shader_dirs: Sequence[str | Path] = ()) -> Scene:
+    """Read and validate a scene file (or built-in scene name); paths resolve relative to the
+    file, then each of ``shader_dirs``, then the built-ins."""
+    path = resolve_scene_source(source)
+    try:
+        raw = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise SceneError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read: {exc.strerror}") from None
+    return parse_scene(raw, path, shader_dirs)
+
+
+def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = ()) -> Scene:
+    """Validate TOML ``text`` as a scene; ``path`` names it in errors and anchors relative paths."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = str(exc)
+        m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
+        where = f"{path}:{m.group(1)}:{m.group(2)}" if m else str(path)
+        detail = re.sub(r"\s*\(at line \d+, column \d+\)", "", msg)
+        raise SceneError(f"{where}: invalid TOML: {detail}") from None
+    return _Parser(text, path, shader_dirs).scene(data)
+
+
+def parse_uniform_value(text: str) -> UniformValue:
+    """A uniform value written as on the command line: ``0.5``, ``true``, ``[1, 0, 0]``."""
+    try:
+        value = tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        raise SceneError(
+            f"cannot read uniform value {text!r}; write a number (0.5), a bool (true) "
+            "or a list of numbers ([1.0, 0.0, 0.0])"
+        ) from None
+    result = _uniform_value(value)
+    if result is None:
+        raise SceneError(f"uniform value {text!r} is not a number, a bool or a list of up to 16 numbers")
+    return result
+
+
+def _uniform_value(value: Any) -> UniformValue | None:
+    if isinstance(value, bool | int | float):
+        return value
+    if isinstance(value, list) and 1 <= len(value) <= 16 and all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in value
+    ):
+        if all(isinstance(v, int) for v in value):
+            return tuple(int(v) for v in value)
+        return tuple(float(v) for v in value)
+    return None
+
+
+@dataclass
+class _Locator:
+    """Finds the line of a key in the scene text, for pointing the reader at it."""
+
+    lines: list[str]
+
+    def table(self, header: str, nth: int = 0) -> int | None:
+        pattern = re.compile(r"^\s*\[+\s*" + re.escape(header) + r"\s*\]+\s*(#.*)?$")
+        hits = [i + 1 for i, line in enumerate(self.lines) if pattern.match(line)]
+        return hits[nth] if nth < len(hits) else None
+
+    def key(self, key: str, start: int | None = None) -> int | None:
+        pattern = re.compile(r"(^|[{,\s])" + re.escape(key) + r"\s*=")
+        begin = (start or 1) - 1
+        for i in range(begin, len(self.lines)):
+            if pattern.search(self.lines[i].split("#", 1)[0]):
+                return i + 1
+            if i > begin and start is not None and self.lines[i].lstrip().startswith("["):
+                break
+        return start
+
+
+class _Parser:
+    def __init__(self, text: str, path: Path, shader_dirs: Sequence[str | Path]) -> None:
+        self.path = path
+        self.base = path.parent
+        self.shader_dirs = [Path(d) for d in shader_dirs]
+        self.loc = _Locator(text.splitlines())
+
+    # -- errors -----------------------------------------------------------------------------
+
+    def fail(self, line: int | None, where: str, problem: str) -> SceneError:
+        head = f"{self.path}:{line}" if line else str(self.path)
+        return SceneError(f"{head}: {where}: {problem}")
+
+    def check_keys(self, table: dict[str, Any], valid: Sequence[str], where: str, line: int | None) -> None:
+        for key in table:
+            if key not in valid:
+                hint = _did_you_mean(key, valid)
+                raise self.fail(
+                    self.loc.key(key, line) or line, where,
+                    f"unknown key '{key}'{hint}; valid keys: {', '.join(valid)}",
+                )
+
+    def table(self, value: Any, where: str, line: int | None) -> dict[str, Any]:
+        if not isinstance(value, dict):
+            raise self.fail(line, where, f"must be a table, got {_show(value)}")
+        return value
+
+    def number(self, value: Any, where: str, line: int | None, *, positive: bool = False) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+            raise self.fail(line, where, f"must be a number, got {_show(value)}")
+        if positive and value <= 0:
+            raise self.fail(line, where, f"must be > 0, got {value}")
+        return float(value)
+
+    def vec3(self, value: Any, where: str, line: int | None) -> tuple[float, float, float]:
+        if not isinstance(value, list) or len(value) != 3:
+            raise self.fail(line, where, f"must be a list of 3 numbers like [0.0, 1.0, 0.0], got {_show(value)}")
+        x, y, z = (self.number(v, where, line) for v in value)
+        return (x, y, z)
+
+    # -- sections ---------------------------------------------------------------------------
+
+    def scene(self, data: dict[str, Any]) -> Scene:
+        self.check_keys(data, _TOP_KEYS, "top level", 1)
+        name = data.get("name", self.path.stem)
+        if not isinstance(name, str) or not name:
+            raise self.fail(self.loc.key("name", 1), "name", f"must be a non-empty string, got {_show(name)}")
+        scene = Scene(name=name, path=self.path)
+        if "camera" in data:
+            scene.camera = self.camera(data["camera"])
+        if "light" in data:
+            line = self.loc.table("light")
+            light = self.table(data["light"], "[light]", line)
+            self.check_keys(light, ("position",), "[light]", line)
+            if "position" in light:
+                scene.light = Light(self.vec3(light["position"], "[light] position", self.loc.key("position", line)))
+        if "render" in data:
+            scene.render = self.render(data["render"])
+        line = self.loc.table("programs")
+        for name, spec in self.table(data.get("programs", {}), "[programs]", line).items():
+            scene.programs[name] = self.program(name, spec)
+        line = self.loc.table("textures")
+        for name, spec in self.table(data.get("textures", {}), "[textures]", line).items():
+            scene.textures[name] = self.texture(name, spec)
+        nodes = data.get("nodes", [])
+        if not isinstance(nodes, list):
+            raise self.fail(self.loc.key("nodes"), "nodes", "must be an array of tables: write [[nodes]] before each node")
+        for i, raw in enumerate(nodes):
+            scene.nodes.append(self.node(raw, f"nodes[{i}]", self.loc.table("nodes", i)))
+        validate_scene(scene, self)
+        return scene
+
+    def camera(self, value: Any) -> Camera:
+        line = self.loc.table("camera")
+        cam = self.table(value, "[camera]", line)
+        self.check_keys(cam, _CAMERA_KEYS, "[camera]", line)
+        c = Camera()
+        for key in ("position", "target", "up"):
+            if key in cam:
+                setattr(c, key, self.vec3(cam[key], f"[camera] {key}", self.loc.key(key, line)))
+        for key in ("fov_y", "near", "far"):
+            if key in cam:
+                setattr(c, key, self.number(cam[key], f"[camera] {key}", self.loc.key(key, line), positive=True))
+        if not 0.0 < c.fov_y < 180.0:
+            raise self.fail(self.loc.key("fov_y", line), "[camera] fov_y", f"must be between 0 and 180 degrees, got {c.fov_y}")
+        if c.far <= c.near:
+            raise self.fail(self.loc.key("far", line), "[camera] far", f"must be greater than near ({c.near}), got {c.far}")
+        try:
+            c.view_matrix()
+        except ValueError as exc:
+            raise self.fail(line, "[camera]", str(exc)) from None
+        return c
+
+    def render(self, value: Any) -> RenderSettings:
+        line = self.loc.table("render")
+        r = self.table(value, "[render]", line)
+        self.check_keys(r, ("size", "background"), "[render]", line)
+        s = RenderSettings()
+        if "size" in r:
+            size = r["size"]
+            ok = isinstance(size, list) and len(size) == 2 and all(
+                isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 16384 for v in size
+            )
+            if not ok:
+                raise self.fail(self.loc.key("size", line), "[render] size",
+                                f"must be [width, height] in whole pixels from 1 to 16384, got {_show(size)}")
+            s.size = (size[0], size[1])
+        if "background" in r:
+            s.background = self.vec3(r["background"], "[render] background", self.loc.key("background", line))
+        return s
+
+    def program(self, name: str, value: Any) -> ProgramSpec:
+        line = self.loc.table(f"programs.{name}") or self.loc.key(name, self.loc.table("programs"))
+        where = f"program '{name}'"
+        spec = self.table(value, where, line)
+        self.check_keys(spec, ("vertex", "fragment"), where, line)
+        files = {}
+        for stage in ("vertex", "fragment"):
+            if stage not in spec:
+                raise self.fail(line, where, f"needs a '{stage}' file, e.g. {stage} = \"shaders/{name}.{stage[:4]}\"")
+            files[stage] = self.file(spec[stage], f"{where} {stage}", self.loc.key(stage, line), shaders=True)
+        return ProgramSpec(name, files["vertex"], files["fragment"])
+
+    def texture(self, name: str, value: Any) -> TextureSpec:
+        line = self.loc.table(f"textures.{name}") or self.loc.key(name, self.loc.table("textures"))
+        where = f"texture '{name}'"
+        spec = self.table(value, where, line)
+        self.check_keys(spec, ("file", "cube"), where, line)
+        if ("file" in spec) == ("cube" in spec):
+            raise self.fail(line, where, "give exactly one of file = \"image.png\" (2D) or cube = \"folder\" (cube map)")
+        if "file" in spec:
+            return TextureSpec(name, "2d", file=self.file(spec["file"], f"{where} file", self.loc.key("file", line)))
+        cube = spec["cube"]
+        cline = self.loc.key("cube", line)
+        if isinstance(cube, str):
+            return TextureSpec(name, "cube", cube_folder=self.file(cube, f"{where} cube", cline, folder=True))
+        faces = self.table(cube, f"{where} cube", cline)
+        self.check_keys(faces, CUBE_FACES, f"{where} cube", cline)
+        missing = [f for f in CUBE_FACES if f not in faces]
+        if missing:
+            raise self.fail(cline, f"{where} cube", f"missing faces {', '.join(missing)}; a cube map needs all of {', '.join(CUBE_FACES)}")
+        return TextureSpec(name, "cube", cube_faces=tuple(
+            (f, self.file(faces[f], f"{where} cube.{f}", cline)) for f in CUBE_FACES
+        ))
+
+    def file(self, value: Any, where: str, line: int | None, *, shaders: bool = False, folder: bool = False) -> Path:
+        if not isinstance(value, str) or not value:
+            raise self.fail(line, where, f"must be a path string, got {_show(value)}")
+        if value.startswith(BUILTIN_PREFIX):
+            if shaders:
+                candidate = glsl_dir() / value[len(BUILTIN_PREFIX):]
+                if candidate.is_file():
+                    return candidate
+                raise self.fail(line, where, f"no built-in shader file '{value}'; built-in files are in {glsl_dir()}")
+            try:
+                return resolve_builtin(value)
+            except AssetError as exc:
+                raise self.fail(line, where, str(exc)) from None
+        rel = Path(value).expanduser()
+        candidates = [rel] if rel.is_absolute() else [self.base / rel, *(d / rel for d in self.shader_dirs)]
+        if not rel.is_absolute():
+            candidates.append(glsl_dir() / rel if shaders else _builtin_data_path(rel))
+        for cand in candidates:
+            if (cand.is_dir() if folder else cand.is_file()):
+                return cand.resolve()
+        kind = "folder" if folder else "file"
+        searched = ", ".join(str(c) for c in candidates)
+        raise self.fail(line, where, f"{kind} '{value}' not found; looked in: {searched}")
+
+    def node(self, value: Any, where: str, line: int | None) -> Node:
+        raw = self.table(value, where, line)
+        name = raw.get("name", f"{where}")
+        if not isinstance(name, str) or not name:
+            raise self.fail(self.loc.key("name", line), f"{where} name", f"must be a non-empty string, got {_show(name)}")
+        if "name" in raw and line is not None:
+            line = self.loc.key("name", line) or line
+        label = f"node '{name}'"
+        self.check_keys(raw, _NODE_KEYS, label, line)
+        if "shape" not in raw:
+            raise self.fail(line, label, "needs a shape, e.g. shape = { type = \"sphere\", radius = 1.0 }")
+        node = Node(name=name, shape=self.shape(raw["shape"], label, self.loc.key("shape", line)))
+        if "program" in raw:
+            prog = raw["program"]
+            if not isinstance(prog, str) or not prog:
+                raise self.fail(self.loc.key("program", line), f"{label} program", f"must be a program name, got {_show(prog)}")
+            node.program = prog
+        if "textures" in raw:
+            tline = self.loc.key("textures", line)
+            for sampler, tex in self.table(raw["textures"], f"{label} textures", tline).items():
+                if not isinstance(tex, str):
+                    raise self.fail(tline, f"{label} textures.{sampler}", f"must be a texture name, got {_show(tex)}")
+                node.textures[sampler] = tex
+        if "material" in raw:
+            node.material = self.material(raw["material"], label, self.loc.key("material", line))
+        if "uniforms" in raw:
+            uline = self.loc.key("uniforms", line)
+            for uname, uval in self.table(raw["uniforms"], f"{label} uniforms", uline).items():
+                parsed = _uniform_value(uval)
+                if parsed is None:
+                    raise self.fail(uline, f"{label} uniforms.{uname}",
+                                    f"must be a number, a bool or a list of up to 16 numbers, got {_show(uval)}")
+                node.uniforms[uname] = parsed
+        for key in ("translate", "rotate", "scale"):
+            if key in raw:
+                setattr(node, key, self.vec3(raw[key], f"{label} {key}", self.loc.key(key, line)))
+        if "cull" in raw:
+            if raw["cull"] not in _CULL_MODES:
+                raise self.fail(self.loc.key("cull", line), f"{label} cull",
+                                f"must be one of {', '.join(_CULL_MODES)}, got {_show(raw['cull'])}")
+            node.cull = raw["cull"]
+        if "visible" in raw:
+            if not isinstance(raw["visible"], bool):
+                raise self.fail(self.loc.key("visible", line), f"{label} visible", f"must be true or false, got {_show(raw['visible'])}")
+            node.visible = raw["visible"]
+        children = raw.get("children", [])
+        if not isinstance(children, list):
+            raise self.fail(self.loc.key("children", line), f"{label} children", "must be a list of nodes")
+        for i, child in enumerate(children):
+            node.children.append(self.node(child, f"{name}.children[{i}]", self.loc.key("children", line) or line))
+        return node
+
+    def shape(self, value: Any, label: str, line: int | None) -> ShapeSpec:
+        where = f"{label} shape"
+        spec = self.table(value, where, line)
+        kind = spec.get("type")
+        if kind not in SHAPES:
+            raise self.fail(line, f"{where} type", f"must be one of {', '.join(SHAPES)}, got {_show(kind)}")
+        params = inspect.signature(SHAPES[kind]).parameters
+        valid = ["type", *params]
+        self.check_keys(spec, valid, f"{where} ({kind})", line)
+        out: list[tuple[str, Any]] = []
+        for key, val in spec.items():
+            if key == "type":
+                continue
+            default = params[key].default
+            if isinstance(default, int) and not isinstance(default, bool):
+                if isinstance(val, bool) or not isinstance(val, int):
+                    raise self.fail(line, f"{where} {key}", f"must be a whole number, got {_show(val)}")
+            else:
+                val = self.number(val, f"{where} {key}", line)
+            out.append((key, val))
+        return ShapeSpec(kind, tuple(out))
+
+    def material(self, value: Any, label: str, line: int | None) -> Material:
+        where = f"{label} material"
+        raw = self.table(value, where, line)
+        self.check_keys(raw, _MATERIAL_KEYS, where, line)
+        m = Material()
+        for key in ("ambient", "diffuse", "specular", "emissive"):
+            if key in raw:
+                setattr(m, key, self.vec3(raw[key], f"{where} {key}", line))
+        if "shininess" in raw:
+            m.shininess = self.number(raw["shininess"], f"{where} shininess", line, positive=True)
+        return m
+
+
+def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
+    """Check the names nodes refer to: programs, textures, unique node names. Raises SceneError."""
+    programs = sorted({*builtin_programs(), *scene.programs})
+    seen: set[str] = set()
+
+    def fail(node: Node, problem: str) -> SceneError:
+        if parser is not None:
+            return parser.fail(_node_line(parser, node), f"node '{node.name}'", problem)
+        return SceneError(f"{scene.path or scene.name}: node '{node.name}': {problem}")
+
+    for node in scene.all_nodes():
+        if node.name in seen:
+            raise fail(node, "another node has the same name; give each node its own name")
+        seen.add(node.name)
+        if node.program not in programs:
+            raise fail(node, f"program '{node.program}' is not defined{_did_you_mean(node.program, programs)}; "
+                             f"known programs: {', '.join(programs)}")
+        for sampler, tex in node.textures.items():
+            if tex not in scene.textures:
+                known = ", ".join(sorted(scene.textures)) or "none (add a [textures.NAME] table)"
+                raise fail(node, f"texture '{sampler}' refers to '{tex}'{_did_you_mean(tex, list(scene.textures))}; "
+                                 f"known textures: {known}")
+
+
+def _node_line(parser: _Parser, node: Node) -> int | None:
+    for i, line in enumerate(parser.loc.lines):
+        if re.search(r"(^|[{,\s])name\s*=\s*[\"']" + re.escape(node.name) + r"[\"']", line):
+            return i + 1
+    return None
+
+
+def _builtin_data_path(rel: Path) -> Path:
+    try:
+        return resolve_builtin(BUILTIN_PREFIX + rel.as_posix())
+    except AssetError:
+        return Path("<built-in assets>") / rel
+
+
+def _did_you_mean(word: str, options: Sequence[str]) -> str:
+    import difflib
+
+    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _show(value: Any) -> str:
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value)
+
+
+def apply_overrides(
+    scene: Scene,
+    programs: Sequence[str] = (),
+    uniforms: Sequence[str] = (),
+) -> None:
+    """Apply command-line overrides in place: ``NODE=PROGRAM`` and ``NODE.UNIFORM=VALUE``.
+
+    Raises SceneError naming the override when its node does not exist or its text is malformed.
+    """
+    names = [n.name for n in scene.all_nodes()]
+
+    def node_for(name: str, text: str, flag: str) -> Node:
+        node = scene.find_node(name)
+        if node is None:
+            raise SceneError(
+                f"{flag} {text}: no node named '{name}'{_did_you_mean(name, names)}; "
+                f"nodes: {', '.join(names) or 'none'}"
+            )
+        return node
+
+    for text in programs:
+        name, sep, prog = text.partition("=")
+        if not sep or not name or not prog:
+            raise SceneError(f"--program {text}: write NODE=PROGRAM, e.g. --program demo=phong")
+        node_for(name.strip(), text, "--program").program = prog.strip()
+    for text in uniforms:
+        target, sep, value = text.partition("=")
+        name, dot, uniform = target.strip().rpartition(".")
+        if not sep or not dot or not name or not uniform:
+            raise SceneError(f"--set {text}: write NODE.UNIFORM=VALUE, e.g. --set demo.use_normal_mapping=false")
+        node_for(name, text, "--set").uniforms[uniform] = parse_uniform_value(value.strip())
+    validate_scene(scene)

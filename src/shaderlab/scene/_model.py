@@ -1,0 +1,172 @@
+"""The scene description: plain dataclasses, no GL.
+
+A scene file parses into these; the renderer turns them into GPU objects. They are mutable so the
+viewer can edit a material or a transform in place; the renderer notices such changes by value.
+Positions are in world space, angles in degrees, colours linear RGB in [0, 1].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from shaderlab.math import look_at, perspective
+
+__all__ = [
+    "Camera",
+    "CullMode",
+    "Light",
+    "Material",
+    "Node",
+    "ProgramSpec",
+    "RenderSettings",
+    "Scene",
+    "ShapeSpec",
+    "TextureSpec",
+    "UniformValue",
+]
+
+Vec3 = tuple[float, float, float]
+CullMode = Literal["none", "back", "front"]
+UniformValue = bool | int | float | tuple[float, ...] | tuple[int, ...]
+
+
+@dataclass
+class Camera:
+    """A perspective camera; the aspect ratio comes from the framebuffer it draws into."""
+
+    position: Vec3 = (0.0, 0.0, 6.0)
+    target: Vec3 = (0.0, 0.0, 0.0)
+    up: Vec3 = (0.0, 1.0, 0.0)
+    fov_y: float = 45.0  # degrees, vertical
+    near: float = 0.01
+    far: float = 1000.0
+
+    def view_matrix(self) -> np.ndarray:
+        """World to view (4, 4)."""
+        return look_at(self.position, self.target, self.up)
+
+    def projection_matrix(self, aspect: float) -> np.ndarray:
+        """View to clip (4, 4) for a framebuffer of width / height ``aspect``."""
+        return perspective(self.fov_y, aspect, self.near, self.far)
+
+    def world_to_clip(self, aspect: float) -> np.ndarray:
+        """``vertex_world_to_clip``: projection times view."""
+        return self.projection_matrix(aspect) @ self.view_matrix()
+
+
+@dataclass
+class Light:
+    """A point light; shaders get ``light_position`` in world space."""
+
+    position: Vec3 = (-2.0, 4.0, 2.0)
+
+
+@dataclass
+class Material:
+    """Phong material; sent as ``ambient_colour``... and the older ``ambient``... names."""
+
+    ambient: Vec3 = (0.1, 0.1, 0.1)
+    diffuse: Vec3 = (0.7, 0.2, 0.4)
+    specular: Vec3 = (1.0, 1.0, 1.0)
+    emissive: Vec3 = (0.0, 0.0, 0.0)
+    shininess: float = 10.0
+
+
+@dataclass(frozen=True)
+class ShapeSpec:
+    """Which mesh a node draws: a built-in shape ``type`` and its keyword parameters."""
+
+    type: str
+    params: tuple[tuple[str, Any], ...] = ()
+
+    def kwargs(self) -> dict[str, Any]:
+        return dict(self.params)
+
+
+@dataclass(frozen=True)
+class ProgramSpec:
+    """A shader program: a vertex and a fragment file (absolute paths once resolved)."""
+
+    name: str
+    vertex: Path
+    fragment: Path
+    builtin: bool = False
+
+
+@dataclass(frozen=True)
+class TextureSpec:
+    """A 2D texture (``file``) or a cube map (``cube``: a folder or six face files)."""
+
+    name: str
+    kind: Literal["2d", "cube"]
+    file: Path | None = None
+    cube_folder: Path | None = None
+    cube_faces: tuple[tuple[str, Path], ...] = ()
+
+
+@dataclass
+class Node:
+    """One drawable: a mesh, a program, textures by sampler name, a material and a transform.
+
+    ``textures`` maps a sampler name in the shader (``diffuse_texture``, ``cube_map``...) to a
+    texture name of the scene. ``rotate`` is degrees about x, then y, then z. Children are drawn
+    with this node's transform composed before their own.
+    """
+
+    name: str
+    shape: ShapeSpec
+    program: str = "phong"
+    textures: dict[str, str] = field(default_factory=dict)
+    material: Material = field(default_factory=Material)
+    uniforms: dict[str, UniformValue] = field(default_factory=dict)
+    translate: Vec3 = (0.0, 0.0, 0.0)
+    rotate: Vec3 = (0.0, 0.0, 0.0)
+    scale: Vec3 = (1.0, 1.0, 1.0)
+    cull: CullMode = "back"
+    visible: bool = True
+    children: list[Node] = field(default_factory=list)
+
+    def walk(self) -> list[Node]:
+        """This node and all its descendants, parents first."""
+        out = [self]
+        for child in self.children:
+            out.extend(child.walk())
+        return out
+
+
+@dataclass
+class RenderSettings:
+    """Framebuffer size in pixels (width, height) and the clear colour."""
+
+    size: tuple[int, int] = (1280, 720)
+    background: Vec3 = (0.1, 0.1, 0.1)
+
+
+@dataclass
+class Scene:
+    """Everything one picture needs. ``path`` is the scene file, None for scenes built in code."""
+
+    name: str = "scene"
+    camera: Camera = field(default_factory=Camera)
+    light: Light = field(default_factory=Light)
+    render: RenderSettings = field(default_factory=RenderSettings)
+    programs: dict[str, ProgramSpec] = field(default_factory=dict)
+    textures: dict[str, TextureSpec] = field(default_factory=dict)
+    nodes: list[Node] = field(default_factory=list)
+    path: Path | None = None
+
+    def all_nodes(self) -> list[Node]:
+        out: list[Node] = []
+        for node in self.nodes:
+            out.extend(node.walk())
+        return out
+
+    def find_node(self, name: str) -> Node | None:
+        for node in self.all_nodes():
+            if node.name == name:
+                return node
+        return None
