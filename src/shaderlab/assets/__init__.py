@@ -1,0 +1,46 @@
+"""Images and cube maps as plain arrays, and the assets shipped with shaderlab. No GL here.
+
+- :func:`load_image` decodes a PNG or JPEG into :class:`ImageData`, an (H, W, C) uint8 array with
+  C = 1, 2, 3 or 4, flipped by default so texcoord (0, 0) is the image's bottom-left (OpenGL's
+  convention).
+- :func:`load_cube_faces` reads the six faces of a cube map (a folder of ``posx``, ``negx``,
+  ``posy``, ``negy``, ``posz``, ``negz`` images, or a mapping) into :class:`CubeFaces`, unflipped,
+  in :data:`CUBE_FACES` order (``GL_TEXTURE_CUBE_MAP_POSITIVE_X + i``), checked square and equally
+  sized.
+- ``builtin:`` references name shipped assets: :func:`resolve_builtin` turns one into a path,
+  :func:`list_builtin_assets` lists them (``builtin:cubemaps/sky``,
+  ``builtin:textures/brick_diffuse.png``, ...). Both loaders accept these references directly.
+
+Every user-facing failure is an :class:`shaderlab.errors.AssetError` whose text names the file and
+the fix. The ``gl`` package uploads the arrays.
+"""
+
+from __future__ import annotations
+
+from shaderlab.assets._builtin import (
+    BUILTIN_PREFIX,
+    builtin_root,
+    list_builtin_assets,
+    resolve_builtin,
+)
+from shaderlab.assets._images import (
+    CUBE_FACE_EXTENSIONS,
+    CUBE_FACES,
+    CubeFaces,
+    ImageData,
+    load_cube_faces,
+    load_image,
+)
+
+__all__ = [
+    "BUILTIN_PREFIX",
+    "CUBE_FACES",
+    "CUBE_FACE_EXTENSIONS",
+    "CubeFaces",
+    "ImageData",
+    "builtin_root",
+    "list_builtin_assets",
+    "load_cube_faces",
+    "load_image",
+    "resolve_builtin",
+]
