@@ -163,7 +163,7 @@ def test_normal_map_tilts_the_normal_towards_the_tangent(ctx, tmp_path):
     """A map encoding a normal tilted 45 degrees towards +u: lit from +x (the sphere's tangent
     direction at the front), the front of the ball brightens, compared with no normal mapping."""
     material = Material(ambient=(0.0, 0.0, 0.0), diffuse=(1.0, 1.0, 1.0), specular=(0.0, 0.0, 0.0))
-    tilted = (int(round((0.7071 * 0.5 + 0.5) * 255)), 128, int(round((0.7071 * 0.5 + 0.5) * 255)))
+    tilted = (round((0.7071 * 0.5 + 0.5) * 255), 128, round((0.7071 * 0.5 + 0.5) * 255))
     on = _normal_map_scene(tmp_path, tilted, True, material)
     on.light.position = (6.0, 0.0, 0.5)
     lit = render_image(on, ctx=ctx)

@@ -44,6 +44,14 @@ def _positive(text: str) -> int:
     return value
 
 
+def _common_flags(parser: argparse.ArgumentParser, *, top: bool) -> None:
+    # Also accepted after the command (``shaderlab render x --debug``); there the default is
+    # SUPPRESS so an absent flag leaves the value given before the command.
+    default = False if top else argparse.SUPPRESS
+    parser.add_argument("--debug", action="store_true", default=default, help="show tracebacks and debug logging")
+    parser.add_argument("-v", "--verbose", action="store_true", default=default, help="log what happens")
+
+
 def _scene_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scene", nargs="?", default="default",
                         help="a scene .toml file or a built-in scene name (default: default)")
@@ -60,20 +68,21 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="shaderlab", description="Write GLSL shaders against real 3D scenes.",
     )
-    parser.add_argument("--debug", action="store_true", help="show tracebacks and debug logging")
-    parser.add_argument("-v", "--verbose", action="store_true", help="log what happens")
+    _common_flags(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
 
     render = sub.add_parser("render", help="render a scene to PNG with no display")
     _scene_arguments(render)
+    _common_flags(render, top=False)
     render.add_argument("-o", "--output", type=Path, metavar="PNG",
                         help=f"output file (default: {DEFAULT_OUT_DIR}/<scene>.png)")
 
     bench = sub.add_parser("bench", help="time frames of a scene (render and finish, no read-back)")
     _scene_arguments(bench)
+    _common_flags(bench, top=False)
     bench.add_argument("--frames", type=_positive, default=100, metavar="N", help="frames to time (default: 100)")
 
-    sub.add_parser("list", help="list the built-in programs, scenes and assets")
+    _common_flags(sub.add_parser("list", help="list the built-in programs, scenes and assets"), top=False)
     return parser
 
 
@@ -87,14 +96,22 @@ def _load(args: argparse.Namespace):  # -> Scene; imported lazily to keep --help
     return scene
 
 
+def _check_png(out: Path) -> None:
+    if out.suffix.lower() != ".png":
+        raise ShaderlabError(f"output {out}: shaderlab writes PNG images; give a file name ending in .png")
+    if out.is_dir():
+        raise ShaderlabError(f"output {out} is a folder; give a file name ending in .png")
+
+
 def cmd_render(args: argparse.Namespace) -> int:
     from shaderlab.render import render_image, save_png
 
+    if args.output is not None:  # checked first: a typo should not cost a render
+        _check_png(args.output)
     scene = _load(args)
-    pixels = render_image(scene)
     out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.png"
-    if out.suffix.lower() != ".png":
-        raise ShaderlabError(f"output {out}: shaderlab writes PNG images; give a file name ending in .png")
+    _check_png(out)
+    pixels = render_image(scene)
     try:
         path = save_png(pixels, out)
     except OSError as exc:

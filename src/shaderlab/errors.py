@@ -16,9 +16,9 @@ __all__ = [
     "ContextError",
     "GeometryError",
     "SceneError",
-    "UniformError",
     "ShaderError",
     "ShaderlabError",
+    "UniformError",
 ]
 
 

@@ -25,7 +25,7 @@ def create_headless_context(require: int = 410) -> moderngl.Context:
     """A standalone OpenGL context with no window and no X server (EGL), of at least ``require``
     (410 = OpenGL 4.1 core). Raises ContextError naming what to install when none can be made."""
     try:
-        ctx = moderngl.create_context(standalone=True, backend="egl", require=require)
+        ctx = moderngl.create_context(standalone=True, backend="egl", require=require)  # type: ignore[arg-type]
     except Exception as exc:  # glcontext raises plain Exception subclasses with the loader's reason
         raise ContextError(
             f"cannot create a headless OpenGL {require // 100}.{require % 100 // 10} context through EGL: "

@@ -10,8 +10,8 @@ from typing import Any
 import moderngl
 
 from shaderlab.errors import ShaderError
-from shaderlab.shaders import Diagnostic, ShaderSource, format_diagnostics, load_source, parse_log
 from shaderlab.gl._uniforms import UniformInfo
+from shaderlab.shaders import Diagnostic, ShaderSource, format_diagnostics, load_source, parse_log
 
 __all__ = ["ATTRIBUTE_SLOTS", "Program"]
 
@@ -161,7 +161,7 @@ class Program:
         for name in glprog:
             member = glprog[name]
             if isinstance(member, moderngl.Uniform):
-                key = name[:-3] if name.endswith("[0]") else name
+                key = name.removesuffix("[0]")
                 self.uniforms[key] = UniformInfo.of(key, member)
         # One texture unit per sampler, fixed for this generation, so nodes only bind textures.
         for unit, (name, info) in enumerate(sorted((n, i) for n, i in self.uniforms.items() if i.is_sampler)):

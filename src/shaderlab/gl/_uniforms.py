@@ -55,8 +55,10 @@ class UniformInfo:
 
     @classmethod
     def of(cls, name: str, member: moderngl.Uniform) -> UniformInfo:
-        fmt = member.fmt or "1f"
-        return cls(name, member, member.gl_type, int(fmt[:-1] or 1), member.array_length, _DTYPES.get(fmt[-1], np.float32))
+        # fmt and gl_type exist since moderngl 5.8; its type stubs lag behind.
+        fmt: str = getattr(member, "fmt", None) or "1f"
+        gl_type: int = getattr(member, "gl_type", 0)
+        return cls(name, member, gl_type, int(fmt[:-1] or 1), member.array_length, _DTYPES.get(fmt[-1], np.float32))
 
     @property
     def type_name(self) -> str:
@@ -82,25 +84,23 @@ class UniformInfo:
 def pack_uniform(info: UniformInfo, value: Any) -> bytes:
     """Bytes for ``value`` in the layout the uniform expects.
 
-    Accepts Python numbers and bools, sequences, numpy arrays and PyGLM values. PyGLM matrices and
-    flat sequences are taken in GL (column-major) order; 2D numpy arrays and nested lists as
-    mathematical matrices (rows first), so ``model @ v`` in numpy equals ``M * v`` in GLSL.
+    Accepts Python numbers and bools, sequences, numpy arrays and PyGLM values. 2D numpy arrays,
+    nested lists and PyGLM matrices are mathematical matrices (``m[row][col]``, so ``model @ v`` in
+    numpy equals ``M * v`` in GLSL); a flat sequence of 16 is taken in GL (column-major) order.
     Raises UniformError when the number of values does not fit the type.
     """
     shape = _MATRIX_SHAPES.get(info.gl_type)
-    if type(value).__module__ == "glm":
-        flat = np.asarray(value, dtype=np.float64).reshape(-1)
-    else:
-        arr = np.asarray(value, dtype=np.float64)
-        if shape is not None and arr.ndim >= 2:
-            # (rows, cols) mathematical matrix -> column-major, per array element.
-            cols, rows = shape
-            if arr.shape[-2:] != (rows, cols):
-                raise UniformError(
-                    f"uniform '{info.name}' is {info.type_name}: needs a {rows}x{cols} matrix, got shape {arr.shape}"
-                )
-            arr = np.swapaxes(arr, -1, -2)
-        flat = arr.reshape(-1)
+    # PyGLM matrices read through numpy as mathematical matrices too (their buffer is strided).
+    arr = np.asarray(value, dtype=np.float64)
+    if shape is not None and arr.ndim >= 2:
+        # (rows, cols) mathematical matrix -> column-major, per array element.
+        cols, rows = shape
+        if arr.shape[-2:] != (rows, cols):
+            raise UniformError(
+                f"uniform '{info.name}' is {info.type_name}: needs a {rows}x{cols} matrix, got shape {arr.shape}"
+            )
+        arr = np.swapaxes(arr, -1, -2)
+    flat = arr.reshape(-1)
     per = info.components
     if flat.size == 0 or flat.size % per or flat.size // per > info.array_length:
         count = f"{per} values" if info.array_length == 1 else f"{per} values per element, up to {info.array_length} elements"

@@ -10,7 +10,7 @@ from PIL import Image
 
 from shaderlab.errors import ShaderlabError
 from shaderlab.gl import create_headless_context
-from shaderlab.render._renderer import FrameStats, Renderer
+from shaderlab.render._renderer import Renderer
 from shaderlab.scene import Camera, Scene
 
 __all__ = ["Offscreen", "read_pixels", "render_image", "render_to_png", "save_png"]

@@ -17,7 +17,7 @@ import moderngl
 import numpy as np
 
 from shaderlab.assets import load_cube_faces, load_image
-from shaderlab.errors import GeometryError, SceneError, ShaderError, UniformError
+from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError, UniformError
 from shaderlab.gl import GpuMesh, Program, UniformInfo, cube_map, pack_uniform, texture_2d, upload
 from shaderlab.math import compose, normal_matrix
 from shaderlab.scene import SHAPES, Camera, Node, ProgramSpec, Scene, ShapeSpec, builtin_programs
@@ -116,12 +116,14 @@ class Renderer:
             spec = self.scene.textures.get(name)
             if spec is None:
                 raise SceneError(f"texture '{name}' is not defined; known textures: {', '.join(sorted(self.scene.textures)) or 'none'}")
-            if spec.kind == "2d":
-                assert spec.file is not None  # the loader guarantees it
-                tex = texture_2d(self.ctx, load_image(spec.file))
-            else:
-                source: Path | dict[str, Path] = spec.cube_folder if spec.cube_folder else dict(spec.cube_faces)
-                tex = cube_map(self.ctx, load_cube_faces(source))
+            try:
+                if spec.kind == "2d" and spec.file is not None:
+                    tex = texture_2d(self.ctx, load_image(spec.file))
+                else:
+                    source: Path | dict[str, Path] = spec.cube_folder if spec.cube_folder else dict(spec.cube_faces)
+                    tex = cube_map(self.ctx, load_cube_faces(source))
+            except AssetError as exc:
+                raise AssetError(f"{self.scene.path or self.scene.name}: texture '{name}': {exc}") from None
             self.textures[name] = tex
         return tex
 
@@ -243,8 +245,8 @@ class Renderer:
 
     def _pack(self, node: Node, state: _NodeState, prog: Program) -> None:
         """Pack everything this node writes per draw, for the current program generation."""
-        for tex in node.textures.values():
-            self.texture(tex)
+        for tex_name in node.textures.values():
+            self.texture(tex_name)
         mesh = self.mesh(node.shape, node.name)
         writes: dict[str, bytes] = {}
         uniforms = prog.uniforms
@@ -271,22 +273,22 @@ class Renderer:
             if info is not None and not info.is_sampler:
                 writes[name] = _packed(info, value, node, prog)
 
-        textures = []
+        textures: list[tuple[Any, int]] = []
         for sampler, tex_name in node.textures.items():
             bound = prog.samplers.get(sampler)
             if bound is None:
                 continue  # the program does not sample it (or the driver stripped it)
             info, unit = bound
-            tex = self.textures[tex_name]
-            is_cube = isinstance(tex, moderngl.TextureCube)
-            if is_cube and not info.is_cube_sampler or not is_cube and not info.is_2d_sampler:
+            texture = self.textures[tex_name]
+            is_cube = isinstance(texture, moderngl.TextureCube)
+            if (is_cube and not info.is_cube_sampler) or (not is_cube and not info.is_2d_sampler):
                 kind = "a cube map" if is_cube else "a 2D texture"
                 raise SceneError(
                     f"node '{node.name}': sampler '{sampler}' is a {info.type_name} in program "
                     f"'{prog.name}', but texture '{tex_name}' is {kind}; bind a "
                     f"{'2D texture' if is_cube else 'cube map'} or change the sampler's type"
                 )
-            textures.append((tex, unit))
+            textures.append((texture, unit))
         state.writes = [(uniforms[name].member, data) for name, data in writes.items()]
         state.textures = textures
         state.vao = mesh.vertex_array(prog)

@@ -18,7 +18,7 @@ from typing import Any
 
 from shaderlab import geometry
 from shaderlab.assets import BUILTIN_PREFIX, CUBE_FACES, resolve_builtin
-from shaderlab.errors import AssetError, SceneError
+from shaderlab.errors import AssetError, GeometryError, SceneError
 from shaderlab.scene._builtins import builtin_programs, builtin_scene_path, builtin_scenes, glsl_dir
 from shaderlab.scene._model import (
     Camera,
@@ -65,16 +65,17 @@ def resolve_scene_source(source: str | Path) -> Path:
     path = Path(source)
     if path.is_file():
         return path.resolve()
+    if path.is_dir():
+        raise SceneError(f"{path.resolve()}: is a folder; give a scene .toml file")
     if isinstance(source, str) and "/" not in source and not source.endswith(".toml"):
         builtin = builtin_scene_path(source)
         if builtin is not None:
             return builtin
+        names = builtin_scenes()
         raise SceneError(
-            f"no scene file '{source}' and no built-in scene of that name; "
-            f"built-in scenes: {', '.join(builtin_scenes())}"
+            f"no scene file '{source}' and no built-in scene of that name{_did_you_mean(source, names)}; "
+            f"built-in scenes: {', '.join(names)} (or give the path of a .toml file)"
         )
-    if path.is_dir():
-        raise SceneError(f"{path}: is a folder; give a scene .toml file")
     raise SceneError(f"scene file not found: {path.resolve()}")
 
 
@@ -98,8 +99,17 @@ def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = ()) -
     except tomllib.TOMLDecodeError as exc:
         msg = str(exc)
         m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
-        where = f"{path}:{m.group(1)}:{m.group(2)}" if m else str(path)
-        detail = re.sub(r"\s*\(at line \d+, column \d+\)", "", msg)
+        if m:
+            where = f"{path}:{m.group(1)}:{m.group(2)}"
+        elif "(at end of document)" in msg:
+            # Something left open (an array, a string, a table) runs to the end of the file.
+            lines = text.splitlines() or [""]
+            where = f"{path}:{len(lines)}:{len(lines[-1]) + 1}"
+        else:
+            where = str(path)
+        detail = re.sub(r"\s*\(at (line \d+, column \d+|end of document)\)", "", msg)
+        if "(at end of document)" in msg:
+            detail += " at the end of the file (is a bracket or a quote left open?)"
         raise SceneError(f"{where}: invalid TOML: {detail}") from None
     return _Parser(text, path, shader_dirs).scene(data)
 
@@ -120,10 +130,12 @@ def parse_uniform_value(text: str) -> UniformValue:
 
 
 def _uniform_value(value: Any) -> UniformValue | None:
-    if isinstance(value, bool | int | float):
+    if isinstance(value, bool | int):
         return value
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
     if isinstance(value, list) and 1 <= len(value) <= 16 and all(
-        isinstance(v, int | float) and not isinstance(v, bool) for v in value
+        isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value
     ):
         if all(isinstance(v, int) for v in value):
             return tuple(int(v) for v in value)
@@ -140,6 +152,21 @@ class _Locator:
     def table(self, header: str, nth: int = 0) -> int | None:
         pattern = re.compile(r"^\s*\[+\s*" + re.escape(header) + r"\s*\]+\s*(#.*)?$")
         hits = [i + 1 for i, line in enumerate(self.lines) if pattern.match(line)]
+        return hits[nth] if nth < len(hits) else None
+
+    def section(self, name: str) -> int | None:
+        """The line of a top-level key: its ``[name]`` header, a ``[name.sub]`` header or ``name =``."""
+        header = re.compile(r"^\s*\[+\s*" + re.escape(name) + r"\s*[.\]]")
+        assign = re.compile(r"^\s*" + re.escape(name) + r"\s*[.=]")
+        for i, line in enumerate(self.lines):
+            if header.match(line) or assign.match(line):
+                return i + 1
+        return None
+
+    def name(self, name: str, start: int | None = None, nth: int = 0) -> int | None:
+        """The line of the ``nth`` ``name = "NAME"`` at or after line ``start``."""
+        pattern = re.compile(r"(^|[{,\s])name\s*=\s*[\"']" + re.escape(name) + r"[\"']")
+        hits = [i + 1 for i in range((start or 1) - 1, len(self.lines)) if pattern.search(self.lines[i])]
         return hits[nth] if nth < len(hits) else None
 
     def key(self, key: str, start: int | None = None) -> int | None:
@@ -159,6 +186,9 @@ class _Parser:
         self.base = path.parent
         self.shader_dirs = [Path(d) for d in shader_dirs]
         self.loc = _Locator(text.splitlines())
+        self.checked_shapes: set[ShapeSpec] = set()
+        # id(node) -> (line of its name or table, line to search its keys from), for validate_scene.
+        self.node_lines: dict[int, tuple[int | None, int | None]] = {}
 
     # -- errors -----------------------------------------------------------------------------
 
@@ -166,12 +196,14 @@ class _Parser:
         head = f"{self.path}:{line}" if line else str(self.path)
         return SceneError(f"{head}: {where}: {problem}")
 
-    def check_keys(self, table: dict[str, Any], valid: Sequence[str], where: str, line: int | None) -> None:
+    def check_keys(self, table: dict[str, Any], valid: Sequence[str], where: str, line: int | None,
+                   *, top: bool = False) -> None:
         for key in table:
             if key not in valid:
                 hint = _did_you_mean(key, valid)
+                found = self.loc.section(key) if top else self.loc.key(key, line)
                 raise self.fail(
-                    self.loc.key(key, line) or line, where,
+                    found or line, where,
                     f"unknown key '{key}'{hint}; valid keys: {', '.join(valid)}",
                 )
 
@@ -188,15 +220,17 @@ class _Parser:
         return float(value)
 
     def vec3(self, value: Any, where: str, line: int | None) -> tuple[float, float, float]:
-        if not isinstance(value, list) or len(value) != 3:
+        if not isinstance(value, list) or len(value) != 3 or not all(
+            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value
+        ):
             raise self.fail(line, where, f"must be a list of 3 numbers like [0.0, 1.0, 0.0], got {_show(value)}")
-        x, y, z = (self.number(v, where, line) for v in value)
+        x, y, z = (float(v) for v in value)
         return (x, y, z)
 
     # -- sections ---------------------------------------------------------------------------
 
     def scene(self, data: dict[str, Any]) -> Scene:
-        self.check_keys(data, _TOP_KEYS, "top level", 1)
+        self.check_keys(data, _TOP_KEYS, "top level", 1, top=True)
         name = data.get("name", self.path.stem)
         if not isinstance(name, str) or not name:
             raise self.fail(self.loc.key("name", 1), "name", f"must be a non-empty string, got {_show(name)}")
@@ -204,29 +238,33 @@ class _Parser:
         if "camera" in data:
             scene.camera = self.camera(data["camera"])
         if "light" in data:
-            line = self.loc.table("light")
+            line = self.loc.section("light")
             light = self.table(data["light"], "[light]", line)
             self.check_keys(light, ("position",), "[light]", line)
             if "position" in light:
                 scene.light = Light(self.vec3(light["position"], "[light] position", self.loc.key("position", line)))
         if "render" in data:
             scene.render = self.render(data["render"])
-        line = self.loc.table("programs")
+        line = self.loc.section("programs")
         for name, spec in self.table(data.get("programs", {}), "[programs]", line).items():
             scene.programs[name] = self.program(name, spec)
-        line = self.loc.table("textures")
+        line = self.loc.section("textures")
         for name, spec in self.table(data.get("textures", {}), "[textures]", line).items():
             scene.textures[name] = self.texture(name, spec)
         nodes = data.get("nodes", [])
         if not isinstance(nodes, list):
-            raise self.fail(self.loc.key("nodes"), "nodes", "must be an array of tables: write [[nodes]] before each node")
+            raise self.fail(self.loc.section("nodes"), "nodes", "must be an array of tables: write [[nodes]] before each node")
         for i, raw in enumerate(nodes):
-            scene.nodes.append(self.node(raw, f"nodes[{i}]", self.loc.table("nodes", i)))
+            header = self.loc.table("nodes", i)
+            if header is None:  # nodes = [ { ... }, ... ] written inline: find each by its name
+                scene.nodes.append(self.node(raw, f"nodes[{i}]", self.loc.section("nodes"), child=True))
+            else:
+                scene.nodes.append(self.node(raw, f"nodes[{i}]", header))
         validate_scene(scene, self)
         return scene
 
     def camera(self, value: Any) -> Camera:
-        line = self.loc.table("camera")
+        line = self.loc.section("camera")
         cam = self.table(value, "[camera]", line)
         self.check_keys(cam, _CAMERA_KEYS, "[camera]", line)
         c = Camera()
@@ -235,19 +273,35 @@ class _Parser:
                 setattr(c, key, self.vec3(cam[key], f"[camera] {key}", self.loc.key(key, line)))
         for key in ("fov_y", "near", "far"):
             if key in cam:
-                setattr(c, key, self.number(cam[key], f"[camera] {key}", self.loc.key(key, line), positive=True))
+                setattr(c, key, self.number(cam[key], f"[camera] {key}", self.loc.key(key, line),
+                                            positive=key != "fov_y"))
         if not 0.0 < c.fov_y < 180.0:
-            raise self.fail(self.loc.key("fov_y", line), "[camera] fov_y", f"must be between 0 and 180 degrees, got {c.fov_y}")
+            raise self.fail(self.loc.key("fov_y", line), "[camera] fov_y",
+                            f"must be between 0 and 180 degrees (exclusive), got {c.fov_y}; 45.0 is usual")
         if c.far <= c.near:
             raise self.fail(self.loc.key("far", line), "[camera] far", f"must be greater than near ({c.near}), got {c.far}")
+        direction = [t - p for t, p in zip(c.target, c.position)]
+        if math.hypot(*direction) == 0.0:
+            raise self.fail(self.loc.key("target" if "target" in cam else "position", line), "[camera]",
+                            f"position and target are the same point {_vec(c.position)}; "
+                            "move the camera away from what it looks at")
+        cross = (direction[1] * c.up[2] - direction[2] * c.up[1],
+                 direction[2] * c.up[0] - direction[0] * c.up[2],
+                 direction[0] * c.up[1] - direction[1] * c.up[0])
+        if math.hypot(*cross) <= 1e-9 * math.hypot(*direction) * max(math.hypot(*c.up), 1e-300):
+            hint = "[0.0, 0.0, -1.0]" if abs(direction[1]) > 0 else "[0.0, 1.0, 0.0]"
+            problem = "is zero" if math.hypot(*c.up) == 0.0 else "is parallel to the view direction"
+            raise self.fail(self.loc.key("up" if "up" in cam else "position", line), "[camera] up",
+                            f"up {_vec(c.up)} {problem} {_vec(direction)} (from position {_vec(c.position)} "
+                            f"to target {_vec(c.target)}); set up to a direction across the view, e.g. up = {hint}")
         try:
             c.view_matrix()
-        except ValueError as exc:
-            raise self.fail(line, "[camera]", str(exc)) from None
+        except ValueError as exc:  # what the checks above missed (an up vector of length 1e-12...)
+            raise self.fail(self.loc.key("up" if "up" in cam else "position", line), "[camera]", str(exc)) from None
         return c
 
     def render(self, value: Any) -> RenderSettings:
-        line = self.loc.table("render")
+        line = self.loc.section("render")
         r = self.table(value, "[render]", line)
         self.check_keys(r, ("size", "background"), "[render]", line)
         s = RenderSettings()
@@ -322,33 +376,38 @@ class _Parser:
         searched = ", ".join(str(c) for c in candidates)
         raise self.fail(line, where, f"{kind} '{value}' not found; looked in: {searched}")
 
-    def node(self, value: Any, where: str, line: int | None) -> Node:
+    def node(self, value: Any, where: str, line: int | None, *, child: bool = False) -> Node:
+        """``line`` is the node's ``[[nodes]]`` header, or for a child its parent's line."""
         raw = self.table(value, where, line)
         name = raw.get("name", f"{where}")
         if not isinstance(name, str) or not name:
             raise self.fail(self.loc.key("name", line), f"{where} name", f"must be a non-empty string, got {_show(name)}")
+        anchor = line  # keys are searched from here: the node's table header or its name
         if "name" in raw and line is not None:
-            line = self.loc.key("name", line) or line
+            if child:
+                anchor = line = self.loc.name(name, line) or line
+            else:
+                line = self.loc.key("name", line) or line
         label = f"node '{name}'"
-        self.check_keys(raw, _NODE_KEYS, label, line)
+        self.check_keys(raw, _NODE_KEYS, label, anchor)
         if "shape" not in raw:
             raise self.fail(line, label, "needs a shape, e.g. shape = { type = \"sphere\", radius = 1.0 }")
-        node = Node(name=name, shape=self.shape(raw["shape"], label, self.loc.key("shape", line)))
+        node = Node(name=name, shape=self.shape(raw["shape"], label, self.loc.key("shape", anchor)))
         if "program" in raw:
             prog = raw["program"]
             if not isinstance(prog, str) or not prog:
-                raise self.fail(self.loc.key("program", line), f"{label} program", f"must be a program name, got {_show(prog)}")
+                raise self.fail(self.loc.key("program", anchor), f"{label} program", f"must be a program name, got {_show(prog)}")
             node.program = prog
         if "textures" in raw:
-            tline = self.loc.key("textures", line)
+            tline = self.loc.key("textures", anchor)
             for sampler, tex in self.table(raw["textures"], f"{label} textures", tline).items():
                 if not isinstance(tex, str):
                     raise self.fail(tline, f"{label} textures.{sampler}", f"must be a texture name, got {_show(tex)}")
                 node.textures[sampler] = tex
         if "material" in raw:
-            node.material = self.material(raw["material"], label, self.loc.key("material", line))
+            node.material = self.material(raw["material"], label, self.loc.key("material", anchor))
         if "uniforms" in raw:
-            uline = self.loc.key("uniforms", line)
+            uline = self.loc.key("uniforms", anchor)
             for uname, uval in self.table(raw["uniforms"], f"{label} uniforms", uline).items():
                 parsed = _uniform_value(uval)
                 if parsed is None:
@@ -357,27 +416,32 @@ class _Parser:
                 node.uniforms[uname] = parsed
         for key in ("translate", "rotate", "scale"):
             if key in raw:
-                setattr(node, key, self.vec3(raw[key], f"{label} {key}", self.loc.key(key, line)))
+                setattr(node, key, self.vec3(raw[key], f"{label} {key}", self.loc.key(key, anchor)))
         if "cull" in raw:
             if raw["cull"] not in _CULL_MODES:
-                raise self.fail(self.loc.key("cull", line), f"{label} cull",
+                raise self.fail(self.loc.key("cull", anchor), f"{label} cull",
                                 f"must be one of {', '.join(_CULL_MODES)}, got {_show(raw['cull'])}")
             node.cull = raw["cull"]
         if "visible" in raw:
             if not isinstance(raw["visible"], bool):
-                raise self.fail(self.loc.key("visible", line), f"{label} visible", f"must be true or false, got {_show(raw['visible'])}")
+                raise self.fail(self.loc.key("visible", anchor), f"{label} visible", f"must be true or false, got {_show(raw['visible'])}")
             node.visible = raw["visible"]
         children = raw.get("children", [])
         if not isinstance(children, list):
-            raise self.fail(self.loc.key("children", line), f"{label} children", "must be a list of nodes")
+            raise self.fail(self.loc.key("children", anchor), f"{label} children", "must be a list of nodes")
         for i, child in enumerate(children):
-            node.children.append(self.node(child, f"{name}.children[{i}]", self.loc.key("children", line) or line))
+            node.children.append(self.node(child, f"{name}.children[{i}]", self.loc.key("children", anchor) or line,
+                                           child=True))
+        self.node_lines[id(node)] = (line, anchor)
         return node
 
     def shape(self, value: Any, label: str, line: int | None) -> ShapeSpec:
         where = f"{label} shape"
         spec = self.table(value, where, line)
         kind = spec.get("type")
+        if "type" not in spec:
+            raise self.fail(line, where, f"needs a type, one of {', '.join(SHAPES)}, "
+                                         "e.g. shape = { type = \"sphere\", radius = 1.0 }")
         if kind not in SHAPES:
             raise self.fail(line, f"{where} type", f"must be one of {', '.join(SHAPES)}, got {_show(kind)}")
         params = inspect.signature(SHAPES[kind]).parameters
@@ -394,7 +458,17 @@ class _Parser:
             else:
                 val = self.number(val, f"{where} {key}", line)
             out.append((key, val))
-        return ShapeSpec(kind, tuple(out))
+        shape = ShapeSpec(kind, tuple(out))
+        if shape not in self.checked_shapes:
+            # Building the mesh is the one complete check of its parameters (ranges, and how they
+            # combine, like minor_radius < major_radius); done once per distinct shape, so the error
+            # can point at this line instead of surfacing at render time.
+            try:
+                SHAPES[kind](**shape.kwargs())
+            except GeometryError as exc:
+                raise self.fail(line, where, f"{exc}") from None
+            self.checked_shapes.add(shape)
+        return shape
 
     def material(self, value: Any, label: str, line: int | None) -> Material:
         where = f"{label} material"
@@ -412,32 +486,33 @@ class _Parser:
 def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
     """Check the names nodes refer to: programs, textures, unique node names. Raises SceneError."""
     programs = sorted({*builtin_programs(), *scene.programs})
-    seen: set[str] = set()
+    seen: dict[str, int] = {}
 
-    def fail(node: Node, problem: str) -> SceneError:
+    def fail(node: Node, problem: str, key: str | None = None, line: int | None = None) -> SceneError:
         if parser is not None:
-            return parser.fail(_node_line(parser, node), f"node '{node.name}'", problem)
+            name_line, anchor = parser.node_lines.get(id(node), (None, None))
+            if line is None:
+                line = (parser.loc.key(key, anchor) if key and anchor else None) or name_line
+            return parser.fail(line, f"node '{node.name}'", problem)
         return SceneError(f"{scene.path or scene.name}: node '{node.name}': {problem}")
 
     for node in scene.all_nodes():
         if node.name in seen:
-            raise fail(node, "another node has the same name; give each node its own name")
-        seen.add(node.name)
+            first = parser.node_lines.get(id(scene.find_node(node.name)), (None, None))[0] if parser else None
+            again = parser.loc.name(node.name, nth=seen[node.name]) if parser else None
+            where = f" (first at line {first})" if first else ""
+            raise fail(node, f"another node has the same name{where}; give each node its own name",
+                       line=again)
+        seen[node.name] = seen.get(node.name, 0) + 1
         if node.program not in programs:
             raise fail(node, f"program '{node.program}' is not defined{_did_you_mean(node.program, programs)}; "
-                             f"known programs: {', '.join(programs)}")
+                             f"known programs: {', '.join(programs)} (add a [programs.{node.program}] table "
+                             "with vertex and fragment files to define it)", key="program")
         for sampler, tex in node.textures.items():
             if tex not in scene.textures:
                 known = ", ".join(sorted(scene.textures)) or "none (add a [textures.NAME] table)"
                 raise fail(node, f"texture '{sampler}' refers to '{tex}'{_did_you_mean(tex, list(scene.textures))}; "
-                                 f"known textures: {known}")
-
-
-def _node_line(parser: _Parser, node: Node) -> int | None:
-    for i, line in enumerate(parser.loc.lines):
-        if re.search(r"(^|[{,\s])name\s*=\s*[\"']" + re.escape(node.name) + r"[\"']", line):
-            return i + 1
-    return None
+                                 f"known textures: {known}", key="textures")
 
 
 def _builtin_data_path(rel: Path) -> Path:
@@ -454,6 +529,10 @@ def _did_you_mean(word: str, options: Sequence[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
+def _vec(values: Sequence[float]) -> str:
+    return "[" + ", ".join(f"{v:g}" for v in values) + "]"
+
+
 def _show(value: Any) -> str:
     if isinstance(value, str):
         return repr(value)
@@ -461,6 +540,8 @@ def _show(value: Any) -> str:
         return "a table"
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, list):  # as TOML writes it: [true, 'a'], not Python's [True, 'a']
+        return "[" + ", ".join(_show(v) for v in value) + "]"
     return repr(value)
 
 
@@ -484,15 +565,28 @@ def apply_overrides(
             )
         return node
 
+    known = sorted({*builtin_programs(), *scene.programs})
     for text in programs:
         name, sep, prog = text.partition("=")
+        name, prog = name.strip(), prog.strip()
         if not sep or not name or not prog:
             raise SceneError(f"--program {text}: write NODE=PROGRAM, e.g. --program demo=phong")
-        node_for(name.strip(), text, "--program").program = prog.strip()
+        node = node_for(name, text, "--program")
+        if prog not in known:
+            raise SceneError(
+                f"--program {text}: no program named '{prog}'{_did_you_mean(prog, known)}; "
+                f"known programs: {', '.join(known)}"
+            )
+        node.program = prog
     for text in uniforms:
         target, sep, value = text.partition("=")
         name, dot, uniform = target.strip().rpartition(".")
-        if not sep or not dot or not name or not uniform:
+        name, uniform = name.strip(), uniform.strip()
+        if not sep or not dot or not name or not uniform or not value.strip():
             raise SceneError(f"--set {text}: write NODE.UNIFORM=VALUE, e.g. --set demo.use_normal_mapping=false")
-        node_for(name, text, "--set").uniforms[uniform] = parse_uniform_value(value.strip())
+        node = node_for(name, text, "--set")
+        try:
+            node.uniforms[uniform] = parse_uniform_value(value.strip())
+        except SceneError as exc:
+            raise SceneError(f"--set {text}: {exc}") from None
     validate_scene(scene)

@@ -1,0 +1,72 @@
+"""The layering promises: pure packages run without moderngl; a missing EGL says what to install."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from shaderlab.errors import ContextError
+
+
+def test_pure_layers_work_without_moderngl():
+    code = (
+        "import sys; sys.modules['moderngl'] = None; sys.modules['glfw'] = None; sys.modules['imgui_bundle'] = None\n"
+        "import shaderlab\n"
+        "from shaderlab import geometry, math, scene, shaders, assets, errors\n"
+        "s = scene.load_scene('default')\n"
+        "m = geometry.sphere(1.0, 8, 8)\n"
+        "src = shaders.load_source(scene.builtin_programs()['phong'].fragment)\n"
+        "faces = assets.load_cube_faces(s.textures['sky'].cube_folder)\n"
+        "print(len(s.nodes), m.vertex_count > 0, src.stage, faces.size)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split()[:3] == ["2", "True", "fragment"]
+
+
+def test_missing_egl_names_the_packages(monkeypatch):
+    import moderngl
+
+    from shaderlab import gl
+
+    def no_egl(**kwargs):
+        raise Exception("libEGL.so: cannot open shared object file: No such file or directory")
+
+    monkeypatch.setattr(moderngl, "create_context", no_egl)
+    with pytest.raises(ContextError) as info:
+        gl.create_headless_context()
+    text = str(info.value)
+    assert "OpenGL 4.1" in text and "libEGL.so" in text
+    assert "apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri" in text
+
+
+def test_old_opengl_is_refused(monkeypatch):
+    import moderngl
+
+    from shaderlab import gl
+
+    class Old:
+        version_code = 330
+
+        def release(self):
+            pass
+
+    monkeypatch.setattr(moderngl, "create_context", lambda **kwargs: Old())
+    with pytest.raises(ContextError, match=r"offers OpenGL 3\.3, shaderlab needs 4\.1"):
+        gl.create_headless_context()
+
+
+def test_cli_reports_missing_egl_without_traceback(monkeypatch, capsys):
+    import moderngl
+
+    from shaderlab.cli import main
+
+    def no_egl(**kwargs):
+        raise Exception("eglGetDisplay failed")
+
+    monkeypatch.setattr(moderngl, "create_context", no_egl)
+    assert main(["render", "sphere", "--size", "8x8"]) == 1
+    err = capsys.readouterr().err
+    assert "libegl-mesa0" in err and "Traceback" not in err
