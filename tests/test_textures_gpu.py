@@ -172,3 +172,18 @@ def test_normal_map_tilts_the_normal_towards_the_tangent(ctx, tmp_path):
     plain = render_image(off, ctx=ctx)
     centre = (slice(60, 68), slice(60, 68))
     assert lit[centre].mean() > plain[centre].mean() + 60, (lit[centre].mean(), plain[centre].mean())
+
+
+@pytest.mark.parametrize("mode, value, expected", [("L", 100, (100, 100, 100)), ("LA", (100, 255), (100, 100, 100)),
+                                                   ("RGB", (10, 120, 230), (10, 120, 230)),
+                                                   ("RGBA", (10, 120, 230, 255), (10, 120, 230))])
+def test_texture_channels_sample_as_rgb(ctx, tmp_path, mode, value, expected):
+    """Grey images sample as grey in every channel, not as red only."""
+    Image.new(mode, (4, 4), value).save(tmp_path / "t.png")
+    program = _write_program(tmp_path, "show", SHOW_TEXTURE_VERT, SHOW_TEXTURE_FRAG)
+    node = Node(name="q", shape=ShapeSpec("quad", (("width", 6.0), ("height", 6.0))), program="show",
+                textures={"diffuse_texture": "t"})
+    scene = one_node_scene(node, (8, 8), programs={"show": program},
+                           textures={"t": TextureSpec("t", "2d", file=tmp_path / "t.png")})
+    out = render_image(scene, ctx=ctx)
+    assert (np.abs(out.reshape(-1, 3).astype(int) - expected) <= 1).all(), out[4, 4]
