@@ -1,0 +1,51 @@
+"""The ``shaderlab`` command line.
+
+Each command lives in its own module with a ``register(subparsers)`` that adds its parser and sets
+``run``; heavy imports (moderngl, the viewer) happen inside the commands, so ``--help`` is quick and
+``render`` needs no display. User mistakes end as one message on stderr and exit status 1;
+``--debug`` shows the traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from collections.abc import Sequence
+
+from shaderlab.cli import _render
+from shaderlab.cli._common import add_common_flags
+from shaderlab.errors import ShaderlabError
+
+__all__ = ["build_parser", "main"]
+
+# The command modules, in the order `shaderlab --help` lists them.
+_COMMANDS = (_render,)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.")
+    add_common_flags(parser, top=True)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for module in _COMMANDS:
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    level = logging.DEBUG if args.debug else logging.INFO if args.verbose else logging.WARNING
+    logging.basicConfig(level=level, format="%(levelname)s: %(message)s", stream=sys.stderr)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(args.run(args))
+    except ShaderlabError as exc:
+        if args.debug:
+            raise
+        print(f"shaderlab: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
