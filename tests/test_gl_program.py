@@ -161,3 +161,13 @@ void main() { o = texture(a_texture, vec2(0.5)) + texture(b_cube, vec3(1.0)); }
     assert sorted(units.values()) == [0, 1]
     assert prog.samplers["b_cube"][0].is_cube_sampler and prog.samplers["a_texture"][0].is_2d_sampler
     prog.release()
+
+
+def test_non_strict_program_survives_a_broken_first_compile(ctx, tmp_path):
+    v, f = _files(tmp_path, frag=FRAG.replace("tint, 1.0", "tint, 1.0 +"))
+    prog = Program(ctx, v, f, "late", strict=False)
+    assert not prog.ok and isinstance(prog.error, ShaderError) and prog.generation == 0
+    f.write_text(FRAG)
+    assert prog.reload(only_if_changed=True) is None
+    assert prog.ok and prog.generation == 1 and prog.error is None
+    prog.release()

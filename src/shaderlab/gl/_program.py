@@ -38,9 +38,13 @@ class Program:
     ``compile()`` raises ShaderError carrying every parsed diagnostic and leaves the previous GL
     program in place, so a live view keeps drawing the last good picture. ``generation`` counts
     successful compiles; objects derived from the GL program (vertex arrays) key on it.
+    With ``strict=False`` a failed first compile is recorded in ``error`` instead of raised, and
+    ``ok`` says whether there is any program to draw with yet.
     """
 
-    def __init__(self, ctx: moderngl.Context, vertex: Path, fragment: Path, name: str | None = None) -> None:
+    def __init__(
+        self, ctx: moderngl.Context, vertex: Path, fragment: Path, name: str | None = None, *, strict: bool = True
+    ) -> None:
         self.ctx = ctx
         self.vertex_path = Path(vertex)
         self.fragment_path = Path(fragment)
@@ -52,13 +56,23 @@ class Program:
         self.attribute_slots: dict[str, int] = {}
         self._gl: moderngl.Program | None = None
         self._texts: tuple[str, str] | None = None
-        self.compile()
+        if strict:
+            self.compile()
+        else:
+            # The live loop: a program that has never compiled still exists, so that the next save
+            # of its files can bring it up; ``ok`` stays False until then.
+            self.reload()
 
     @property
     def gl(self) -> moderngl.Program:
         if self._gl is None:  # only reachable when the first compile failed and was caught
             raise ShaderError(f"program '{self.name}' has never compiled")
         return self._gl
+
+    @property
+    def ok(self) -> bool:
+        """True once a compile has succeeded (the last good program may be older than the files)."""
+        return self._gl is not None
 
     @property
     def files(self) -> tuple[Path, Path]:
