@@ -28,10 +28,10 @@ import moderngl
 import numpy as np
 
 from shaderlab import geometry
+from shaderlab.conventions import DEFAULT_UNIFORMS, MATERIAL_UNIFORMS
 from shaderlab.gl import ATTRIBUTE_SLOTS, create_headless_context, describe_context
 from shaderlab.math import compose, normal_matrix
 from shaderlab.render import Offscreen, Renderer
-from shaderlab.render._renderer import DEFAULT_UNIFORMS, MATERIAL_UNIFORMS
 from shaderlab.scene import SHAPES, Material, Node, Scene, ShapeSpec, load_scene
 from shaderlab.shaders import load_source
 

@@ -9,6 +9,7 @@ from typing import Any
 
 import moderngl
 
+from shaderlab.conventions import ATTRIBUTE_LOCATIONS, ATTRIBUTE_NAMES
 from shaderlab.errors import ShaderError
 from shaderlab.gl._uniforms import UniformInfo
 from shaderlab.shaders import Diagnostic, ShaderSource, format_diagnostics, load_source, parse_log
@@ -18,15 +19,7 @@ __all__ = ["ATTRIBUTE_SLOTS", "Program"]
 log = logging.getLogger(__name__)
 
 # Mesh vertex arrays by attribute location, as in the course framework.
-ATTRIBUTE_SLOTS = ("positions", "normals", "texcoords", "tangents", "binormals")
-# Attributes declared without a layout location are matched by these names instead.
-_ATTRIBUTE_NAMES = {
-    "vertex": 0, "position": 0, "positions": 0, "in_position": 0, "in_vertex": 0,
-    "normal": 1, "normals": 1, "in_normal": 1,
-    "texcoord": 2, "texcoords": 2, "tex_coord": 2, "uv": 2, "in_texcoord": 2,
-    "tangent": 3, "tangents": 3, "in_tangent": 3,
-    "binormal": 4, "binormals": 4, "bitangent": 4, "bitangents": 4, "in_binormal": 4,
-}
+ATTRIBUTE_SLOTS = ATTRIBUTE_LOCATIONS
 _LAYOUT_IN = re.compile(r"layout\s*\(\s*location\s*=\s*(\d+)\s*\)\s*in\s+(?:\w+\s+)*?\w+\s+(\w+)\s*[;\[]")
 _STAGE_HEADERS = {"vertex_shader": "vertex", "fragment_shader": "fragment", "geometry_shader": "geometry"}
 _PROBE_VERTEX = "#version 410\nvoid main() { gl_Position = vec4(0.0); }\n"
@@ -187,7 +180,7 @@ class Program:
             member = glprog[name]
             if not isinstance(member, moderngl.Attribute) or name.startswith("gl_"):
                 continue
-            slot = explicit.get(name, _ATTRIBUTE_NAMES.get(name))
+            slot = explicit.get(name, ATTRIBUTE_NAMES.get(name))
             if slot is None or not 0 <= slot < len(ATTRIBUTE_SLOTS):
                 log.warning(
                     "program '%s': vertex attribute '%s' matches no mesh array (locations 0-4: %s); it stays unbound",

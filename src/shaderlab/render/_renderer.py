@@ -17,6 +17,7 @@ import moderngl
 import numpy as np
 
 from shaderlab.assets import load_cube_faces, load_image
+from shaderlab.conventions import DEFAULT_UNIFORMS, FRAME_UNIFORMS, MATERIAL_UNIFORMS, NODE_UNIFORMS
 from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError, UniformError
 from shaderlab.gl import GpuMesh, Program, UniformInfo, cube_map, pack_uniform, texture_2d, upload
 from shaderlab.math import compose, normal_matrix
@@ -26,18 +27,6 @@ __all__ = ["FrameStats", "Renderer"]
 
 log = logging.getLogger(__name__)
 
-# Uniforms the renderer owns; everything else is the scene's or the user's.
-FRAME_UNIFORMS = ("vertex_world_to_clip", "camera_position", "light_position")
-NODE_UNIFORMS = ("vertex_model_to_world", "normal_model_to_world")
-# Material fields -> the uniform names shaders use for them (course names, then older names).
-MATERIAL_UNIFORMS = {
-    "ambient": ("ambient_colour", "ambient"),
-    "diffuse": ("diffuse_colour", "diffuse"),
-    "specular": ("specular_colour", "specular"),
-    "emissive": ("emissive_colour", "emissive"),
-    "shininess": ("shininess_value", "shininess"),
-}
-DEFAULT_UNIFORMS: dict[str, Any] = {"use_normal_mapping": 1}
 
 
 
@@ -266,8 +255,8 @@ class Renderer:
         for name in uniforms:
             if name.startswith("has_"):
                 put(name, 1 if name[4:] in node.textures else 0)
-        for name, value in DEFAULT_UNIFORMS.items():
-            put(name, value)
+        for name, default in DEFAULT_UNIFORMS.items():
+            put(name, default)
         for name, value in node.uniforms.items():
             info = uniforms.get(name)
             if info is not None and not info.is_sampler:
