@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import logging
+import os
 import re
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -11,8 +13,18 @@ import moderngl
 
 from shaderlab.conventions import ATTRIBUTE_LOCATIONS, ATTRIBUTE_NAMES
 from shaderlab.errors import ShaderError
+from shaderlab.gl._infolog import build_logs
 from shaderlab.gl._uniforms import UniformInfo
-from shaderlab.shaders import Diagnostic, ShaderSource, format_diagnostics, load_source, parse_log
+from shaderlab.shaders import (
+    DefineValue,
+    Diagnostic,
+    IncludeError,
+    ShaderSource,
+    check_interface,
+    format_diagnostics,
+    load_source,
+    parse_log,
+)
 
 __all__ = ["ATTRIBUTE_SLOTS", "Program"]
 
@@ -33,20 +45,43 @@ class Program:
     successful compiles; objects derived from the GL program (vertex arrays) key on it.
     With ``strict=False`` a failed first compile is recorded in ``error`` instead of raised, and
     ``ok`` says whether there is any program to draw with yet.
+
+    ``#include`` resolves relative to the including file, then each of ``include_dirs``, then the
+    built-in library; ``defines`` (name -> value) are inserted after ``#version`` in both stages.
+    After each attempt, ``source_files`` lists every file it read (for a file watcher),
+    ``sources`` the prepared stages (None where a file could not be read), and after a success
+    ``warnings`` the driver's warnings plus the link-interface findings of
+    :func:`~shaderlab.shaders.check_interface` (``check_interface=False`` leaves those out).
     """
 
     def __init__(
-        self, ctx: moderngl.Context, vertex: Path, fragment: Path, name: str | None = None, *, strict: bool = True
+        self,
+        ctx: moderngl.Context,
+        vertex: Path,
+        fragment: Path,
+        name: str | None = None,
+        *,
+        strict: bool = True,
+        include_dirs: Sequence[os.PathLike[str] | str] = (),
+        defines: Mapping[str, DefineValue] | None = None,
+        check_interface: bool = True,
     ) -> None:
         self.ctx = ctx
         self.vertex_path = Path(vertex)
         self.fragment_path = Path(fragment)
         self.name = name or self.vertex_path.stem
+        self.include_dirs: tuple[Path, ...] = tuple(Path(d) for d in include_dirs)
+        self.defines: dict[str, DefineValue] = dict(defines or {})
+        self.check_interface = check_interface
         self.generation = 0
         self.error: ShaderError | None = None
         self.uniforms: dict[str, UniformInfo] = {}
         self.samplers: dict[str, tuple[UniformInfo, int]] = {}
         self.attribute_slots: dict[str, int] = {}
+        self.warnings: list[Diagnostic] = []
+        self.sources: tuple[ShaderSource, ShaderSource] | None = None
+        self._warning_sources: tuple[ShaderSource, ...] = ()
+        self._source_files: tuple[Path, ...] = (self.vertex_path, self.fragment_path)
         self._gl: moderngl.Program | None = None
         self._texts: tuple[str, str] | None = None
         if strict:
@@ -71,11 +106,19 @@ class Program:
     def files(self) -> tuple[Path, Path]:
         return (self.vertex_path, self.fragment_path)
 
+    @property
+    def source_files(self) -> tuple[Path, ...]:
+        """Every file the last compile attempt read: both main files, then the included ones.
+
+        The main files are listed even when they could not be read, so that a watcher sees them
+        appear; an include that could not be found is not (its including file is).
+        """
+        return self._source_files
+
     def compile(self) -> None:
         """Compile and link from the files now; on failure raise ShaderError, keeping the old program."""
         try:
-            vs = load_source(self.vertex_path, "vertex")
-            fs = load_source(self.fragment_path, "fragment")
+            vs, fs = self._load()
             self._texts = (vs.text, fs.text)
             glprog = self._build(vs, fs)
         except ShaderError as exc:
@@ -87,18 +130,20 @@ class Program:
         self.error = None
         self.generation += 1
         self._introspect(vs)
-        log.debug("compiled program '%s' (generation %d)", self.name, self.generation)
+        self.warnings = self._warnings(vs, fs)
+        self._warning_sources = (vs, fs)
+        log.debug("compiled program '%s' (generation %d, %d warnings)", self.name, self.generation, len(self.warnings))
 
     def reload(self, *, only_if_changed: bool = False) -> ShaderError | None:
         """Recompile for the live loop: returns the error instead of raising (None on success or
-        when ``only_if_changed`` and neither file's text changed)."""
+        when ``only_if_changed`` and no file's text changed, includes and defines counted)."""
         if only_if_changed and self._texts is not None and self.error is None:
             try:
-                texts = (load_source(self.vertex_path, "vertex").text, load_source(self.fragment_path, "fragment").text)
+                vs, fs = self._load()
             except ShaderError as exc:
                 self.error = exc
                 return exc
-            if texts == self._texts:
+            if (vs.text, fs.text) == self._texts:
                 return None
         try:
             self.compile()
@@ -123,26 +168,61 @@ class Program:
             self._gl.release()
             self._gl = None
 
+    def format_warnings(self) -> str:
+        """``warnings`` as ``path:line:col: severity: message`` with source lines and carets."""
+        return format_diagnostics(self.warnings, self._warning_sources) if self.warnings else ""
+
     # -- internals ----------------------------------------------------------------------------
+
+    def _load(self) -> tuple[ShaderSource, ShaderSource]:
+        """Both stages prepared; ``source_files`` and ``sources`` follow what was read."""
+        read: list[Path] = [self.vertex_path, self.fragment_path]
+        self.sources = None
+        try:
+            loaded = []
+            for path, stage in ((self.vertex_path, "vertex"), (self.fragment_path, "fragment")):
+                try:
+                    source = load_source(path, stage, include_dirs=self.include_dirs, defines=self.defines)
+                except IncludeError as exc:
+                    read.extend(exc.paths)
+                    raise
+                read.extend(source.paths)
+                loaded.append(source)
+        finally:
+            self._source_files = tuple(dict.fromkeys(read))
+        vs, fs = loaded
+        self.sources = (vs, fs)
+        return vs, fs
 
     def _build(self, vs: ShaderSource, fs: ShaderSource) -> moderngl.Program:
         try:
-            return self.ctx.program(vertex_shader=vs.text, fragment_shader=fs.text)
+            return self.ctx.program(vertex_shader=_for_driver(vs.text), fragment_shader=_for_driver(fs.text))
         except moderngl.Error as exc:
             diags, source = self._diagnostics(str(exc), vs, fs)
             if source is vs:
                 # moderngl stops at the first stage that fails; compile the fragment stage on its
                 # own too, so one run shows the errors of both files.
                 diags += self._probe_fragment(fs)
-            text = "\n".join(
-                format_diagnostics([d for d in diags if d.stage == s.stage], s) for s in (vs, fs)
-                if any(d.stage == s.stage for d in diags)
-            )
-            other = [d for d in diags if d.stage not in ("vertex", "fragment")]
-            if other:
-                text = "\n".join(t for t in (text, format_diagnostics(other, None)) if t)
+            if source is None and self.check_interface:
+                # A link error: the interface findings say where the mismatched declarations are.
+                diags += check_interface(vs, fs, _named(diags))
+            text = format_diagnostics(diags, (vs, fs))
             what = "link" if source is None else "compile"
             raise ShaderError(f"program '{self.name}' failed to {what}:\n{text}", diags) from None
+
+    def _warnings(self, vs: ShaderSource, fs: ShaderSource) -> list[Diagnostic]:
+        """The driver's messages about a successful build, and the interface findings."""
+        found: list[Diagnostic] = []
+        logs = build_logs([("vertex", _for_driver(vs.text)), ("fragment", _for_driver(fs.text))])
+        if logs is not None:
+            for source in (vs, fs):
+                found += parse_log(logs.stages.get(source.stage, ""), source)
+            found += parse_log(logs.link, None, "link")
+        if self.check_interface:
+            found += check_interface(vs, fs)
+        # Mesa's linker repeats some warnings once per pass; one of each is enough.
+        unique = {(d.severity, d.message, d.file, d.line, d.column, d.stage): d for d in reversed(found)}
+        return [d for d in found if unique[(d.severity, d.message, d.file, d.line, d.column, d.stage)] is d]
 
     def _diagnostics(self, message: str, vs: ShaderSource, fs: ShaderSource) -> tuple[list[Diagnostic], ShaderSource | None]:
         stage, body = _split_moderngl_error(message)
@@ -154,7 +234,7 @@ class Program:
 
     def _probe_fragment(self, fs: ShaderSource) -> list[Diagnostic]:
         try:
-            self.ctx.program(vertex_shader=_PROBE_VERTEX, fragment_shader=fs.text).release()
+            self.ctx.program(vertex_shader=_PROBE_VERTEX, fragment_shader=_for_driver(fs.text)).release()
         except moderngl.Error as exc:
             stage, body = _split_moderngl_error(str(exc))
             if stage == "fragment":
@@ -188,6 +268,26 @@ class Program:
                 )
                 continue
             self.attribute_slots[name] = slot
+
+
+# moderngl replaces every `#include "name"` in a program's text from ctx.includes, comments
+# included, and raises KeyError for a name it does not know; Mesa, seeing "#include" anywhere,
+# keys its shader cache on the preprocessed text (which defeats build_logs' nonce comment). The
+# preprocessor has already expanded every real include, so what is left is inside comments, where
+# any spelling is the same to GLSL.
+_INCLUDE_WORD = re.compile(r"#(include)")
+
+
+def _for_driver(text: str) -> str:
+    return _INCLUDE_WORD.sub(r"# \1", text)
+
+
+_QUOTED_NAME = re.compile(r"[`'\"]([A-Za-z_]\w*)['\"]")
+
+
+def _named(diagnostics: Sequence[Diagnostic]) -> set[str]:
+    """Identifiers the driver quoted in its messages (Mesa: `name', others 'name' or "name")."""
+    return {m.group(1) for d in diagnostics for m in _QUOTED_NAME.finditer(d.message)}
 
 
 def _split_moderngl_error(message: str) -> tuple[str | None, str]:

@@ -1,6 +1,8 @@
 #version 410
 // White Lambert term max(n.L, 0) per fragment, no ambient: checks normals against the light.
 
+#include "shaderlab/lighting.glsl"
+
 uniform vec3 light_position;
 
 in VS_OUT {
@@ -17,5 +19,5 @@ void main()
 {
 	vec3 n = normalize(fs_in.world_normal);
 	vec3 L = normalize(light_position - fs_in.world_position);
-	frag_color = vec4(vec3(max(dot(n, L), 0.0)), 1.0);
+	frag_color = vec4(vec3(lambert(n, L)), 1.0);
 }

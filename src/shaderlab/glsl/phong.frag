@@ -2,6 +2,8 @@
 // Phong reflection: ambient + kd * max(n.L, 0) + ks * max(reflect(-L, n).V, 0)^shininess,
 // with kd and ks from diffuse_texture and specular_texture where the node binds them.
 
+#include "shaderlab/lighting.glsl"
+
 uniform vec3 light_position;
 uniform vec3 camera_position;
 
@@ -33,8 +35,6 @@ void main()
 	vec3 kd = has_diffuse_texture != 0 ? texture(diffuse_texture, fs_in.texcoord).rgb : diffuse_colour;
 	vec3 ks = has_specular_texture != 0 ? texture(specular_texture, fs_in.texcoord).rgb : specular_colour;
 
-	vec3 colour = emissive_colour + ambient_colour
-	            + kd * max(dot(n, L), 0.0)
-	            + ks * pow(max(dot(reflect(-L, n), V), 0.0), shininess_value);
+	vec3 colour = phong(emissive_colour, ambient_colour, kd, ks, shininess_value, n, L, V);
 	frag_color = vec4(colour, 1.0);
 }

@@ -3,10 +3,12 @@
 Pure text, no GL: nothing here imports moderngl, so it runs and is tested without a context.
 
 Read and prepare a file (a file without ``#version`` gets ``#version 410`` and a ``#line`` that
-keeps the driver's line numbers equal to the file's)::
+keeps the driver's line numbers equal to the file's; ``#include "x.glsl"`` is expanded, each file
+with its own source-string number; ``defines`` are inserted after ``#version``)::
 
-    source = load_source("shaders/phong.frag")          # stage from the extension
+    source = load_source("shaders/phong.frag", include_dirs=["shaders/lib"], defines={"USE_FOG": True})
     source.text                                          # what goes to the driver
+    source.files                                         # display path of each source number
 
 Turn a compile log into messages at the right file and line, with the line and a caret (Mesa
 said ``0:7(11)``: it counts the indentation as one column, and parse_log maps that back)::
@@ -17,34 +19,52 @@ said ``0:7(11)``: it counts the indentation as one column, and parse_log maps th
     #     vec3 n = x;
     #              ^
 
-Every source-string number the driver reports maps to ``source.files[number]``; ``files[0]`` is the
-main file, and ``#include`` will number the files it adds after it.
+Checks no driver makes for you: :func:`check_interface` (a vertex ``out`` no fragment ``in``
+reads, and the reverse), :func:`check_uniforms` (a uniform nothing sets, with a did-you-mean);
+:func:`run_glslang` runs the Khronos reference compiler on a prepared source.
 """
 
 from __future__ import annotations
 
+from shaderlab.shaders._conditionals import DefineValue, define_text, parse_define
+from shaderlab.shaders._declarations import Declaration, InterfaceBlock, StageDeclarations, declarations
 from shaderlab.shaders._diagnostics import (
     Diagnostic,
     format_diagnostic,
     format_diagnostics,
     parse_log,
 )
-from shaderlab.shaders._source import (
-    STAGES,
-    ShaderSource,
-    load_source,
-    preprocess,
-    stage_for_path,
-)
+from shaderlab.shaders._glslang import GLSLANG_HINT, find_glslang, run_glslang
+from shaderlab.shaders._include import IncludeError, library_dir
+from shaderlab.shaders._interface import check_interface
+from shaderlab.shaders._preprocess import load_source, preprocess
+from shaderlab.shaders._source import LINE_STRIDE, STAGES, ShaderSource, stage_for_path
+from shaderlab.shaders._uniform_check import UniformSetters, check_uniforms
 
 __all__ = [
+    "GLSLANG_HINT",
+    "LINE_STRIDE",
     "STAGES",
+    "Declaration",
+    "DefineValue",
     "Diagnostic",
+    "IncludeError",
+    "InterfaceBlock",
     "ShaderSource",
+    "StageDeclarations",
+    "UniformSetters",
+    "check_interface",
+    "check_uniforms",
+    "declarations",
+    "define_text",
+    "find_glslang",
     "format_diagnostic",
     "format_diagnostics",
+    "library_dir",
     "load_source",
+    "parse_define",
     "parse_log",
     "preprocess",
+    "run_glslang",
     "stage_for_path",
 ]

@@ -23,6 +23,11 @@ Decisions, so nothing a driver says is lost by surprise:
 * A source-string number that names no file (or any number, when no :class:`ShaderSource` is
   given) leaves ``file`` None and keeps ``source``; :meth:`Diagnostic.format` shows it as
   ``<source N>``.
+* A line of an included file is numbered ``n * LINE_STRIDE + k`` in the text the driver got
+  (see :mod:`shaderlab.shaders._source`); it is mapped to line ``k`` of file ``n`` whatever source
+  number the driver wrote (Mesa writes 0 for many messages about included files).
+* Mesa's linker ends one warning with a new-line and then a full stop, so the next message
+  starts with ``.`` and a lone ``.`` closes the log: that stray full stop is dropped.
 * Lines are the driver's. Columns are 1-based character columns in the file's line: Mesa's
   compiler counts columns in its preprocessor's output, where each run of white space and comments
   is one space, and its preprocessor counts bytes; with the source at hand both are mapped back.
@@ -32,7 +37,7 @@ Decisions, so nothing a driver says is lost by surprise:
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, replace
 
 from shaderlab.shaders._source import ShaderSource, blank_comments
@@ -46,8 +51,8 @@ class Diagnostic:
 
     ``severity`` is ``"error"``, ``"warning"`` or ``"info"``. ``file`` is the display path of the
     file the message is about, ``line`` and ``column`` are 1-based (None where the driver gave
-    none), ``source`` is the source-string number as the driver wrote it and ``raw`` the log
-    line(s) it came from. ``stage`` is the shader stage, None for link messages.
+    none), ``source`` is the source-string number of that file (the driver's, corrected where the
+    line names an included file) and ``raw`` the log line(s) it came from. ``stage`` is the shader stage, None for link messages.
     """
 
     severity: str
@@ -199,6 +204,8 @@ def _located(
         groups = match.groupdict()
         number = int(groups["src"]) if groups["src"] else 0
         line = int(groups["line"])
+        if files.source is not None:
+            number, line = files.source.origin(number, line)
         column = int(groups["col"]) if groups.get("col") else None
         message = body = groups["msg"]
         if groups.get("code"):
@@ -255,6 +262,8 @@ def parse_log(
     summaries: list[Diagnostic] = []
     for raw in log.splitlines():
         text = raw.strip()
+        if text.startswith(".") and not raw[:1].isspace():
+            text = text[1:].lstrip()  # Mesa's linker: "...not written by vertex shader\n."
         if not text:
             continue
         if _SUMMARY_RE.match(text):
@@ -298,11 +307,36 @@ def _file_number(d: Diagnostic, source: ShaderSource) -> int | None:
     return None
 
 
-def format_diagnostic(d: Diagnostic, source: ShaderSource | None = None) -> str:
+Sources = ShaderSource | Sequence[ShaderSource] | None
+
+
+def _source_for(d: Diagnostic, sources: Sources) -> ShaderSource | None:
+    """The source ``d`` points into: the one holding its file, else the one of its stage."""
+    if sources is None or isinstance(sources, ShaderSource):
+        return sources
+    if d.file is not None:
+        for source in sources:
+            if d.file in source.files:
+                return source
+        return None
+    return next((s for s in sources if s.stage == d.stage), None)
+
+
+def format_diagnostic(d: Diagnostic, source: Sources = None) -> str:
     """``d.format()``, then the file's line and a caret under the column, when the line exists.
 
-    A diagnostic parsed without a source gets its file name from ``source`` here.
+    ``source`` may be one source or several (a program's stages): the one that holds ``d.file``
+    (or, for a diagnostic without a file, the one of ``d.stage``) is used. A diagnostic parsed
+    without a source gets its file name from the source here.
     """
+    chosen = _source_for(d, source)
+    if chosen is not None and d.file is None and d.source is not None and d.line is not None:
+        mapped = chosen.origin(d.source, d.line)  # parsed without the source: map it now
+        d = replace(d, source=mapped[0], line=mapped[1])
+    return _with_line(d, chosen)
+
+
+def _with_line(d: Diagnostic, source: ShaderSource | None) -> str:
     number = _file_number(d, source) if source is not None else None
     line = d.line
     if source is None or number is None or line is None:
@@ -316,8 +350,6 @@ def format_diagnostic(d: Diagnostic, source: ShaderSource | None = None) -> str:
     return f"{d.format()}\n{text}\n{_caret(text, d.column)}"
 
 
-def format_diagnostics(
-    diagnostics: Iterable[Diagnostic], source: ShaderSource | None = None
-) -> str:
+def format_diagnostics(diagnostics: Iterable[Diagnostic], source: Sources = None) -> str:
     """Every diagnostic formatted with :func:`format_diagnostic`, one after another."""
     return "\n".join(format_diagnostic(d, source) for d in diagnostics)

@@ -1,13 +1,19 @@
-"""Shader source text: reading a file, inserting ``#version``, and numbering source strings.
+"""Shader source text: the :class:`ShaderSource` sent to a driver, and the text basics under it.
 
 A :class:`ShaderSource` is what goes to the driver (``text``) together with what is needed to point
-a driver message back at a file: the display path of every source-string number (``files``) and the
-original text of each file (``originals``). Today every source has one file, number 0; ``#include``
-will add more through :class:`_Assembler`, each announced to the driver with ``#line LINE SOURCE``,
-which is the portable way to name a file (file names in ``#line`` need an extension).
+a driver message back at a file: the display path of every source-string number (``files``), the
+original text of each file (``originals``) and where each was read from (``paths``). The main file
+is number 0; every ``#include``d file gets the next number, announced to the driver with
+``#line LINE SOURCE``: the portable way to name a file (file names in ``#line`` need an extension).
 
 Line numbering rule used throughout: in GLSL 3.30 and later (and GLSL ES 3.00 and later) the line
 after ``#line N`` is line N; before that it is line N + 1. Mesa follows both rules by version.
+
+Included file ``n`` (n >= 1) has its lines numbered from ``n * LINE_STRIDE``: its line ``k`` is
+driver line ``n * LINE_STRIDE + k``. Mesa (22.3, and its parser has not changed there since)
+reports source 0 for every message located by a grammar rule rather than a single token, so the
+source number alone cannot say which file a message is about; the line can. Drivers that report
+the right source number are mapped the same way. The main file's lines stay its own.
 """
 
 from __future__ import annotations
@@ -19,7 +25,18 @@ from pathlib import Path
 
 from shaderlab.errors import ShaderError
 
-__all__ = ["STAGES", "ShaderSource", "load_source", "preprocess", "stage_for_path"]
+__all__ = [
+    "LINE_STRIDE",
+    "STAGES",
+    "ShaderSource",
+    "blank_comments",
+    "line_after_directive_is_n",
+    "normalize_text",
+    "parse_version",
+    "read_shader_text",
+    "stage_for_path",
+    "version_of",
+]
 
 #: Stage names, in pipeline order. They match moderngl's keyword arguments less ``_shader``.
 STAGES: tuple[str, ...] = (
@@ -31,6 +48,9 @@ STAGES: tuple[str, ...] = (
     "compute",
 )
 
+#: Driver lines of included file ``n`` start at ``n * LINE_STRIDE``; no shader file is this long.
+LINE_STRIDE = 1_000_000
+
 _STAGE_BY_EXTENSION: dict[str, str] = {
     ".vert": "vertex",
     ".tesc": "tess_control",
@@ -41,9 +61,10 @@ _STAGE_BY_EXTENSION: dict[str, str] = {
 }
 
 # A comment is replaced by spaces, not removed, so offsets and line numbers survive. GLSL has no
-# string literals (before the include extension), so nothing else can hide a comment opener.
+# string literals (an #include name aside, read from the raw line), so nothing else can hide a
+# comment opener.
 _COMMENT_RE = re.compile(r"//[^\n]*|/\*.*?(?:\*/|\Z)", re.DOTALL)
-_VERSION_DIRECTIVE_RE = re.compile(r"^[ \t]*#[ \t]*version\b", re.MULTILINE)
+_VERSION_DIRECTIVE_RE = re.compile(r"^[ \t]*#[ \t]*version\b[ \t]*(?P<arg>[^\n]*)", re.MULTILINE)
 _VERSION_ARG_RE = re.compile(r"^\s*(\d+)(?:\s+(core|compatibility|es))?\s*$")
 
 
@@ -52,15 +73,18 @@ class ShaderSource:
     """One shader stage's text as sent to the driver, and the files it came from.
 
     ``text`` is what the driver compiles. ``files[n]`` is the display path of source-string number
-    ``n`` (``files[0]`` is the main file) and ``originals[n]`` that file's text as read, less any
-    byte-order mark and with line endings made ``\\n``, so that line k of it is the line a driver
-    message about ``n:k`` refers to. ``stage`` is one of :data:`STAGES`.
+    ``n`` (``files[0]`` is the main file, includes follow in the order first met) and
+    ``originals[n]`` that file's text as read, less any byte-order mark and with line endings made
+    ``\\n``, so that line k of it is the line a driver message about file ``n``, line ``k`` refers
+    to. ``paths[n]`` is where file ``n`` was read (empty for text that came from no file).
+    ``stage`` is one of :data:`STAGES`.
     """
 
     text: str
     files: tuple[str, ...]
     originals: tuple[str, ...]
     stage: str
+    paths: tuple[Path, ...] = ()
 
     def __post_init__(self) -> None:
         if not self.files or len(self.files) != len(self.originals):
@@ -75,6 +99,18 @@ class ShaderSource:
             return None
         lines = self.originals[number].split("\n")
         return lines[line - 1] if line <= len(lines) else None
+
+    def origin(self, number: int, line: int) -> tuple[int, int]:
+        """The (file number, file line) that a driver's (source number, line) means.
+
+        A line of ``n * LINE_STRIDE + k`` is line ``k`` of included file ``n``, whatever source
+        number the driver wrote; any other pair is taken as the driver gave it.
+        """
+        if line > LINE_STRIDE:
+            n, k = divmod(line, LINE_STRIDE)
+            if 0 < n < len(self.files) and k > 0:
+                return n, k
+        return number, line
 
 
 def normalize_text(text: str) -> str:
@@ -92,7 +128,7 @@ def blank_comments(text: str) -> str:
     return _COMMENT_RE.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)
 
 
-def _version_number(version: str) -> tuple[int, str]:
+def parse_version(version: str) -> tuple[int, str]:
     """Split a ``#version`` argument such as ``"410"`` or ``"300 es"`` into number and profile."""
     match = _VERSION_ARG_RE.match(version)
     if match is None:
@@ -103,85 +139,25 @@ def _version_number(version: str) -> tuple[int, str]:
     return int(match.group(1)), match.group(2) or ""
 
 
-def _line_after_directive_is_n(version: str) -> bool:
+def line_after_directive_is_n(version: str) -> bool:
     """True where the line after ``#line N`` is N (GLSL 3.30+, GLSL ES 3.00+), not N + 1."""
-    number, profile = _version_number(version)
+    number, profile = parse_version(version)
     return number >= 330 or (profile == "es" and number >= 300)
 
 
-def _line_directive(next_line: int, number: int, new_rule: bool) -> str:
-    """A ``#line`` directive after which the driver counts ``next_line`` in source ``number``."""
-    return f"#line {next_line if new_rule else next_line - 1} {number}\n"
+def version_of(code: str) -> tuple[int, str | None] | None:
+    """The 1-based line of the first ``#version`` directive in ``code`` (comments blanked) and its
+    argument (None when it is not a valid one); None when there is no ``#version``.
 
-
-def _has_version_directive(code: str) -> bool:
-    """Whether ``code`` (comments blanked) has a ``#version`` anywhere as a directive.
-
-    If it is not the first token the driver reports that at the right line, so it is left alone
-    rather than hidden behind an inserted one.
+    If the directive is not the first token the driver reports that at the right line, so it is
+    found and left alone rather than hidden behind an inserted one.
     """
-    # With comments blanked, a first-token #version also starts a line after white space only.
-    return _VERSION_DIRECTIVE_RE.search(code) is not None
-
-
-class _Assembler:
-    """Builds a :class:`ShaderSource` from files, giving each file its source-string number.
-
-    ``#include`` will call :meth:`add_file` for every included file and emit
-    :meth:`line_directive` before and after its text, so driver messages name the right file.
-    """
-
-    def __init__(self, stage: str, default_version: str) -> None:
-        self.stage = stage
-        self.default_version = default_version
-        self.files: list[str] = []
-        self.originals: list[str] = []
-        self.chunks: list[str] = []
-
-    def add_file(self, path: str, text: str) -> int:
-        """Record a file and return its source-string number."""
-        self.files.append(path)
-        self.originals.append(text)
-        return len(self.files) - 1
-
-    def line_directive(self, next_line: int, number: int, version: str) -> str:
-        """The ``#line`` text that makes the next line ``next_line`` of file ``number``."""
-        return _line_directive(next_line, number, _line_after_directive_is_n(version))
-
-    def emit(self, text: str) -> None:
-        self.chunks.append(text)
-
-    def build(self) -> ShaderSource:
-        return ShaderSource(
-            text="".join(self.chunks),
-            files=tuple(self.files),
-            originals=tuple(self.originals),
-            stage=self.stage,
-        )
-
-
-def _check_stage(stage: str) -> None:
-    if stage not in STAGES:
-        raise ShaderError(f"unknown shader stage {stage!r}; known stages: {', '.join(STAGES)}")
-
-
-def preprocess(text: str, path: str, stage: str, default_version: str = "410") -> ShaderSource:
-    """Prepare one shader file's text for the driver.
-
-    A file without ``#version`` gets ``#version {default_version}`` inserted at the top, followed by
-    a ``#line`` directive so the driver still numbers the file's first line 1 in source 0. A file
-    with ``#version`` is passed through. Either way a byte-order mark is dropped and CR LF or CR
-    line endings become LF. ``path`` is only used for display.
-    """
-    _check_stage(stage)
-    text = normalize_text(text)
-    assembler = _Assembler(stage, default_version)
-    number = assembler.add_file(path, text)
-    if not _has_version_directive(blank_comments(text)):
-        assembler.emit(f"#version {default_version.strip()}\n")
-        assembler.emit(assembler.line_directive(1, number, default_version))
-    assembler.emit(text)
-    return assembler.build()
+    match = _VERSION_DIRECTIVE_RE.search(code)
+    if match is None:
+        return None
+    line = code.count("\n", 0, match.start()) + 1
+    arg = match.group("arg").strip()
+    return line, arg if _VERSION_ARG_RE.match(arg) else None
 
 
 def stage_for_path(path: os.PathLike[str] | str) -> str:
@@ -202,36 +178,30 @@ def stage_for_path(path: os.PathLike[str] | str) -> str:
     return stage
 
 
-def load_source(
-    path: os.PathLike[str] | str, stage: str | None = None, default_version: str = "410"
-) -> ShaderSource:
-    """Read a shader file as UTF-8 and :func:`preprocess` it.
+def read_shader_text(path: Path, what: str = "shader file") -> str:
+    """Read ``path`` as UTF-8 text, normalized (:func:`normalize_text`).
 
-    ``stage`` defaults to the one :func:`stage_for_path` reads from the extension. Raises
-    :class:`~shaderlab.errors.ShaderError` naming the path when the file is missing, unreadable or
-    not UTF-8.
+    Raises :class:`~shaderlab.errors.ShaderError` naming the path when the file is missing,
+    unreadable or not UTF-8.
     """
-    p = Path(path)
-    if stage is None:
-        stage = stage_for_path(p)
     try:
-        data = p.read_bytes()
+        data = path.read_bytes()
     except FileNotFoundError:
         raise ShaderError(
-            f"{p}: shader file not found; check the path (relative paths start at {Path.cwd()})"
+            f"{path}: {what} not found; check the path (relative paths start at {Path.cwd()})"
         ) from None
     except IsADirectoryError:
-        raise ShaderError(f"{p}: is a directory, not a shader file; name a file in it") from None
+        raise ShaderError(f"{path}: is a directory, not a {what}; name a file in it") from None
     except OSError as error:
         raise ShaderError(
-            f"{p}: cannot read shader file ({error.strerror}); check its permissions"
+            f"{path}: cannot read {what} ({error.strerror}); check its permissions"
         ) from None
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as error:
         line = data.count(b"\n", 0, error.start) + 1
         raise ShaderError(
-            f"{p}:{line}: shader file is not valid UTF-8 (byte 0x{data[error.start]:02x} at "
+            f"{path}:{line}: {what} is not valid UTF-8 (byte 0x{data[error.start]:02x} at "
             f"offset {error.start}); save it as UTF-8"
         ) from None
-    return preprocess(text, str(p), stage, default_version)
+    return normalize_text(text)

@@ -1,0 +1,348 @@
+"""``shaderlab check``: compile and link shaders headless, and say everything that is wrong.
+
+Targets: a scene (a ``.toml`` file or a built-in name: every program it defines or its nodes use,
+with the uniform and sampler checks against what its nodes set), a folder (every ``NAME.vert`` +
+``NAME.frag`` pair in it, not recursive; a stage without its partner is checked alone), or a
+shader file (with the partner of the same name beside it, else alone). A stage checked alone is
+linked with a stub partner from the library (``shaderlab/stub.vert`` / ``stub.frag``) and its
+interface is not checked. Without a scene, uniforms are compared with the framework's names only.
+
+Exit status: 0 clean (warnings allowed), 1 on any error (or any warning with ``--werror``), 2
+when the command could not run as asked: a target that does not exist, a folder with no
+shaders, ``--strict`` without glslangValidator.
+"""
+
+from __future__ import annotations
+
+import argparse
+import difflib
+import json
+import re
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from shaderlab.cli._common import add_common_flags
+from shaderlab.errors import ShaderError, ShaderlabError
+
+if TYPE_CHECKING:
+    import moderngl
+
+    from shaderlab.gl import Program
+    from shaderlab.scene import Scene
+    from shaderlab.shaders import Diagnostic, ShaderSource, UniformSetters
+
+__all__ = ["register"]
+
+_SHADER_STAGES = ("vertex", "fragment")
+_EXTENSIONS = {"vertex": ".vert", "fragment": ".frag"}
+
+
+class _Usage(Exception):
+    """The command cannot run as asked: exit status 2."""
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    check = sub.add_parser(
+        "check", help="compile and link shaders headless; report errors, warnings, interface and uniform problems",
+        description="Compile and link every program of the scenes, or every NAME.vert + NAME.frag pair in the "
+                    "folders, and report errors and warnings at the right file and line.")
+    check.add_argument("targets", nargs="+", metavar="SCENE|DIR|FILE",
+                       help="a scene .toml file or built-in scene name, a folder of shaders, or a shader file")
+    check.add_argument("-D", dest="defines", action="append", default=[], type=_define, metavar="NAME[=VALUE]",
+                       help="insert #define NAME VALUE after #version in every stage (NAME alone: 1; repeatable)")
+    check.add_argument("--shader-dir", action="append", default=[], metavar="DIR",
+                       help="also look for shader files and #include files here (repeatable)")
+    check.add_argument("--werror", action="store_true", help="exit with status 1 on warnings too")
+    check.add_argument("--strict", action="store_true",
+                       help="also compile each stage with glslangValidator, the Khronos reference compiler")
+    check.add_argument("--format", choices=("text", "json"), default="text",
+                       help='text (messages with source lines and carets) or json ({"diagnostics": [...]})')
+    add_common_flags(check, top=False)
+    check.set_defaults(run=cmd_check)
+
+
+def _define(text: str) -> tuple[str, str]:
+    from shaderlab.shaders import parse_define
+
+    try:
+        return parse_define(text)
+    except ShaderError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+@dataclass
+class _Job:
+    """One program to build: its files, how to prepare them, and what sets its uniforms."""
+
+    program: str
+    vertex: Path
+    fragment: Path
+    include_dirs: tuple[Path, ...]
+    defines: dict[str, str]
+    setters: UniformSetters
+    alone: str | None = None  # the stage checked on its own, linked with a stub
+
+    def key(self) -> tuple[object, ...]:
+        return (self.vertex.resolve(), self.fragment.resolve(), self.include_dirs,
+                tuple(sorted(self.defines.items())), self.alone)
+
+
+@dataclass
+class _Finding:
+    diagnostic: Diagnostic
+    program: str | None
+    sources: tuple[ShaderSource, ...] = ()
+
+
+@dataclass
+class _Run:
+    args: argparse.Namespace
+    glslang: str | None
+    findings: list[_Finding] = field(default_factory=list)
+    programs: int = 0
+
+    def add(self, diagnostics: Sequence[Diagnostic], program: str | None, sources: Sequence[ShaderSource] = ()) -> None:
+        self.findings.extend(_Finding(d, program, tuple(sources)) for d in diagnostics)
+
+
+def _error_diagnostic(exc: ShaderlabError, files: Sequence[Path]) -> Diagnostic:
+    """A located diagnostic for an error that carries none (a missing file, a bad scene file)."""
+    from shaderlab.shaders import Diagnostic
+
+    text = str(exc)
+    for path in files:
+        match = re.match(re.escape(str(path)) + r"(?::(\d+))?(?::(\d+))?: (.*)$", text, re.DOTALL)
+        if match:
+            line = int(match.group(1)) if match.group(1) else None
+            column = int(match.group(2)) if match.group(2) else None
+            return Diagnostic("error", match.group(3), str(path), line, column, None, text)
+    return Diagnostic("error", text, None, None, None, None, text)
+
+
+# -- targets ------------------------------------------------------------------------------------
+
+
+def _stage_of(path: Path) -> str | None:
+    from shaderlab.shaders import stage_for_path
+
+    try:
+        return stage_for_path(path)
+    except ShaderError:
+        return None
+
+
+def _stem(path: Path) -> str:
+    name = path.name
+    for suffix in (".glsl", ".vert", ".frag"):
+        if name.lower().endswith(suffix):
+            name = name[: -len(suffix)]
+    return name
+
+
+def _files_job(files: dict[str, Path], run: _Run, shown: str) -> _Job:
+    """A job for a folder's pair or a lone file; ``shown`` names it (the path without extension)."""
+    from shaderlab.shaders import UniformSetters, library_dir
+
+    stub = library_dir() / "shaderlab"
+    alone = None if len(files) == 2 else next(iter(files))
+    vertex = files.get("vertex", stub / "stub.vert")
+    fragment = files.get("fragment", stub / "stub.frag")
+    return _Job(shown, vertex, fragment, tuple(Path(d) for d in run.args.shader_dir), dict(run.args.defines),
+                UniformSetters(program=shown), alone)
+
+
+def _folder_jobs(folder: Path, run: _Run) -> list[_Job]:
+    try:
+        entries = sorted(p for p in folder.iterdir() if p.is_file())
+    except OSError as exc:
+        raise _Usage(f"{folder}: cannot list the folder ({exc.strerror}); check its permissions") from None
+    groups: dict[str, dict[str, Path]] = {}
+    for path in entries:
+        stage = _stage_of(path)
+        if stage in _SHADER_STAGES:
+            groups.setdefault(_stem(path), {}).setdefault(stage, path)
+    if not groups:
+        raise _Usage(f"{folder}: no .vert or .frag files in this folder; name a folder of shaders, a shader file "
+                     "or a scene")
+    return [_files_job(files, run, str(folder / stem)) for stem, files in groups.items()]
+
+
+def _file_job(path: Path, run: _Run) -> _Job:
+    stage = _stage_of(path)
+    if stage not in _SHADER_STAGES:
+        if path.suffix.lower() == ".glsl":
+            raise _Usage(f"{path}: an include file has no stage of its own; check the shaders that #include it")
+        what = f"a {stage} shader" if stage else "not a shader file (.vert or .frag)"
+        raise _Usage(f"{path}: {what}; check compiles vertex + fragment programs: name a .vert or .frag file, a "
+                     "folder or a scene")
+    files = {stage: path}
+    other = "fragment" if stage == "vertex" else "vertex"
+    for candidate in (path.with_name(_stem(path) + _EXTENSIONS[other]),
+                      path.with_name(_stem(path) + _EXTENSIONS[other] + ".glsl")):
+        if candidate.is_file():
+            files[other] = candidate
+            break
+    return _files_job(files, run, str(path.with_name(_stem(path))))
+
+
+def _scene_jobs(scene: Scene, run: _Run) -> list[_Job]:
+    from shaderlab.scene import builtin_programs
+    from shaderlab.shaders import UniformSetters
+
+    specs = {**builtin_programs(), **scene.programs}
+    users: dict[str, list[str]] = {}
+    uniforms: dict[str, set[str]] = {}
+    textures: dict[str, dict[str, str]] = {}
+    for node in scene.all_nodes():
+        users.setdefault(node.program, []).append(node.name)
+        uniforms.setdefault(node.program, set()).update(node.uniforms)
+        for sampler, tex in node.textures.items():
+            if tex in scene.textures:
+                textures.setdefault(node.program, {})[sampler] = scene.textures[tex].kind
+    jobs = []
+    for name in dict.fromkeys([*users, *scene.programs]):
+        spec = specs[name]
+        setters = UniformSetters(program=name, scene=scene.name, nodes=tuple(users.get(name, ())),
+                                 uniforms=frozenset(uniforms.get(name, ())), textures=textures.get(name, {}))
+        jobs.append(_Job(name, spec.vertex, spec.fragment, spec.include_dirs,
+                         {**dict(spec.defines), **dict(run.args.defines)}, setters))
+    return jobs
+
+
+def _jobs(run: _Run) -> list[_Job]:
+    from shaderlab.scene import builtin_scenes, load_scene, resolve_scene_source
+
+    jobs: list[_Job] = []
+    for target in run.args.targets:
+        path = Path(target)
+        if path.is_dir():
+            jobs += _folder_jobs(path, run)
+        elif path.is_file() and path.suffix.lower() != ".toml":
+            jobs.append(_file_job(path, run))
+        elif path.is_file() or ("/" not in target and target in builtin_scenes()):
+            scene_path = resolve_scene_source(target)
+            try:
+                jobs += _scene_jobs(load_scene(target, run.args.shader_dir), run)
+            except ShaderlabError as exc:  # a broken scene file is an error found, not bad usage
+                run.add([_error_diagnostic(exc, [scene_path])], None)
+        else:
+            scenes = builtin_scenes()
+            close = difflib.get_close_matches(target, scenes, n=1, cutoff=0.6)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise _Usage(f"{target}: no such file or folder, and no built-in scene of that name{hint}; "
+                         f"built-in scenes: {', '.join(scenes)}")
+    return jobs
+
+
+# -- building -----------------------------------------------------------------------------------
+
+
+def _check_job(ctx: moderngl.Context, job: _Job, built: dict[tuple[object, ...], Program], run: _Run) -> None:
+    from shaderlab.gl import Program
+    from shaderlab.shaders import check_uniforms, run_glslang
+
+    key = job.key()
+    program = built.get(key)
+    if program is None:
+        program = built[key] = Program(ctx, job.vertex, job.fragment, job.program, strict=False,
+                                       include_dirs=job.include_dirs, defines=job.defines,
+                                       check_interface=job.alone is None)
+        run.programs += 1
+        sources = program.sources or ()
+        if program.error is not None:
+            diagnostics = program.error.diagnostics or [_error_diagnostic(program.error, program.files)]
+        else:
+            diagnostics = program.warnings
+        if job.alone is not None:  # the linker's warnings about a stub partner say nothing useful
+            diagnostics = [d for d in diagnostics if d.stage != "link" or d.severity == "error"]
+        run.add(diagnostics, job.program, sources)
+        if run.glslang is not None:
+            for source in sources:
+                if job.alone in (None, source.stage):
+                    run.add(run_glslang(source, run.glslang), job.program, sources)
+    if program.ok and program.error is None and program.sources is not None:
+        active = {name: info.type_name for name, info in program.uniforms.items()}
+        run.add(check_uniforms(program.sources, active, job.setters), job.program, program.sources)
+
+
+# -- output -------------------------------------------------------------------------------------
+
+
+def _unique(findings: Sequence[_Finding]) -> list[_Finding]:
+    seen: set[tuple[object, ...]] = set()
+    out = []
+    for f in findings:
+        d = f.diagnostic
+        key = (d.severity, d.message, d.file, d.line, d.column)
+        if key not in seen:
+            seen.add(key)
+            out.append(f)
+    return out
+
+
+def _file_source(d: Diagnostic) -> ShaderSource | None:
+    """The file ``d`` names, read from disk, for its source line (an include that was not found)."""
+    from shaderlab.shaders import ShaderSource
+
+    if d.file is None or d.line is None:
+        return None
+    try:
+        text = Path(d.file).read_text(encoding="utf-8", errors="replace").replace("\r\n", "\n")
+    except OSError:
+        return None
+    return ShaderSource(text="", files=(d.file,), originals=(text,), stage=d.stage or "fragment")
+
+
+def _plural(count: int, word: str) -> str:
+    return f"{count} {word}{'' if count == 1 else 's'}"
+
+
+def _print(run: _Run, findings: Sequence[_Finding]) -> None:
+    from shaderlab.shaders import format_diagnostic
+
+    if run.args.format == "json":
+        rows = [{"file": f.diagnostic.file, "line": f.diagnostic.line, "column": f.diagnostic.column,
+                 "severity": f.diagnostic.severity, "message": f.diagnostic.message, "program": f.program}
+                for f in findings]
+        print(json.dumps({"diagnostics": rows}, indent=2))
+        return
+    for f in findings:
+        print(format_diagnostic(f.diagnostic, f.sources or _file_source(f.diagnostic)))
+    counts = {s: sum(f.diagnostic.severity == s for f in findings) for s in ("error", "warning", "info")}
+    notes = f", {_plural(counts['info'], 'note')}" if counts["info"] else ""
+    print(f"checked {_plural(run.programs, 'program')}: {_plural(counts['error'], 'error')}, "
+          f"{_plural(counts['warning'], 'warning')}{notes}")
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    from shaderlab.gl import create_headless_context
+    from shaderlab.shaders import GLSLANG_HINT, find_glslang
+
+    run = _Run(args, None)
+    try:
+        if args.strict:
+            run.glslang = find_glslang()
+            if run.glslang is None:
+                raise _Usage(f"--strict needs glslangValidator, which is not installed; {GLSLANG_HINT}")
+        jobs = _jobs(run)
+    except _Usage as exc:
+        print(f"shaderlab: error: {exc}", file=sys.stderr)
+        return 2
+    if jobs:
+        ctx = create_headless_context()
+        built: dict[tuple[object, ...], Program] = {}
+        try:
+            for job in jobs:
+                _check_job(ctx, job, built, run)
+        finally:
+            for program in built.values():
+                program.release()
+            ctx.release()
+    findings = _unique(run.findings)
+    _print(run, findings)
+    errors = any(f.diagnostic.severity == "error" for f in findings)
+    warnings = any(f.diagnostic.severity == "warning" for f in findings)
+    return 1 if errors or (args.werror and warnings) else 0

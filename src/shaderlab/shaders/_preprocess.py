@@ -1,0 +1,225 @@
+"""Preparing a shader file for the driver: ``#version``, injected defines, ``#include``.
+
+What the driver gets, for a main file with ``#version`` on line V::
+
+    lines 1..V of the file
+    #define NAME VALUE          (each injected define)
+    #line V+1 0                 (only when defines were inserted)
+    the file's lines, each #include "x.glsl" replaced by:
+        #line (n * LINE_STRIDE + 1) n      (x.glsl is source n)
+        x.glsl's lines (its own includes expanded the same way)
+        #line (L + 1) m                    (back to the includer, m, after its line L)
+
+A file without ``#version`` gets ``#version 410`` (or ``default_version``) first, then the defines,
+then ``#line 1 0``. Below GLSL 3.30 every ``#line`` value is one less, by that version's rule.
+Each file is included once per stage: a second ``#include`` of it becomes an empty line, like
+``#pragma once`` (which is removed the same way). An include inside a branch that the
+preprocessor skips (``#ifdef USE_FOG`` with no ``USE_FOG``) is not read; one whose condition cannot
+be decided here is (see :mod:`shaderlab.shaders._conditionals`).
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from shaderlab.errors import ShaderError
+from shaderlab.shaders._conditionals import ConditionStack, DefineValue, define_text
+from shaderlab.shaders._include import IncludeResolver, include_error, missing_message, parse_include
+from shaderlab.shaders._source import (
+    LINE_STRIDE,
+    STAGES,
+    ShaderSource,
+    blank_comments,
+    line_after_directive_is_n,
+    normalize_text,
+    parse_version,
+    read_shader_text,
+    stage_for_path,
+    version_of,
+)
+
+__all__ = ["load_source", "preprocess"]
+
+_DIRECTIVE_RE = re.compile(r"^[ \t]*#[ \t]*([A-Za-z_]\w*)?(.*)$")
+
+Defines = Mapping[str, DefineValue]
+
+
+def _check_stage(stage: str) -> None:
+    if stage not in STAGES:
+        raise ShaderError(f"unknown shader stage {stage!r}; known stages: {', '.join(STAGES)}")
+
+
+class _Walker:
+    """Writes one stage's text file by file, numbering each file and following its includes."""
+
+    def __init__(self, stage: str, version: str, resolver: IncludeResolver, defines: list[tuple[str, str]]) -> None:
+        number, profile = parse_version(version)
+        self.stage = stage
+        self.new_rule = line_after_directive_is_n(version)
+        self.resolver = resolver
+        self.conditions = ConditionStack(number, profile, defines)
+        self.files: list[str] = []
+        self.originals: list[str] = []
+        self.paths: list[Path] = []
+        self.out: list[str] = []
+        self.included: set[Path] = set()
+        # The include chain being expanded: (resolved path, name as written), main file first.
+        self.stack: list[tuple[Path, str]] = []
+
+    def add_file(self, display: str, text: str, path: Path) -> int:
+        self.files.append(display)
+        self.originals.append(text)
+        self.paths.append(path)
+        return len(self.files) - 1
+
+    def line_directive(self, number: int, next_line: int) -> str:
+        """The ``#line`` after which the driver counts ``next_line`` of file ``number``."""
+        value = number * LINE_STRIDE + next_line - (0 if self.new_rule else 1)
+        return f"#line {value} {number}"
+
+    def fail(self, message: str, number: int, line: int, column: int | None) -> ShaderError:
+        return include_error(message, self.files[number], number, line, column, self.originals[number],
+                             self.paths, self.stage)
+
+    def emit_file(self, number: int, inject_after: int | None = None, inject: Sequence[str] = ()) -> None:
+        text = self.originals[number]
+        lines = text.split("\n")
+        codes = blank_comments(text).split("\n")
+        if number and lines[-1] == "":
+            lines.pop()  # an included file's last new-line ends its last line; it adds none
+        i = 0
+        while i < len(lines):
+            first = i
+            match = _DIRECTIVE_RE.match(codes[i])
+            if match is None:
+                self.out.append(lines[i])
+                i += 1
+            else:
+                name, rest = match.group(1) or "", match.group(2)
+                while rest.rstrip().endswith("\\") and i + 1 < len(lines):  # continued directive
+                    i += 1
+                    rest = rest.rstrip()[:-1] + " " + codes[i]
+                i += 1
+                if name == "include":
+                    self.include(number, first + 1, lines[first])
+                elif name == "pragma" and rest.split() == ["once"]:
+                    self.out.append("")  # every file is included once anyway
+                elif name == "version" and number:
+                    raise self.fail(
+                        "an included file must not have #version: the main file's #version applies to "
+                        "everything it includes; remove this line", number, first + 1, None)
+                else:
+                    self.conditions.directive(name, rest)
+                    self.out.extend(lines[first:i])
+            if inject_after is not None and first < inject_after <= i:
+                self.out.extend(inject)
+
+    def include(self, number: int, line: int, raw: str) -> None:
+        if self.conditions.active is False:
+            self.out.append("")  # a skipped branch: the driver would not read it either
+            return
+        directive = parse_include(raw)
+        if isinstance(directive, str):
+            raise self.fail(f"malformed #include: {directive}", number, line, None)
+        found = self.resolver.find(directive.name, self.paths[number], directive.angled)
+        if isinstance(found, list):
+            raise self.fail(missing_message(directive.name, found), number, line, directive.column)
+        path, display = found
+        key = path.resolve()
+        keys = [k for k, _ in self.stack]
+        if key in keys:
+            start = keys.index(key)
+            chain = " -> ".join([name for _, name in self.stack[start:]] + [directive.name])
+            via = f" (reached from {self.files[0]})" if start else ""
+            raise self.fail(
+                f"#include cycle: {chain}{via}; a file cannot include itself, directly or through "
+                "others: remove this #include, or move what both files need into a third one",
+                number, line, directive.column)
+        if key in self.included:
+            self.out.append("")  # included once per stage, like #pragma once
+            return
+        try:
+            text = read_shader_text(path, "include file")
+        except ShaderError as exc:
+            raise self.fail(f"cannot read include file \"{directive.name}\": {exc}", number, line,
+                            directive.column) from None
+        child = self.add_file(display, text, path)
+        self.included.add(key)
+        self.stack.append((key, directive.name))
+        self.out.append(self.line_directive(child, 1))
+        self.emit_file(child)
+        self.stack.pop()
+        self.out.append(self.line_directive(number, line + 1))
+
+
+def preprocess(
+    text: str,
+    path: str,
+    stage: str,
+    default_version: str = "410",
+    *,
+    include_dirs: Sequence[os.PathLike[str] | str] = (),
+    defines: Defines | None = None,
+) -> ShaderSource:
+    """Prepare one shader file's text for the driver.
+
+    A file without ``#version`` gets ``#version {default_version}`` inserted at the top, followed by
+    a ``#line`` directive so the driver still numbers the file's first line 1 in source 0. A file
+    with ``#version`` keeps it. ``defines`` (name -> value; booleans become 1 and 0) are inserted
+    right after the ``#version``, followed by a ``#line`` that keeps the file's numbering.
+    ``#include`` is expanded (see the module docstring); relative includes start at ``path``'s
+    folder, then ``include_dirs``, then the library. A byte-order mark is dropped and CR LF or CR
+    line endings become LF. Raises :class:`~shaderlab.shaders.IncludeError` (a ShaderError) for an
+    include that is missing, unreadable or closes a cycle.
+    """
+    _check_stage(stage)
+    text = normalize_text(text)
+    injected = [(name, define_text(name, value)) for name, value in (defines or {}).items()]
+    inject = [f"#define {name} {value}".rstrip() for name, value in injected]
+    found = version_of(blank_comments(text))
+    version = found[1] if found is not None and found[1] is not None else default_version
+    walker = _Walker(stage, version, IncludeResolver(include_dirs), injected)
+    main = Path(path)
+    number = walker.add_file(path, text, main)
+    walker.stack.append((main.resolve(), main.name))
+    walker.included.add(main.resolve())
+    if found is None:
+        walker.out.append(f"#version {default_version.strip()}")
+        walker.out.extend(inject)
+        walker.out.append(walker.line_directive(number, 1))
+        walker.emit_file(number)
+    else:
+        after = [*inject, walker.line_directive(number, found[0] + 1)] if inject else []
+        walker.emit_file(number, found[0], after)
+    return ShaderSource(
+        text="\n".join(walker.out),
+        files=tuple(walker.files),
+        originals=tuple(walker.originals),
+        stage=stage,
+        paths=tuple(walker.paths),
+    )
+
+
+def load_source(
+    path: os.PathLike[str] | str,
+    stage: str | None = None,
+    default_version: str = "410",
+    *,
+    include_dirs: Sequence[os.PathLike[str] | str] = (),
+    defines: Defines | None = None,
+) -> ShaderSource:
+    """Read a shader file as UTF-8 and :func:`preprocess` it.
+
+    ``stage`` defaults to the one :func:`stage_for_path` reads from the extension. Raises
+    :class:`~shaderlab.errors.ShaderError` naming the path when the file is missing, unreadable or
+    not UTF-8, and :class:`~shaderlab.shaders.IncludeError` for an include that cannot be followed.
+    """
+    p = Path(path)
+    if stage is None:
+        stage = stage_for_path(p)
+    text = read_shader_text(p)
+    return preprocess(text, str(p), stage, default_version, include_dirs=include_dirs, defines=defines)

@@ -1,0 +1,172 @@
+"""Uniforms and samplers that nothing sets: the silent zero every student meets once.
+
+The renderer sets the framework's names (:func:`shaderlab.conventions.renderer_uniforms`) and an
+int ``has_<sampler>`` for every ``has_`` uniform; a scene sets the uniforms its nodes list under
+``uniforms`` and binds textures to sampler names under ``textures``. A uniform that is active in
+the linked program (drivers strip the unused ones) and set by none of them stays 0 forever; a
+sampler that no node binds samples nothing. Each is reported as a warning at its declaration,
+with a did-you-mean against the names that *are* set (``light_pos`` -> ``light_position``).
+
+Not reported: a uniform with an initializer (``uniform float k = 2.0;``: its default is meant),
+uniform blocks (nothing here sets them), and a sampler that has a ``has_<name>`` flag (the shader
+expects it to be optional) unless a bound name is close to it (a misspelling). Without a scene
+(``shaderlab check FOLDER``) only the framework's names count, and the message says so.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+from shaderlab.conventions import SAMPLER_NAMES, renderer_uniforms
+from shaderlab.shaders._declarations import Declaration, declarations
+from shaderlab.shaders._diagnostics import Diagnostic
+from shaderlab.shaders._source import ShaderSource
+
+__all__ = ["UniformSetters", "check_uniforms"]
+
+
+@dataclass(frozen=True)
+class UniformSetters:
+    """What sets one program's uniforms besides the renderer.
+
+    ``scene`` is the scene's name (None: no scene, the framework's names only), ``nodes`` the nodes
+    that draw with the program, ``uniforms`` the names their ``uniforms`` tables set, and
+    ``textures`` the sampler names they bind, each to ``"2d"`` or ``"cube"``.
+    """
+
+    program: str
+    scene: str | None = None
+    nodes: tuple[str, ...] = ()
+    uniforms: frozenset[str] = frozenset()
+    textures: Mapping[str, str] | None = None
+
+    @property
+    def bound(self) -> dict[str, str]:
+        return dict(self.textures or {})
+
+
+def _close(word: str, options: Iterable[str]) -> str | None:
+    found = difflib.get_close_matches(word, sorted(set(options)), n=1, cutoff=0.6)
+    return found[0] if found else None
+
+
+def _base(name: str) -> str:
+    return name.split("[", 1)[0].split(".", 1)[0]
+
+
+def _is_sampler(type_name: str) -> bool:
+    return "sampler" in type_name
+
+
+class _Check:
+    def __init__(self, sources: Sequence[ShaderSource], setters: UniformSetters) -> None:
+        self.setters = setters
+        self.declared: dict[str, Declaration] = {}
+        self.stages: dict[str, str] = {}
+        self.rank = {source.stage: i for i, source in enumerate(sources)}
+        for source in sources:
+            for d in declarations(source).named("uniform"):
+                if d.name not in self.declared:
+                    self.declared[d.name] = d
+                    self.stages[d.name] = source.stage
+        self.found: list[Diagnostic] = []
+
+    def declared_type(self, name: str) -> str:
+        at = self.declared.get(_base(name))
+        return at.type if at is not None else ""
+
+    def where(self) -> str:
+        s = self.setters
+        if s.scene is None:
+            return "no scene given: compared with the framework's names only"
+        if not s.nodes:
+            return f"no node of scene '{s.scene}' draws with program '{s.program}'"
+        return f"nodes of scene '{s.scene}' drawing with it: {', '.join(s.nodes)}"
+
+    def add(self, name: str, message: str) -> None:
+        at = self.declared.get(_base(name))
+        if at is None:
+            self.found.append(Diagnostic("warning", message, None, None, None, None, message, None))
+        else:
+            stage = self.stages[at.name]
+            self.found.append(Diagnostic("warning", message, at.file, at.line, at.column, at.source, message, stage))
+
+    def order(self, name: str) -> tuple[int, int, int, str]:
+        """Stages in program order, then files by number, then lines."""
+        at = self.declared.get(_base(name))
+        if at is None:
+            return (len(self.rank), 0, 0, name)
+        return (self.rank.get(self.stages[at.name], 0), at.source or 0, at.line or 0, name)
+
+    def value(self, name: str, samplers: set[str]) -> None:
+        s = self.setters
+        framework = set(renderer_uniforms())
+        if name in framework or name in s.uniforms or _base(name) in s.uniforms:
+            return
+        declared = self.declared.get(_base(name))
+        if declared is not None and declared.has_initializer:
+            return
+        if name.startswith("has_"):
+            sampler = name[4:]
+            if sampler in samplers or sampler in s.bound or (s.scene is None and sampler in SAMPLER_NAMES):
+                return
+            options = [f"has_{x}" for x in (*samplers, *s.bound, *SAMPLER_NAMES)]
+            close = _close(name, options)
+            hint = f" (did you mean '{close}'?)" if close else ""
+            self.add(name, f"uniform '{name}' is always 0{hint}: the renderer sets has_<sampler> to 1 only where a "
+                           f"node binds a texture to sampler '{sampler}', and this program has no such sampler "
+                           f"({self.where()})")
+            return
+        close = _close(name, (*framework, *s.uniforms))
+        hint = f" (did you mean '{close}'?)" if close else ""
+        setters = "the renderer does not set it" if s.scene is None else "neither the renderer nor a node's uniforms set it"
+        self.add(name, f"uniform '{name}' is never set{hint}: {setters}, so it stays 0 ({self.where()}); rename it, "
+                       f"give it a value in the scene (uniforms = {{ {name} = ... }}), or give it an initializer")
+
+    def sampler(self, name: str, type_name: str, flags: set[str]) -> None:
+        s = self.setters
+        bound = s.bound
+        kind = bound.get(name)
+        if kind is not None:
+            cube = "Cube" in type_name
+            if (kind == "cube") != cube:
+                texture = "a cube map" if kind == "cube" else "a 2D texture"
+                wanted, other = ("a cube map", "sampler2D") if cube else ("a 2D texture", "samplerCube")
+                self.add(name, f"sampler '{name}' is a {type_name}, but {texture} is bound to it "
+                               f"({self.where()}); bind {wanted}, or declare the sampler {other}")
+            return
+        if s.scene is None and name in SAMPLER_NAMES:
+            return
+        options = (*bound, *SAMPLER_NAMES) if s.scene is not None else SAMPLER_NAMES
+        close = _close(name, [o for o in options if o != name])
+        if f"has_{name}" in flags and (close is None or close not in bound):
+            return  # an optional texture, guarded by its flag
+        hint = f" (did you mean '{close}'?)" if close else ""
+        if s.scene is None:
+            what = "it is not one of the sampler names scenes usually bind"
+        else:
+            what = f"no node binds a texture to it (bound: {', '.join(sorted(bound)) or 'none'})"
+        self.add(name, f"sampler '{name}' samples no texture{hint}: {what} ({self.where()}); bind one in the node's "
+                       f"textures = {{ {name} = \"TEXTURE\" }} or rename the sampler")
+
+
+def check_uniforms(
+    sources: Sequence[ShaderSource], active: Mapping[str, str], setters: UniformSetters
+) -> list[Diagnostic]:
+    """Warnings for the active uniforms of a linked program that nothing sets.
+
+    ``sources`` are the program's prepared stages (for the places of declarations), ``active`` the
+    program's active uniforms, name -> GLSL type (``"vec3"``, ``"sampler2D"``), as the driver lists
+    them (arrays without ``[0]``).
+    """
+    check = _Check(sources, setters)
+    samplers = {n for n, t in active.items() if _is_sampler(t) or _is_sampler(check.declared_type(n))}
+    flags = {n for n in active if n.startswith("has_")}
+    for name in sorted(active, key=check.order):
+        if name in samplers:
+            check.sampler(name, active[name], flags)
+        else:
+            check.value(name, samplers)
+    return check.found

@@ -1,0 +1,2 @@
+// Part of a cycle.
+#include "b.glsl"

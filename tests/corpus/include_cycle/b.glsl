@@ -1,0 +1,3 @@
+// Closes the cycle.
+
+#include "a.glsl"
