@@ -7,6 +7,9 @@
   ``posy``, ``negy``, ``posz``, ``negz`` images, or a mapping) into :class:`CubeFaces`, unflipped,
   in :data:`CUBE_FACES` order (``GL_TEXTURE_CUBE_MAP_POSITIVE_X + i``), checked square and equally
   sized.
+- :func:`load_model` reads an OBJ, glTF/GLB, PLY or STL file (through trimesh) into
+  :class:`ModelData`: one :class:`shaderlab.geometry.MeshData` with generated tangents, and the
+  :class:`ModelMaterial` and :class:`ModelTexture` list the file names, keyed by sampler.
 - ``builtin:`` references name shipped assets: :func:`resolve_builtin` turns one into a path,
   :func:`list_builtin_assets` lists them (``builtin:cubemaps/sky``,
   ``builtin:textures/brick_diffuse.png``, ...). Both loaders accept these references directly.
@@ -31,16 +34,23 @@ from shaderlab.assets._images import (
     load_cube_faces,
     load_image,
 )
+from shaderlab.assets._materials import ModelMaterial, ModelTexture
+from shaderlab.assets._models import MODEL_FORMATS, ModelData, load_model
 
 __all__ = [
     "BUILTIN_PREFIX",
     "CUBE_FACES",
     "CUBE_FACE_EXTENSIONS",
+    "MODEL_FORMATS",
     "CubeFaces",
     "ImageData",
+    "ModelData",
+    "ModelMaterial",
+    "ModelTexture",
     "builtin_root",
     "list_builtin_assets",
     "load_cube_faces",
     "load_image",
+    "load_model",
     "resolve_builtin",
 ]

@@ -1,12 +1,19 @@
-"""``render``, ``bench`` and ``list``: headless pictures, frame times, what ships."""
+"""``render``, ``bench`` and ``list``: headless pictures, frame times, what ships.
+
+``render`` also compares its picture with a reference (``--compare``, exit status as ``compare``)
+and renders frame sequences (``--orbit``, ``--time``, ``--frames``) to a GIF, an MP4 or a folder.
+"""
 
 from __future__ import annotations
 
 import argparse
 import json
 import statistics
+import sys
 import time
+from collections.abc import Iterable, Iterator
 from pathlib import Path
+from typing import TypeVar
 
 from shaderlab.cli._common import (
     DEFAULT_OUT_DIR,
@@ -16,9 +23,15 @@ from shaderlab.cli._common import (
     load_scene_from_args,
     positive_int,
 )
+from shaderlab.cli._compare import EXIT_BAD_INPUT, add_tolerance_flags, report_comparison
 from shaderlab.errors import ShaderlabError
 
-__all__ = ["register"]
+__all__ = ["DEFAULT_FRAMES", "register"]
+
+#: Frames a sequence has when --orbit or --time is given without --frames: 2 s at 30 fps.
+DEFAULT_FRAMES = 60
+
+_T = TypeVar("_T")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -26,7 +39,21 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_scene_arguments(render)
     add_common_flags(render, top=False)
     render.add_argument("-o", "--output", type=Path, metavar="PNG",
-                        help=f"output file (default: {DEFAULT_OUT_DIR}/<scene>.png)")
+                        help=f"output file (default: {DEFAULT_OUT_DIR}/<scene>.png); for a frame sequence a .gif, "
+                             f"an .mp4 or a folder (default: {DEFAULT_OUT_DIR}/<scene>.gif)")
+    check = render.add_argument_group("comparing with a reference (exit 0 within tolerance, 1 not, 2 bad input)")
+    check.add_argument("--compare", type=Path, metavar="REF.png",
+                       help="compare the render with this image (rendered at its size unless --size is given)")
+    add_tolerance_flags(check)
+    frames = render.add_argument_group("frame sequences (turntables, animations)")
+    frames.add_argument("--orbit", action="store_true",
+                        help="orbit the camera once around its target, about its up axis, over the frames")
+    frames.add_argument("--time", action="store_true",
+                        help="set a float uniform `time` on every node: frame i gets i / FPS seconds")
+    frames.add_argument("--frames", type=positive_int, metavar="N",
+                        help=f"frames to render (default with --orbit or --time: {DEFAULT_FRAMES})")
+    frames.add_argument("--fps", type=_fps, default=30.0, metavar="FPS",
+                        help="frames per second of the GIF or MP4, and 1/FPS s of time per frame (default: 30)")
     render.set_defaults(run=cmd_render)
 
     bench = sub.add_parser("bench", help="time frames of a scene (render and finish, no read-back)")
@@ -41,11 +68,26 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
+    if args.orbit or args.time or args.frames is not None:
+        return _render_sequence(args)
     from shaderlab.render import render_image, save_png
 
     if args.output is not None:  # checked first: a typo should not cost a render
         check_png(args.output)
+    reference = None
+    if args.compare is not None:
+        from shaderlab.compare import load_rgb
+
+        try:
+            reference = load_rgb(args.compare)
+        except ShaderlabError as exc:
+            print(f"shaderlab: error: --compare: {exc}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+    elif args.max_diff is not None or args.min_psnr is not None or args.diff is not None:
+        raise ShaderlabError("--max-diff, --min-psnr and --diff go with --compare REF.png")
     scene = load_scene_from_args(args)
+    if reference is not None and not args.size:  # compare like with like: the reference's size
+        scene.render.size = (reference.shape[1], reference.shape[0])
     out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.png"
     check_png(out)
     pixels = render_image(scene)
@@ -54,7 +96,56 @@ def cmd_render(args: argparse.Namespace) -> int:
     except OSError as exc:
         raise ShaderlabError(f"cannot write {out}: {exc.strerror or exc}") from None
     print(path)
+    if reference is not None:
+        return report_comparison(pixels, reference, args, names=(str(path), str(args.compare)))
     return 0
+
+
+def _render_sequence(args: argparse.Namespace) -> int:
+    from shaderlab.render._turntable import frame_format, render_frames, write_frames
+
+    if args.compare is not None:
+        raise ShaderlabError("--compare checks one picture; leave out --orbit, --time and --frames to use it")
+    if not (args.orbit or args.time):
+        raise ShaderlabError(f"--frames {args.frames}: say what changes between frames: add --orbit (the camera "
+                             "turns around its target) or --time (a `time` uniform advances), or both")
+    if args.output is not None:
+        frame_format(args.output)  # a bad extension should not cost a render
+    scene = load_scene_from_args(args)
+    out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.gif"
+    frame_format(out)
+    count = args.frames or DEFAULT_FRAMES
+    frames = render_frames(scene, count, orbit=args.orbit, time=args.time, time_step=1.0 / args.fps)
+    written = write_frames(_with_progress(frames, count, f"rendering {scene.name}"), out, count=count, fps=args.fps)
+    print(out if len(written) == 1 else f"{out}{'' if str(out).endswith('/') else '/'} ({len(written)} frames: "
+          f"{written[0].name} .. {written[-1].name})")
+    return 0
+
+
+def _with_progress(items: Iterable[_T], total: int, label: str) -> Iterator[_T]:
+    """``items`` unchanged; a progress bar on stderr while they are consumed, if it is a terminal."""
+    if not sys.stderr.isatty():
+        yield from items
+        return
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+    with Progress(*columns, console=Console(stderr=True), transient=True) as progress:
+        task = progress.add_task(label, total=total)
+        for item in items:
+            yield item
+            progress.advance(task)
+
+
+def _fps(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of frames per second, like 30, got {text!r}") from None
+    if not 0.0 < value <= 1000.0:
+        raise argparse.ArgumentTypeError(f"must be between 0 and 1000 frames per second, got {text!r}")
+    return value
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

@@ -4,5 +4,16 @@ from __future__ import annotations
 
 from shaderlab.geometry._mesh import MeshData
 from shaderlab.geometry._shapes import circle_ring, parametric, quad, sphere, torus
+from shaderlab.geometry._tangents import generate_tangents, orthonormal_basis, vertex_normals
 
-__all__ = ["MeshData", "circle_ring", "parametric", "quad", "sphere", "torus"]
+__all__ = [
+    "MeshData",
+    "circle_ring",
+    "generate_tangents",
+    "orthonormal_basis",
+    "parametric",
+    "quad",
+    "sphere",
+    "torus",
+    "vertex_normals",
+]

@@ -1,0 +1,292 @@
+"""Model files (OBJ, glTF/GLB, PLY, STL) read through trimesh into MeshData, with their material.
+
+No GL here. :func:`load_model` gives a :class:`ModelData`: one indexed triangle mesh in model space
+with unit normals (the file's, or angle-weighted face normals where it has none),
+texcoords as (u, v, 0) with (0, 0) at the bottom-left of the texture (trimesh flips glTF's v), and
+tangents and binormals generated from the texture coordinates
+(:func:`shaderlab.geometry.generate_tangents`: trimesh keeps no tangents from any of these formats).
+A file holding several meshes (a glTF scene, an OBJ with several materials) is concatenated with
+each part's transform applied; parts mirrored by their transform get their winding flipped so the
+front faces stay counter-clockwise.
+
+Every failure is an :class:`shaderlab.errors.AssetError` naming the file and the fix: a missing
+file, an unsupported format, a file trimesh cannot parse, a model with no triangles (empty, a point
+cloud, lines, faces with fewer than three corners).
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
+from shaderlab.assets._materials import ModelMaterial, ModelTexture, material_from_pbr, read_obj_materials
+from shaderlab.errors import AssetError, GeometryError
+from shaderlab.geometry import MeshData, generate_tangents, vertex_normals
+
+__all__ = ["MODEL_FORMATS", "ModelData", "load_model"]
+
+log = logging.getLogger(__name__)
+
+#: File extensions :func:`load_model` reads, and the format each names.
+MODEL_FORMATS: dict[str, str] = {
+    ".obj": "OBJ",
+    ".gltf": "glTF",
+    ".glb": "glTF binary",
+    ".ply": "PLY",
+    ".stl": "STL",
+}
+
+
+@dataclass(frozen=True, eq=False)
+class ModelData:
+    """A loaded model: its mesh, and the material and textures the file names.
+
+    ``mesh`` holds every part of the file in one :class:`MeshData` (model space, the file's units).
+    ``has_texcoords`` is False when some part has no texture coordinates (those get (0, 0, 0) and an
+    arbitrary tangent frame). ``material`` and ``textures`` come from the part with the most
+    triangles; ``textures`` is keyed by sampler name (``diffuse_texture``...). ``parts`` counts the
+    meshes the file held.
+    """
+
+    path: Path
+    format: str
+    mesh: MeshData
+    has_texcoords: bool
+    material: ModelMaterial
+    textures: tuple[ModelTexture, ...]
+    parts: int
+
+    def texture(self, sampler: str) -> ModelTexture | None:
+        """The model's texture for ``sampler``, or None."""
+        for tex in self.textures:
+            if tex.sampler == sampler:
+                return tex
+        return None
+
+
+def load_model(path: str | os.PathLike[str]) -> ModelData:
+    """Read a model file (``.obj``, ``.gltf``, ``.glb``, ``.ply``, ``.stl``; a ``builtin:`` reference
+    works too) into :class:`ModelData`.
+
+    Results are remembered by the file's path, size and modification time, so the scene loader's
+    check and the renderer's upload read a file once; editing the model file reloads it (editing
+    only its ``.mtl`` does not: touch the model file). Raises :class:`AssetError` naming the file.
+    """
+    text = os.fspath(path)
+    resolved = resolve_builtin(text) if text.startswith(BUILTIN_PREFIX) else Path(text).expanduser().absolute()
+    if not resolved.exists():
+        raise AssetError(f"model file not found: {resolved} (check the file name and its folder)")
+    if resolved.is_dir():
+        raise AssetError(f"model path is a folder, not a file: {resolved}")
+    fmt = MODEL_FORMATS.get(resolved.suffix.lower())
+    if fmt is None:
+        known = ", ".join(f"{ext} ({name})" for ext, name in MODEL_FORMATS.items())
+        raise AssetError(
+            f"model {resolved}: unsupported format '{resolved.suffix or '(no extension)'}'; shaderlab reads {known} "
+            f"(convert it, e.g. export it from Blender as .glb or .obj)"
+        )
+    stat = resolved.stat()
+    return _load(str(resolved), stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=16)
+def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
+    del mtime_ns, size  # cache key only: a changed file is a new entry
+    path = Path(path_text)
+    fmt = MODEL_FORMATS[path.suffix.lower()]
+    try:
+        import trimesh
+    except ImportError:
+        raise AssetError(f"model {path}: reading models needs trimesh: pip install trimesh") from None
+    try:
+        scene: Any = trimesh.load(str(path), force="scene", process=False)
+    except Exception as exc:  # trimesh raises many types for a broken file; each means "cannot parse"
+        raise AssetError(
+            f"cannot read {fmt} model {path}: {type(exc).__name__}: {exc} (is it a valid {fmt} file? re-export it)"
+        ) from None
+
+    parts: list[tuple[Any, np.ndarray]] = []
+    skipped: list[str] = []
+    vertices_seen = 0
+    for node in scene.graph.nodes_geometry:
+        transform, geom_name = scene.graph[node]
+        geom = scene.geometry[geom_name]
+        vertices_seen += len(getattr(geom, "vertices", ()))
+        if isinstance(geom, trimesh.Trimesh) and len(geom.faces):
+            parts.append((geom, np.asarray(transform, dtype=np.float64)))
+        else:
+            skipped.append(type(geom).__name__)
+    if not parts:
+        raise AssetError(_no_triangles(path, fmt, vertices_seen, skipped))
+    if skipped:
+        log.warning("%s: skipped %d part(s) without triangles (%s)", path, len(skipped), ", ".join(sorted(set(skipped))))
+
+    mesh, has_uv = _concatenate(path, parts)
+    material, textures = _material(path, fmt, parts)
+    return ModelData(path=path, format=fmt, mesh=mesh, has_texcoords=has_uv, material=material,
+                     textures=textures, parts=len(parts))
+
+
+def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshData, bool]:
+    positions, normals, texcoords, indices = [], [], [], []
+    has_uv = True
+    offset = 0
+    for geom, transform in parts:
+        p = np.asarray(geom.vertices, dtype=np.float64)
+        f = np.asarray(geom.faces, dtype=np.int64)
+        n = _file_normals(geom)
+        if n is None:
+            n = vertex_normals(p, f)
+        m3 = transform[:3, :3]
+        p = p @ m3.T + transform[:3, 3]
+        # Normals go through the inverse transpose, as normal_model_to_world does on the GPU.
+        try:
+            n = n @ np.linalg.inv(m3)
+        except np.linalg.LinAlgError:
+            raise AssetError(f"model {path}: a part's transform squashes it flat (its matrix is singular)") from None
+        if np.linalg.det(m3) < 0.0:
+            f = f[:, ::-1]  # a mirroring transform turns counter-clockwise into clockwise
+        t = np.zeros((len(p), 3))  # texcoords (u, v, 0), as the course framework passes them
+        uv = getattr(geom.visual, "uv", None)
+        if uv is not None and len(uv) == len(p):
+            t[:, :2] = np.asarray(uv, dtype=np.float64)[:, :2]
+        else:
+            has_uv = False
+        positions.append(p)
+        normals.append(n)
+        texcoords.append(t)
+        indices.append(f + offset)
+        offset += len(p)
+
+    pos = np.concatenate(positions)
+    nrm = np.concatenate(normals)
+    tex = np.concatenate(texcoords)
+    idx = np.concatenate(indices)
+    if not (np.isfinite(pos).all() and np.isfinite(tex).all()):
+        raise AssetError(f"model {path}: vertex positions or texture coordinates hold NaN or infinite values")
+    length = np.linalg.norm(nrm, axis=1)
+    bad = ~np.isfinite(length) | (length < 1e-12)
+    nrm = np.where(bad[:, None], 0.0, nrm / np.where(bad, 1.0, length)[:, None])
+    if bad.any():
+        nrm[bad] = _face_normal_fallback(pos, idx, bad)
+    # Parts without texture coordinates have all-zero UVs: their triangles have no UV area, so
+    # generate_tangents gives them an arbitrary orthonormal frame, which keeps normal mapping finite.
+    tangents, binormals = generate_tangents(pos, nrm, tex, idx)
+    try:
+        mesh = MeshData(
+            positions=pos.astype(np.float32),
+            normals=nrm.astype(np.float32),
+            texcoords=tex.astype(np.float32),
+            tangents=np.asarray(tangents, dtype=np.float32),
+            binormals=np.asarray(binormals, dtype=np.float32),
+            indices=idx.astype(np.uint32),
+        )
+    except GeometryError as exc:
+        raise AssetError(f"model {path}: {exc}") from None
+    return mesh, has_uv
+
+
+def _file_normals(geom: Any) -> np.ndarray | None:
+    """The vertex normals the file gave, or None when it gave none.
+
+    trimesh keeps normals read from a file in its cache and computes them on first access
+    otherwise; asking only when they are cached avoids that computation (and the warning it logs
+    without scipy), and lets shaderlab weight its own normals as it documents.
+    """
+    cache = getattr(geom, "_cache", None)
+    try:
+        present = cache is not None and "vertex_normals" in cache
+    except TypeError:
+        present = False
+    if not present:
+        return None
+    n = np.asarray(geom.vertex_normals, dtype=np.float64)
+    return n if n.shape == (len(geom.vertices), 3) else None
+
+
+def _face_normal_fallback(pos: np.ndarray, idx: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    """Unit normals for the vertices ``bad`` marks: the area-weighted normal of their faces, else +z."""
+    face = np.cross(pos[idx[:, 1]] - pos[idx[:, 0]], pos[idx[:, 2]] - pos[idx[:, 0]])
+    acc = np.zeros_like(pos)
+    for corner in range(3):
+        np.add.at(acc, idx[:, corner], face)
+    out = acc[bad]
+    length = np.linalg.norm(out, axis=1)
+    ok = length > 1e-300
+    out[ok] /= length[ok, None]
+    out[~ok] = (0.0, 0.0, 1.0)
+    return out
+
+
+def _material(path: Path, fmt: str, parts: list[tuple[Any, np.ndarray]]) -> tuple[ModelMaterial, tuple[ModelTexture, ...]]:
+    """The material of the part with the most triangles, mapped onto Phong names and samplers."""
+    obj_materials = read_obj_materials(path) if fmt == "OBJ" else {}
+    mapped: list[tuple[int, str, tuple[ModelMaterial, tuple[ModelTexture, ...]]]] = []
+    for order, (geom, _) in enumerate(parts):
+        source = getattr(geom.visual, "material", None)
+        if source is None:
+            continue
+        name = str(getattr(source, "name", "") or "")
+        if fmt == "OBJ":
+            found = obj_materials.get(name)
+            if found is None:
+                continue
+        elif type(source).__name__ == "PBRMaterial":
+            found = material_from_pbr(source, str(path))
+        else:
+            continue
+        mapped.append((-len(geom.faces) * 1_000_000 + order, name, found))  # most triangles, then trimesh's order
+    if not mapped:
+        return ModelMaterial(), ()
+    mapped.sort(key=lambda item: item[0])
+    names = {name for _, name, _ in mapped}
+    if len(names) > 1:
+        log.warning("%s: parts use %d materials (%s); one node draws with one, so it uses '%s'",
+                    path, len(names), ", ".join(sorted(names)), mapped[0][1])
+    return mapped[0][2]
+
+
+def _no_triangles(path: Path, fmt: str, vertices: int, skipped: list[str]) -> str:
+    if vertices == 0:
+        return f"model {path} is empty: it has no vertices (is it a valid {fmt} file? re-export it with its mesh)"
+    kinds = set(skipped)
+    if kinds and kinds <= {"PointCloud", "Path3D", "Path2D"}:
+        what = "points" if kinds == {"PointCloud"} else "lines"
+        detail = _short_faces(path) if fmt == "OBJ" else None
+        if detail is None and fmt == "PLY":
+            detail = _ply_faces(path)
+        return (f"model {path} has {vertices} vertices but no triangles: {detail or f'it holds only {what}'}; "
+                "shaderlab draws triangle meshes (faces of 3 or more corners), so export it with faces")
+    detail = (_short_faces(path) if fmt == "OBJ" else _ply_faces(path) if fmt == "PLY" else None)
+    return (f"model {path} has {vertices} vertices but no triangles"
+            f"{': ' + detail if detail else ''}; a face needs at least 3 corners (export it with its faces)")
+
+
+def _short_faces(path: Path) -> str | None:
+    """``line N: face with K corners`` for the first OBJ face, line or point of fewer than 3 corners."""
+    with path.open("rb") as fh:
+        for number, raw in enumerate(fh, start=1):
+            parts = raw.split(b"#", 1)[0].split()
+            if parts and parts[0] in (b"f", b"l", b"p") and (parts[0] != b"f" or len(parts) - 1 < 3):
+                kind = {b"f": "a face", b"l": "a line", b"p": "a point"}[parts[0]]
+                return f"line {number}: {kind} with {len(parts) - 1} corner(s)"
+    return None
+
+
+def _ply_faces(path: Path) -> str | None:
+    """How many faces a PLY header declares, when they all had fewer than 3 corners."""
+    with path.open("rb") as fh:
+        for raw in fh:
+            words = raw.split()
+            if words[:2] == [b"element", b"face"] and len(words) > 2 and words[2].isdigit() and int(words[2]) > 0:
+                return f"its {int(words[2])} face(s) have fewer than 3 corners"
+            if words[:1] == [b"end_header"]:
+                break
+    return None

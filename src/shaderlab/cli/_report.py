@@ -1,0 +1,159 @@
+"""``report``: render scenes (or every built-in program on a scene), compare each with its reference
+image, and write one self-contained HTML page.
+
+Reference names: ``DIR/<scene name>.png`` per scene; with ``--programs``, ``DIR/<scene
+name>_<program>.png`` per built-in program (the names ``tests/references`` uses). Exit status: 0
+when every row passed, 1 when any failed or could not render, 3 when none failed but some
+references are missing, 2 on bad arguments.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from shaderlab.cli._common import add_common_flags, size
+from shaderlab.cli._compare import add_tolerance_flags, tolerance
+from shaderlab.errors import ShaderlabError
+
+if TYPE_CHECKING:
+    import moderngl
+
+    from shaderlab.compare import Tolerance
+    from shaderlab.report import ReportRow
+    from shaderlab.scene import Scene
+
+__all__ = ["EXIT_MISSING", "register"]
+
+EXIT_MISSING = 3
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "report", help="render scenes, compare them with reference images, write one HTML page",
+        description="Render each scene (or, with --programs, each built-in program on a scene), compare it "
+                    "with DIR/<name>.png and write a self-contained HTML page. Exit status 0 all passed, "
+                    "1 some failed or could not render, 3 some references missing, 2 bad arguments.",
+    )
+    parser.add_argument("scenes", nargs="+", metavar="SCENE", help="scene .toml files or built-in scene names")
+    parser.add_argument("--references", type=Path, required=True, metavar="DIR",
+                        help="folder of reference PNGs named <scene>.png (or <scene>_<program>.png)")
+    parser.add_argument("-o", "--output", type=Path, default=Path("shaderlab-out/report.html"), metavar="HTML",
+                        help="the page to write (default: shaderlab-out/report.html)")
+    parser.add_argument("--programs", action="store_true",
+                        help="one row per built-in program drawing the scene's nodes, instead of one per scene")
+    parser.add_argument("--node", action="append", default=[], metavar="NAME",
+                        help="with --programs: the node(s) to redraw (default: every node not drawn by 'skybox')")
+    parser.add_argument("--size", type=size, metavar="WxH",
+                        help="render size (default: each reference's, or the scene's where it has none)")
+    parser.add_argument("--shader-dir", action="append", default=[], metavar="DIR",
+                        help="also look for shader and texture files here (repeatable)")
+    parser.add_argument("--title", default="shaderlab report", help="the page's title")
+    parser.add_argument("--write-missing", action="store_true",
+                        help="save renders that have no reference as the reference (then look at them)")
+    add_tolerance_flags(parser)
+    add_common_flags(parser, top=False)
+    parser.set_defaults(run=cmd_report)
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from shaderlab.gl import create_headless_context
+    from shaderlab.render import save_png
+    from shaderlab.report import write_report
+
+    if args.output.suffix.lower() not in (".html", ".htm"):
+        raise ShaderlabError(f"--output {args.output}: the report is an HTML page; give a name ending in .html")
+    if args.references.exists() and not args.references.is_dir():
+        raise ShaderlabError(f"--references {args.references} is a file; give the folder of reference PNGs")
+    if args.diff is not None:
+        raise ShaderlabError("--diff writes one heat map; the report shows a heat map in every row instead")
+    if args.node and not args.programs:
+        raise ShaderlabError("--node picks the nodes --programs redraws; add --programs, or leave --node out")
+    tol = tolerance(args)
+    ctx = create_headless_context()
+    try:
+        rows = []
+        for source in args.scenes:
+            rows.extend(_scene_rows(ctx, source, args, tol))
+    finally:
+        ctx.release()
+    notes = []
+    if args.write_missing:
+        for row in rows:
+            if row.status == "missing" and row.render is not None:
+                path = save_png(row.render, args.references / f"{row.name}.png")
+                notes.append(f"wrote missing reference {path}")
+    out = write_report(rows, args.output, title=args.title, tolerance=tol, notes=notes)
+    counts = {s: sum(1 for r in rows if r.status == s) for s in ("pass", "fail", "missing", "error")}
+    for row in rows:
+        if row.status != "pass":
+            detail = row.comparison.summary() if row.comparison else row.message
+            print(f"{row.status}: {row.name}: {detail}", file=sys.stderr)
+    print(out)
+    print(f"{len(rows)} rows: {counts['pass']} passed, {counts['fail']} failed, {counts['missing']} missing, "
+          f"{counts['error']} could not render")
+    if counts["fail"] or counts["error"]:
+        return 1
+    return EXIT_MISSING if counts["missing"] else 0
+
+
+def _scene_rows(ctx: moderngl.Context, source: str, args: argparse.Namespace, tol: Tolerance) -> list[ReportRow]:
+    from shaderlab.report import error_row
+    from shaderlab.scene import builtin_programs
+
+    try:
+        scene = _load(source, args)
+    except ShaderlabError as exc:
+        return [error_row(Path(source).stem, source, str(exc))]
+    if not args.programs:
+        return [_render_row(ctx, scene, scene.name, source, args, tol)]
+    names = args.node or [n.name for n in scene.all_nodes() if n.program != "skybox"]
+    missing = [n for n in names if scene.find_node(n) is None]
+    if missing:
+        known = ", ".join(n.name for n in scene.all_nodes())
+        return [error_row(scene.name, source, f"--node: no node named {', '.join(missing)}; nodes: {known}")]
+    rows = []
+    for program in sorted(builtin_programs()):
+        label = f"{source}: {', '.join(names)} drawn with {program}"
+        try:
+            variant = _load(source, args)
+            for node in variant.all_nodes():
+                if node.name in names:
+                    node.program = program
+        except ShaderlabError as exc:
+            rows.append(error_row(f"{scene.name}_{program}", label, str(exc)))
+            continue
+        rows.append(_render_row(ctx, variant, f"{scene.name}_{program}", label, args, tol))
+    return rows
+
+
+def _render_row(ctx: moderngl.Context, scene: Scene, name: str, label: str, args: argparse.Namespace,
+                tol: Tolerance) -> ReportRow:
+    from PIL import Image
+
+    from shaderlab.render import render_image
+    from shaderlab.report import compare_row, error_row
+
+    reference = args.references / f"{name}.png"
+    if not args.size and reference.is_file():  # compare like with like: render at the reference's size
+        try:
+            with Image.open(reference) as img:
+                scene.render.size = img.size
+        except (OSError, ValueError, SyntaxError):
+            pass  # compare_row reports the unreadable file
+    try:
+        pixels = render_image(scene, ctx=ctx)
+    except ShaderlabError as exc:
+        return error_row(name, label, str(exc))
+    return compare_row(name, label, pixels, reference, tol)
+
+
+def _load(source: str, args: argparse.Namespace) -> Scene:
+    from shaderlab.scene import load_scene
+
+    scene = load_scene(source, args.shader_dir)
+    if args.size:
+        scene.render.size = args.size
+    return scene

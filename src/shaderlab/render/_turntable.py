@@ -1,0 +1,206 @@
+"""Turntables and frame sequences: a scene rendered N times while the camera orbits or time runs.
+
+- Orbit: frame ``i`` of ``N`` sees the scene from the camera rotated by ``360 * i / N`` degrees
+  about its ``up`` axis through its ``target`` (right-handed: counter-clockwise seen from above),
+  one full turn over the sequence, so a looping GIF has no seam. The light stays where the scene
+  puts it.
+- Time: every node gets a float uniform ``time`` = ``i * time_step`` seconds (default
+  :data:`DEFAULT_TIME_STEP` = 1/30 s, one frame of a 30 fps video), for shaders that animate.
+
+Both can run together. Frame 0 is the scene as a plain render shows it (angle 0, time 0). Frames
+are written as a GIF or MP4 (through imageio; MP4 needs the ``video`` extra, imageio-ffmpeg) or as
+``frame_0000.png``... in a folder.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Iterable, Iterator
+from dataclasses import replace
+from pathlib import Path
+from typing import Literal
+
+import moderngl
+import numpy as np
+
+from shaderlab.errors import ShaderlabError
+from shaderlab.gl import create_headless_context
+from shaderlab.render._headless import Offscreen, save_png
+from shaderlab.render._renderer import Renderer
+from shaderlab.scene import Camera, Scene, UniformValue
+
+__all__ = [
+    "DEFAULT_TIME_STEP",
+    "FrameFormat",
+    "TIME_UNIFORM",
+    "frame_format",
+    "frame_name",
+    "orbit_camera",
+    "render_frames",
+    "write_frames",
+]
+
+log = logging.getLogger(__name__)
+
+#: Seconds the ``time`` uniform advances per frame unless told otherwise: one frame at 30 fps.
+DEFAULT_TIME_STEP = 1.0 / 30.0
+#: The uniform a time sequence sets on every node (float seconds).
+TIME_UNIFORM = "time"
+
+FrameFormat = Literal["gif", "mp4", "folder"]
+
+
+def orbit_camera(camera: Camera, degrees: float) -> Camera:
+    """A copy of ``camera`` moved ``degrees`` about its up axis through its target (right-handed).
+
+    The distance to the target, the height along up and the up vector itself stay as they were.
+    """
+    up = np.asarray(camera.up, dtype=np.float64)
+    length = float(np.linalg.norm(up))
+    if length == 0.0:
+        raise ShaderlabError("cannot orbit: the camera's up vector is zero; set [camera] up, e.g. [0.0, 1.0, 0.0]")
+    k = up / length
+    target = np.asarray(camera.target, dtype=np.float64)
+    v = np.asarray(camera.position, dtype=np.float64) - target
+    a = math.radians(degrees)
+    # Rodrigues' rotation of v about the unit axis k.
+    rotated = v * math.cos(a) + np.cross(k, v) * math.sin(a) + k * float(k @ v) * (1.0 - math.cos(a))
+    x, y, z = (float(c) for c in target + rotated)
+    return replace(camera, position=(x, y, z))
+
+
+def render_frames(
+    scene: Scene,
+    frames: int,
+    *,
+    orbit: bool = True,
+    time: bool = False,
+    time_step: float = DEFAULT_TIME_STEP,
+    size: tuple[int, int] | None = None,
+    ctx: moderngl.Context | None = None,
+) -> Iterator[np.ndarray]:
+    """Render ``frames`` pictures of ``scene``, each (H, W, 3) uint8 top row first, one at a time.
+
+    ``orbit`` turns the camera once around over the sequence; ``time`` sets the ``time`` uniform
+    (seconds) on every node, ``time_step`` apart. ``size`` defaults to the scene's. Without ``ctx``
+    a headless context is made for the sequence. Node uniforms are restored when it ends.
+    """
+    if frames < 1:
+        raise ShaderlabError(f"a frame sequence needs at least 1 frame, got {frames}")
+    if not (time_step > 0.0 and math.isfinite(time_step)):
+        raise ShaderlabError(f"the time step must be a positive number of seconds, got {time_step}")
+    own = ctx is None
+    context = create_headless_context() if ctx is None else ctx
+    nodes = scene.all_nodes()
+    # Each node's own time value (None: it had none), to put back afterwards.
+    saved: list[tuple[dict[str, UniformValue], UniformValue | None]] = [
+        (n.uniforms, n.uniforms.get(TIME_UNIFORM)) for n in nodes
+    ]
+    renderer: Renderer | None = None
+    target: Offscreen | None = None
+    try:
+        renderer = Renderer(context, scene)
+        target = Offscreen(context, size or scene.render.size)
+        for i in range(frames):
+            camera = orbit_camera(scene.camera, 360.0 * i / frames) if orbit else scene.camera
+            if time:
+                for node in nodes:
+                    node.uniforms[TIME_UNIFORM] = i * time_step
+            renderer.draw(target.framebuffer, camera)
+            yield target.read()
+    finally:
+        for uniforms, value in saved:
+            if value is not None:
+                uniforms[TIME_UNIFORM] = value
+            else:
+                uniforms.pop(TIME_UNIFORM, None)
+        if target is not None:
+            target.release()
+        if renderer is not None:
+            renderer.release()
+        if own:
+            context.release()
+
+
+def frame_format(out: Path) -> FrameFormat:
+    """What ``out`` asks for: ``.gif``, ``.mp4``, or a folder (no extension, or an existing folder)."""
+    suffix = out.suffix.lower()
+    if out.is_dir() or suffix == "":
+        return "folder"
+    if suffix in (".gif", ".mp4"):
+        return "gif" if suffix == ".gif" else "mp4"
+    raise ShaderlabError(
+        f"output {out}: frames go to a .gif, an .mp4 or a folder (frame_0000.png...); got '{out.suffix}' "
+        f"(for one picture, leave out --orbit/--time/--frames)"
+    )
+
+
+def frame_name(index: int, count: int) -> str:
+    """``frame_0000.png``: zero-padded to 4 digits, more when the sequence is longer."""
+    return f"frame_{index:0{max(4, len(str(count - 1)))}d}.png"
+
+
+def write_frames(frames: Iterable[np.ndarray], out: Path, *, count: int, fps: float = 30.0) -> list[Path]:
+    """Write ``count`` frames to ``out`` (see :func:`frame_format`); returns the files written.
+
+    GIFs loop forever with ``1000 / fps`` ms per frame (GIF keeps hundredths of a second). MP4 is
+    H.264 at ``fps``, yuv420p for players' sake, so an odd width or height is padded by repeating
+    the last column or row. Raises ShaderlabError naming the extra to install when imageio-ffmpeg
+    is missing.
+    """
+    kind = frame_format(out)
+    if kind == "folder":
+        return _write_folder(frames, out, count)
+    try:
+        import imageio.v2 as imageio
+        import imageio.v3 as iio
+    except ImportError:
+        raise ShaderlabError("writing GIF or MP4 needs imageio: pip install imageio (or write to a folder)") from None
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if kind == "gif":
+        images = np.stack(list(frames))
+        try:
+            iio.imwrite(out, images, extension=".gif", duration=1000.0 / fps, loop=0)
+        except OSError as exc:
+            raise ShaderlabError(f"cannot write {out}: {exc}") from None
+        return [out]
+    try:
+        import imageio_ffmpeg  # noqa: F401  (imageio's FFMPEG plugin needs it)
+    except ImportError:
+        raise ShaderlabError(
+            f"writing {out} needs imageio-ffmpeg, in shaderlab's video extra: pip install 'shaderlab[video]' "
+            f"(or write a .gif or a folder of PNGs instead)"
+        ) from None
+    writer = imageio.get_writer(out, format="FFMPEG", fps=fps, codec="libx264", quality=8,
+                                pixelformat="yuv420p", macro_block_size=1)
+    try:
+        for frame in frames:
+            writer.append_data(_even(frame))
+    finally:
+        writer.close()
+    return [out]
+
+
+def _write_folder(frames: Iterable[np.ndarray], out: Path, count: int) -> list[Path]:
+    if out.exists() and not out.is_dir():
+        raise ShaderlabError(f"output {out} is a file; give a folder for frame_0000.png...")
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for i, frame in enumerate(frames):
+        try:
+            written.append(save_png(frame, out / frame_name(i, count)))
+        except OSError as exc:
+            raise ShaderlabError(f"cannot write {out / frame_name(i, count)}: {exc.strerror or exc}") from None
+    stale = sorted(p.name for p in out.glob("frame_*.png") if p not in written)
+    if stale:
+        log.warning("%s also holds %d frame file(s) from an earlier run (%s...); they were left alone",
+                    out, len(stale), stale[0])
+    return written
+
+
+def _even(frame: np.ndarray) -> np.ndarray:
+    h, w = frame.shape[:2]
+    if h % 2 == 0 and w % 2 == 0:
+        return frame
+    return np.pad(frame, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
