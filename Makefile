@@ -10,23 +10,29 @@ OUT := shaderlab-out
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[dev]'
+	$(PY) -m pip install --quiet -e '.[dev,view]'
 	@touch $(STAMP)
 
 setup: $(STAMP)
 
-# The viewer arrives with the `view` extra; until a display and the viewer are both present,
-# `make run` renders headless and prints where the picture went.
+# The viewer where there is a display; a headless render, and where it went, where there is none.
 run: setup
-	@$(PY) -m shaderlab render default -o $(OUT)/default.png
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then \
+		$(PY) -m shaderlab view default; \
+	else \
+		echo "no display: rendering headless"; \
+		$(PY) -m shaderlab render default -o $(OUT)/default.png; \
+	fi
 
 render: run
 
 test: setup
 	$(PY) -m pytest -q
 
+# Renderer against plain moderngl, and the viewer's save-to-frame latency (Xvfb if no display).
 bench: setup
 	$(PY) bench/run.py
+	$(PY) bench/reload_latency.py
 
 # Rewrite the reference PNGs in tests/references/ from the current renders (then look at them).
 references: setup

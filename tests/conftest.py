@@ -11,6 +11,8 @@ from PIL import Image
 
 OUTPUT = Path(__file__).parent / "_output"
 
+pytest_plugins = ["xvfb"]  # the `display` fixture: a private Xvfb for viewer tests
+
 
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption("--update-references", action="store_true",
@@ -18,12 +20,20 @@ def pytest_addoption(parser: pytest.Parser) -> None:
 
 
 @pytest.fixture(scope="session")
-def ctx():
+def _session_context():
     from shaderlab.gl import create_headless_context
 
     context = create_headless_context()
     yield context
     context.release()
+
+
+@pytest.fixture
+def ctx(_session_context):
+    # Made current for each test: a test that renders with a context of its own (the CLI, say)
+    # leaves that one current, released, after it.
+    with _session_context:
+        yield _session_context
 
 
 @pytest.fixture

@@ -13,14 +13,14 @@ import logging
 import sys
 from collections.abc import Sequence
 
-from shaderlab.cli import _render
+from shaderlab.cli import _check, _compare, _init, _render, _report, _view
 from shaderlab.cli._common import add_common_flags
 from shaderlab.errors import ShaderlabError
 
 __all__ = ["build_parser", "main"]
 
 # The command modules, in the order `shaderlab --help` lists them.
-_COMMANDS = (_render,)
+_COMMANDS = (_render, _view, _compare, _report, _init, _check)
 
 
 def build_parser() -> argparse.ArgumentParser:

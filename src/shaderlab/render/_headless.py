@@ -17,15 +17,20 @@ __all__ = ["Offscreen", "read_pixels", "render_image", "render_to_png", "save_pn
 
 
 class Offscreen:
-    """An RGBA8 colour + 24-bit depth framebuffer of ``size`` (width, height) pixels."""
+    """An RGBA8 colour + 24-bit depth framebuffer of ``size`` (width, height) pixels.
 
-    def __init__(self, ctx: moderngl.Context, size: tuple[int, int]) -> None:
+    ``texture=True`` makes the colour attachment a texture (the viewer presents it to the window);
+    the pixels are the same either way."""
+
+    def __init__(self, ctx: moderngl.Context, size: tuple[int, int], *, texture: bool = False) -> None:
         width, height = size
         if width < 1 or height < 1:
             raise ShaderlabError(f"render size must be at least 1x1 pixels, got {width}x{height}")
         self.ctx = ctx
         self.size = (width, height)
-        self.color = ctx.renderbuffer(self.size, components=4)
+        self.color: moderngl.Renderbuffer | moderngl.Texture = (
+            ctx.texture(self.size, 4) if texture else ctx.renderbuffer(self.size, components=4)
+        )
         self.depth = ctx.depth_renderbuffer(self.size)
         self.framebuffer = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
 

@@ -8,7 +8,7 @@ packed when they change (compared by value), not every frame.
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -16,7 +16,7 @@ from typing import Any
 import moderngl
 import numpy as np
 
-from shaderlab.assets import load_cube_faces, load_image
+from shaderlab.assets import load_cube_faces, load_image, load_model
 from shaderlab.conventions import DEFAULT_UNIFORMS, FRAME_UNIFORMS, MATERIAL_UNIFORMS, NODE_UNIFORMS
 from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError, UniformError
 from shaderlab.gl import GpuMesh, Program, UniformInfo, cube_map, pack_uniform, texture_2d, upload
@@ -60,11 +60,25 @@ class Renderer:
     Programs, textures and meshes are created in the constructor: a compile error, a missing
     texture or bad shape parameters raise here (ShaderError, AssetError, SceneError), before any
     frame. Nodes may be edited between frames; new shapes, programs or textures are loaded on use.
+
+    ``strict=False`` is the live viewer's mode: a program whose first compile fails draws its nodes
+    with the built-in ``fallback`` program until it compiles, and a node uniform that does not fit
+    its program's type is skipped; each such problem goes to ``report`` once instead of raising.
     """
 
-    def __init__(self, ctx: moderngl.Context, scene: Scene) -> None:
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        scene: Scene,
+        *,
+        strict: bool = True,
+        report: Callable[[str], None] | None = None,
+    ) -> None:
         self.ctx = ctx
         self.scene = scene
+        self.strict = strict
+        self._report = report or (lambda message: log.warning("%s", message))
+        self._reported: set[str] = set()
         self.programs: dict[str, Program] = {}
         self.textures: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
         self.meshes: dict[ShapeSpec, GpuMesh] = {}
@@ -86,7 +100,8 @@ class Renderer:
             if spec is None:
                 known = ", ".join(sorted(self.program_specs()))
                 raise SceneError(f"program '{name}' is not defined; known programs: {known}")
-            prog = Program(self.ctx, spec.vertex, spec.fragment, name)
+            prog = Program(self.ctx, spec.vertex, spec.fragment, name, strict=self.strict,
+                           include_dirs=spec.include_dirs, defines=dict(spec.defines))
             self.programs[name] = prog
         return prog
 
@@ -106,7 +121,9 @@ class Renderer:
             if spec is None:
                 raise SceneError(f"texture '{name}' is not defined; known textures: {', '.join(sorted(self.scene.textures)) or 'none'}")
             try:
-                if spec.kind == "2d" and spec.file is not None:
+                if spec.kind == "2d" and spec.image is not None:  # embedded in a model file
+                    tex = texture_2d(self.ctx, spec.image)
+                elif spec.kind == "2d" and spec.file is not None:
                     tex = texture_2d(self.ctx, load_image(spec.file))
                 else:
                     source: Path | dict[str, Path] = spec.cube_folder if spec.cube_folder else dict(spec.cube_faces)
@@ -119,12 +136,13 @@ class Renderer:
     def mesh(self, shape: ShapeSpec, node_name: str = "") -> GpuMesh:
         gpu = self.meshes.get(shape)
         if gpu is None:
-            make = SHAPES.get(shape.type)
+            # A model file was read by the scene loader already; load_model remembers it.
+            make = (lambda file: load_model(file).mesh) if shape.type == "model" else SHAPES.get(shape.type)
             if make is None:
-                raise SceneError(f"node '{node_name}': unknown shape type '{shape.type}'; shapes: {', '.join(SHAPES)}")
+                raise SceneError(f"node '{node_name}': unknown shape type '{shape.type}'; shapes: {', '.join(SHAPES)}, model")
             try:
                 data = make(**shape.kwargs())
-            except GeometryError as exc:
+            except (GeometryError, AssetError) as exc:
                 where = self.scene.path or self.scene.name
                 raise SceneError(f"{where}: node '{node_name}': shape: {exc}") from None
             gpu = upload(self.ctx, data)
@@ -136,6 +154,12 @@ class Renderer:
         self.mesh(node.shape, node.name)
         for tex in node.textures.values():
             self.texture(tex)
+
+    def report_once(self, message: str) -> None:
+        """Pass ``message`` to ``report`` unless it was already reported."""
+        if message not in self._reported:
+            self._reported.add(message)
+            self._report(message)
 
     def release(self) -> None:
         for mesh in self.meshes.values():
@@ -151,11 +175,14 @@ class Renderer:
 
     # -- drawing ------------------------------------------------------------------------------
 
-    def draw(self, framebuffer: moderngl.Framebuffer, camera: Camera | None = None) -> FrameStats:
+    def draw(
+        self, framebuffer: moderngl.Framebuffer, camera: Camera | None = None, *, mode: int = moderngl.TRIANGLES
+    ) -> FrameStats:
         """Clear ``framebuffer`` to the scene's background and draw every visible node into it.
 
-        ``camera`` overrides the scene's camera (the viewer's free camera). Raises UniformError
-        when a node's extra uniform does not fit the program's type for it.
+        ``camera`` overrides the scene's camera (the viewer's free camera); ``mode`` POINTS draws
+        each mesh's vertices (the viewer's point mode). Raises UniformError when a node's extra
+        uniform does not fit the program's type for it (strict mode).
         """
         ctx = self.ctx
         scene = self.scene
@@ -179,13 +206,15 @@ class Renderer:
         cull: str | None = None
         for node, state in self._visible(scene.nodes):
             prog = self.programs.get(node.program) or self.program(node.program)
+            if not prog.ok:  # never compiled (non-strict only): show the silhouette meanwhile
+                prog = self.program("fallback")
             if id(prog) not in prepared:
                 for name, data in zip(FRAME_UNIFORMS, frame):
                     info = prog.uniforms.get(name)
                     if info is not None:
                         info.member.write(data)
                 prepared.add(id(prog))
-            draw_key = (prog.generation, node.program, node.shape, _material_key(node),
+            draw_key = (prog.generation, prog.name, node.shape, _material_key(node),
                         tuple(node.uniforms.items()), tuple(node.textures.items()), state.version)
             if draw_key != state.draw_key:
                 self._pack(node, state, prog)
@@ -202,7 +231,7 @@ class Renderer:
             for member, data in state.writes:
                 member.write(data)
             assert state.vao is not None
-            state.vao.render(moderngl.TRIANGLES)
+            state.vao.render(mode)
             stats.draw_calls += 1
             stats.triangles += state.triangles
         ctx.disable(moderngl.CULL_FACE)
@@ -242,8 +271,14 @@ class Renderer:
 
         def put(name: str, value: Any) -> None:
             info = uniforms.get(name)
-            if info is not None:
+            if info is None or info.is_sampler:
+                return
+            try:
                 writes[name] = _packed(info, value, node, prog)
+            except UniformError as exc:
+                if self.strict:
+                    raise
+                self.report_once(f"{exc}; the value is not sent")
 
         for name, data in zip(NODE_UNIFORMS, state.matrix_bytes):
             if name in uniforms:
@@ -258,9 +293,7 @@ class Renderer:
         for name, default in DEFAULT_UNIFORMS.items():
             put(name, default)
         for name, value in node.uniforms.items():
-            info = uniforms.get(name)
-            if info is not None and not info.is_sampler:
-                writes[name] = _packed(info, value, node, prog)
+            put(name, value)
 
         textures: list[tuple[Any, int]] = []
         for sampler, tex_name in node.textures.items():
@@ -272,11 +305,15 @@ class Renderer:
             is_cube = isinstance(texture, moderngl.TextureCube)
             if (is_cube and not info.is_cube_sampler) or (not is_cube and not info.is_2d_sampler):
                 kind = "a cube map" if is_cube else "a 2D texture"
-                raise SceneError(
+                problem = (
                     f"node '{node.name}': sampler '{sampler}' is a {info.type_name} in program "
                     f"'{prog.name}', but texture '{tex_name}' is {kind}; bind a "
                     f"{'2D texture' if is_cube else 'cube map'} or change the sampler's type"
                 )
+                if self.strict:
+                    raise SceneError(problem)
+                self.report_once(problem + " (left unbound)")
+                continue
             textures.append((texture, unit))
         state.writes = [(uniforms[name].member, data) for name, data in writes.items()]
         state.textures = textures

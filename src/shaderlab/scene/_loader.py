@@ -12,13 +12,13 @@ import math
 import re
 import tomllib
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from shaderlab import geometry
-from shaderlab.assets import BUILTIN_PREFIX, CUBE_FACES, resolve_builtin
-from shaderlab.errors import AssetError, GeometryError, SceneError
+from shaderlab.assets import BUILTIN_PREFIX, CUBE_FACES, ModelData, load_model, resolve_builtin
+from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError
 from shaderlab.scene._builtins import builtin_programs, builtin_scene_path, builtin_scenes, glsl_dir
 from shaderlab.scene._model import (
     Camera,
@@ -32,6 +32,7 @@ from shaderlab.scene._model import (
     TextureSpec,
     UniformValue,
 )
+from shaderlab.shaders import define_text
 
 __all__ = [
     "SHAPES",
@@ -57,6 +58,8 @@ _NODE_KEYS = (
     "translate", "rotate", "scale", "cull", "visible", "children",
 )
 _MATERIAL_KEYS = ("ambient", "diffuse", "specular", "emissive", "shininess")
+# shape = { type = "model", file = "x.obj" }: a model file instead of a built-in shape.
+_MODEL = "model"
 _CULL_MODES = ("none", "back", "front")
 
 
@@ -187,6 +190,9 @@ class _Parser:
         self.shader_dirs = [Path(d) for d in shader_dirs]
         self.loc = _Locator(text.splitlines())
         self.checked_shapes: set[ShapeSpec] = set()
+        # Model files read while parsing, and the textures they bring (added to the scene's).
+        self.models: dict[ShapeSpec, ModelData] = {}
+        self.model_textures: dict[str, TextureSpec] = {}
         # id(node) -> (line of its name or table, line to search its keys from), for validate_scene.
         self.node_lines: dict[int, tuple[int | None, int | None]] = {}
 
@@ -260,6 +266,8 @@ class _Parser:
                 scene.nodes.append(self.node(raw, f"nodes[{i}]", self.loc.section("nodes"), child=True))
             else:
                 scene.nodes.append(self.node(raw, f"nodes[{i}]", header))
+        for name, spec in self.model_textures.items():
+            scene.textures.setdefault(name, spec)
         validate_scene(scene, self)
         return scene
 
@@ -322,13 +330,32 @@ class _Parser:
         line = self.loc.table(f"programs.{name}") or self.loc.key(name, self.loc.table("programs"))
         where = f"program '{name}'"
         spec = self.table(value, where, line)
-        self.check_keys(spec, ("vertex", "fragment"), where, line)
+        self.check_keys(spec, ("vertex", "fragment", "defines"), where, line)
         files = {}
         for stage in ("vertex", "fragment"):
             if stage not in spec:
                 raise self.fail(line, where, f"needs a '{stage}' file, e.g. {stage} = \"shaders/{name}.{stage[:4]}\"")
             files[stage] = self.file(spec[stage], f"{where} {stage}", self.loc.key(stage, line), shaders=True)
-        return ProgramSpec(name, files["vertex"], files["fragment"])
+        defines = self.defines(spec.get("defines", {}), where, self.loc.key("defines", line) if "defines" in spec else line)
+        return ProgramSpec(name, files["vertex"], files["fragment"], defines=defines,
+                           include_dirs=(self.base, *self.shader_dirs))
+
+    def defines(self, value: Any, where: str, line: int | None) -> tuple[tuple[str, str], ...]:
+        """``defines = { NAME = value }``: each a string, a number or a bool, as GLSL text."""
+        table = self.table(value, f"{where} defines", line)
+        out: list[tuple[str, str]] = []
+        for key, raw in table.items():
+            label = f"{where} defines.{key}"
+            if isinstance(raw, float) and not math.isfinite(raw):
+                raise self.fail(line, label, f"must be a finite number, got {raw}")
+            if not isinstance(raw, str | int | float | bool):
+                raise self.fail(line, label, f"must be a string, a number or a bool (a GLSL macro value), got {_show(raw)}")
+            try:
+                out.append((key, define_text(key, raw, label)))
+            except ShaderError as exc:
+                problem = str(exc).removeprefix(f"{label}: ")
+                raise self.fail(line, label, problem) from None
+        return tuple(out)
 
     def texture(self, name: str, value: Any) -> TextureSpec:
         line = self.loc.table(f"textures.{name}") or self.loc.key(name, self.loc.table("textures"))
@@ -392,7 +419,11 @@ class _Parser:
         self.check_keys(raw, _NODE_KEYS, label, anchor)
         if "shape" not in raw:
             raise self.fail(line, label, "needs a shape, e.g. shape = { type = \"sphere\", radius = 1.0 }")
-        node = Node(name=name, shape=self.shape(raw["shape"], label, self.loc.key("shape", anchor)))
+        shape_line = self.loc.key("shape", anchor)
+        node = Node(name=name, shape=self.shape(raw["shape"], label, shape_line))
+        model = self.models.get(node.shape)
+        if model is not None:
+            node.material = _model_material(model)
         if "program" in raw:
             prog = raw["program"]
             if not isinstance(prog, str) or not prog:
@@ -404,8 +435,10 @@ class _Parser:
                 if not isinstance(tex, str):
                     raise self.fail(tline, f"{label} textures.{sampler}", f"must be a texture name, got {_show(tex)}")
                 node.textures[sampler] = tex
-        if "material" in raw:
-            node.material = self.material(raw["material"], label, self.loc.key("material", anchor))
+        if "material" in raw:  # keys it gives override the model's own material
+            node.material = self.material(raw["material"], label, self.loc.key("material", anchor), base=node.material)
+        if model is not None:
+            self.bind_model_textures(node, model, raw["shape"]["file"], label, shape_line)
         if "uniforms" in raw:
             uline = self.loc.key("uniforms", anchor)
             for uname, uval in self.table(raw["uniforms"], f"{label} uniforms", uline).items():
@@ -440,10 +473,12 @@ class _Parser:
         spec = self.table(value, where, line)
         kind = spec.get("type")
         if "type" not in spec:
-            raise self.fail(line, where, f"needs a type, one of {', '.join(SHAPES)}, "
+            raise self.fail(line, where, f"needs a type, one of {', '.join([*SHAPES, _MODEL])}, "
                                          "e.g. shape = { type = \"sphere\", radius = 1.0 }")
+        if kind == _MODEL:
+            return self.model_shape(spec, where, line)
         if kind not in SHAPES:
-            raise self.fail(line, f"{where} type", f"must be one of {', '.join(SHAPES)}, got {_show(kind)}")
+            raise self.fail(line, f"{where} type", f"must be one of {', '.join([*SHAPES, _MODEL])}, got {_show(kind)}")
         params = inspect.signature(SHAPES[kind]).parameters
         valid = ["type", *params]
         self.check_keys(spec, valid, f"{where} ({kind})", line)
@@ -470,11 +505,36 @@ class _Parser:
             self.checked_shapes.add(shape)
         return shape
 
-    def material(self, value: Any, label: str, line: int | None) -> Material:
+    def model_shape(self, spec: dict[str, Any], where: str, line: int | None) -> ShapeSpec:
+        """``{ type = "model", file = "x.obj" }``: the file is read now, so its errors name this line."""
+        self.check_keys(spec, ("type", "file"), f"{where} ({_MODEL})", line)
+        if "file" not in spec:
+            raise self.fail(line, where, 'a model needs a file, e.g. shape = { type = "model", file = "models/bunny.obj" }')
+        path = self.file(spec["file"], f"{where} file", line)
+        shape = ShapeSpec(_MODEL, (("file", str(path)),))
+        if shape not in self.models:
+            try:
+                self.models[shape] = load_model(path)
+            except AssetError as exc:
+                raise self.fail(line, where, str(exc)) from None
+        return shape
+
+    def bind_model_textures(self, node: Node, model: ModelData, file: str, label: str, line: int | None) -> None:
+        """Bind the model's textures to the samplers the node leaves free (the scene's own win)."""
+        for tex in model.textures:
+            if tex.sampler in node.textures:
+                continue
+            if tex.error is not None:
+                raise self.fail(line, f"{label} shape", tex.error)
+            name = f"{file}#{tex.sampler}"
+            self.model_textures[name] = TextureSpec(name, "2d", file=tex.file, image=tex.image)
+            node.textures[tex.sampler] = name
+
+    def material(self, value: Any, label: str, line: int | None, base: Material | None = None) -> Material:
         where = f"{label} material"
         raw = self.table(value, where, line)
         self.check_keys(raw, _MATERIAL_KEYS, where, line)
-        m = Material()
+        m = replace(base) if base is not None else Material()
         for key in ("ambient", "diffuse", "specular", "emissive"):
             if key in raw:
                 setattr(m, key, self.vec3(raw[key], f"{where} {key}", line))
@@ -496,6 +556,7 @@ def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
             return parser.fail(line, f"node '{node.name}'", problem)
         return SceneError(f"{scene.path or scene.name}: node '{node.name}': {problem}")
 
+    specs = {**builtin_programs(), **scene.programs}
     for node in scene.all_nodes():
         if node.name in seen:
             first = parser.node_lines.get(id(scene.find_node(node.name)), (None, None))[0] if parser else None
@@ -513,6 +574,44 @@ def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
                 known = ", ".join(sorted(scene.textures)) or "none (add a [textures.NAME] table)"
                 raise fail(node, f"texture '{sampler}' refers to '{tex}'{_did_you_mean(tex, list(scene.textures))}; "
                                  f"known textures: {known}", key="textures")
+        if node.shape.type == _MODEL:
+            problem = _normal_map_without_texcoords(node, specs.get(node.program), parser)
+            if problem:
+                raise fail(node, problem, key="shape")
+
+
+def _model_material(model: ModelData) -> Material:
+    """The scene's default material with the values the model file gives put in."""
+    given = {k: getattr(model.material, k) for k in _MATERIAL_KEYS if getattr(model.material, k) is not None}
+    return replace(Material(), **given)
+
+
+def _normal_map_without_texcoords(node: Node, program: ProgramSpec | None, parser: _Parser | None) -> str | None:
+    """Why this model node cannot be normal-mapped (it has no texture coordinates), or None."""
+    if "normals_texture" not in node.textures or node.uniforms.get("use_normal_mapping", True) in (False, 0):
+        return None
+    if program is None or not _samples_normal_map(program):
+        return None
+    file = node.shape.kwargs()["file"]
+    model = parser.models.get(node.shape) if parser is not None else None
+    try:
+        model = model or load_model(file)
+    except AssetError as exc:
+        return f"shape: {exc}"
+    if model.has_texcoords:
+        return None
+    return (f"model {file} has no texture coordinates, but program '{node.program}' normal-maps it with "
+            f"normals_texture, which needs them to place the map; give the model UVs (unwrap it in a modeller "
+            f"and re-export), draw it with program = \"phong\", or set uniforms = {{ use_normal_mapping = false }}")
+
+
+def _samples_normal_map(program: ProgramSpec) -> bool:
+    if program.name == "normal_mapping":
+        return True
+    try:
+        return "normals_texture" in program.fragment.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return False
 
 
 def _builtin_data_path(rel: Path) -> Path:

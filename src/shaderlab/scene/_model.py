@@ -13,6 +13,7 @@ from typing import Any, Literal
 
 import numpy as np
 
+from shaderlab.assets import ImageData
 from shaderlab.math import look_at, perspective
 
 __all__ = [
@@ -78,7 +79,10 @@ class Material:
 
 @dataclass(frozen=True)
 class ShapeSpec:
-    """Which mesh a node draws: a built-in shape ``type`` and its keyword parameters."""
+    """Which mesh a node draws: a built-in shape ``type`` and its keyword parameters.
+
+    ``type = "model"`` is a model file: its one parameter ``file`` is the absolute path (a str).
+    """
 
     type: str
     params: tuple[tuple[str, Any], ...] = ()
@@ -89,23 +93,35 @@ class ShapeSpec:
 
 @dataclass(frozen=True)
 class ProgramSpec:
-    """A shader program: a vertex and a fragment file (absolute paths once resolved)."""
+    """A shader program: a vertex and a fragment file (absolute paths once resolved).
+
+    ``defines`` are ``(NAME, VALUE)`` pairs inserted as ``#define NAME VALUE`` after ``#version``
+    (values as GLSL text; booleans are 1 and 0). ``include_dirs`` are searched for ``#include``
+    after the including file's folder and before the built-in library: for a scene file, its
+    folder and then every shader folder it was loaded with.
+    """
 
     name: str
     vertex: Path
     fragment: Path
     builtin: bool = False
+    defines: tuple[tuple[str, str], ...] = ()
+    include_dirs: tuple[Path, ...] = ()
 
 
 @dataclass(frozen=True)
 class TextureSpec:
-    """A 2D texture (``file``) or a cube map (``cube``: a folder or six face files)."""
+    """A 2D texture (``file``) or a cube map (``cube``: a folder or six face files).
+
+    ``image`` is a 2D texture already decoded (and flipped), for images embedded in a model file.
+    """
 
     name: str
     kind: Literal["2d", "cube"]
     file: Path | None = None
     cube_folder: Path | None = None
     cube_faces: tuple[tuple[str, Path], ...] = ()
+    image: ImageData | None = None
 
 
 @dataclass

@@ -1,0 +1,86 @@
+"""The viewer's log: every compile and link message, kept whole, mirrored to stderr.
+
+Pure (no ImGui): the Log panel draws ``LogBuffer.visible(...)``; tests read it directly.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+import time
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import TextIO
+
+from shaderlab.shaders import Diagnostic
+
+__all__ = ["SEVERITIES", "LogBuffer", "LogEntry", "line_severity"]
+
+SEVERITIES = ("error", "warning", "info")
+_HEAD = re.compile(r"^(?:\S.*?:\d+(?::\d+)?: )?(error|warning|info)\b")
+
+
+def line_severity(line: str) -> str | None:
+    """The severity a ``path:line:col: severity: message`` line announces, None for other lines
+    (the source line and caret under a message)."""
+    m = _HEAD.match(line)
+    return m.group(1) if m else None
+
+
+@dataclass(frozen=True)
+class LogEntry:
+    """One message: its severity, its full text (message, source line, caret) and when."""
+
+    severity: str
+    text: str
+    time: float = field(default_factory=time.time)
+
+    @property
+    def first_line(self) -> str:
+        return self.text.split("\n", 1)[0]
+
+
+class LogBuffer:
+    """All messages of a session, oldest first, never truncated; each one also written to
+    ``stream`` (stderr) as it arrives, so a terminal or a test sees exactly what the Log shows."""
+
+    def __init__(self, stream: TextIO | None = None) -> None:
+        self.entries: list[LogEntry] = []
+        self._stream = stream if stream is not None else sys.stderr
+
+    def add(self, severity: str, text: str) -> LogEntry:
+        if severity not in SEVERITIES:
+            raise ValueError(f"severity must be one of {SEVERITIES}, got {severity!r}")
+        entry = LogEntry(severity, text.rstrip("\n"))
+        self.entries.append(entry)
+        try:
+            self._stream.write(entry.text + "\n")
+            self._stream.flush()
+        except (OSError, ValueError):  # a closed stderr must not take the viewer down
+            pass
+        return entry
+
+    def add_diagnostics(self, diagnostics: Iterable[Diagnostic], text: str) -> None:
+        """Log a compile result: ``text`` is its formatted form; the worst severity wins."""
+        severities = {d.severity for d in diagnostics}
+        worst = next((s for s in SEVERITIES if s in severities), "info")
+        self.add(worst, text)
+
+    def clear(self) -> None:
+        self.entries.clear()
+
+    def counts(self) -> dict[str, int]:
+        out = dict.fromkeys(SEVERITIES, 0)
+        for entry in self.entries:
+            out[entry.severity] += 1
+        return out
+
+    def visible(self, text_filter: str = "", severities: Iterable[str] = SEVERITIES) -> list[LogEntry]:
+        """Entries of the given severities whose text contains ``text_filter`` (case-insensitive)."""
+        wanted = set(severities)
+        needle = text_filter.lower()
+        return [e for e in self.entries if e.severity in wanted and needle in e.text.lower()]
+
+    def as_text(self, entries: Iterable[LogEntry] | None = None) -> str:
+        """What Copy puts on the clipboard."""
+        return "\n".join(e.text for e in (self.entries if entries is None else entries))

@@ -1,0 +1,138 @@
+"""Which widget each uniform gets, and keeping widget values across reloads. Pure (no ImGui).
+
+The Uniforms panel shows every active uniform of a node's program that the renderer does not set
+itself; its GLSL type picks the widget. Edited values live in ``node.uniforms`` (where the renderer
+reads scene uniforms too), so a headless render of the same scene gets the same values.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from shaderlab.conventions import renderer_uniforms
+from shaderlab.scene import Node
+
+__all__ = ["UniformWidgets", "WidgetSpec", "initial_value", "slider_range", "widget_for"]
+
+_RENDERER_SET = frozenset(renderer_uniforms())
+_VEC = {"vec2": 2, "vec3": 3, "vec4": 4, "dvec2": 2, "dvec3": 3, "dvec4": 4}
+_IVEC = {"ivec2": 2, "ivec3": 3, "ivec4": 4, "uvec2": 2, "uvec3": 3, "uvec4": 4}
+_BVEC = {"bvec2": 2, "bvec3": 3, "bvec4": 4}
+
+
+@dataclass(frozen=True)
+class WidgetSpec:
+    """``kind``: slider_float, slider_int, checkbox, drag_float, drag_int, colour, matrix,
+    sampler or readonly; ``components`` for the vector kinds; ``type_name`` the GLSL type."""
+
+    kind: str
+    type_name: str
+    components: int = 1
+
+    @property
+    def editable(self) -> bool:
+        return self.kind not in ("matrix", "sampler", "readonly")
+
+
+def widget_for(name: str, type_name: str, array_length: int = 1) -> WidgetSpec | None:
+    """The widget for a uniform, or None when the renderer sets it (matrices, camera, light,
+    material, ``has_*`` flags and ``use_normal_mapping``, which the Scene panel edits)."""
+    if name in _RENDERER_SET or name.startswith("has_"):
+        return None
+    if type_name.startswith("sampler"):
+        return WidgetSpec("sampler", type_name)
+    if array_length > 1 or "[" in type_name:
+        return WidgetSpec("readonly", type_name)
+    if type_name.startswith(("mat", "dmat")):
+        return WidgetSpec("matrix", type_name)
+    if type_name in ("float", "double"):
+        return WidgetSpec("slider_float", type_name)
+    if type_name in ("int", "uint"):
+        return WidgetSpec("slider_int", type_name)
+    if type_name == "bool":
+        return WidgetSpec("checkbox", type_name)
+    lowered = name.lower()
+    if type_name in _VEC:
+        n = _VEC[type_name]
+        if n in (3, 4) and ("colour" in lowered or "color" in lowered):
+            return WidgetSpec("colour", type_name, n)
+        return WidgetSpec("drag_float", type_name, n)
+    if type_name in _IVEC:
+        return WidgetSpec("drag_int", type_name, _IVEC[type_name])
+    if type_name in _BVEC:
+        return WidgetSpec("drag_int", type_name, _BVEC[type_name])
+    return WidgetSpec("readonly", type_name)
+
+
+def slider_range(kind: str, value: float) -> tuple[float, float]:
+    """A stable slider range around a starting value: [0, 1] for floats (ints [0, 10]), widened to
+    twice the value when it lies outside. Ctrl+click on a slider types any value."""
+    if kind == "slider_int":
+        lo, hi = 0.0, 10.0
+    else:
+        lo, hi = 0.0, 1.0
+    if value < lo:
+        lo = 2.0 * value
+    if value > hi:
+        hi = 2.0 * value
+    return lo, hi
+
+
+def initial_value(spec: WidgetSpec, current: Any) -> Any:
+    """A widget value from the driver's current value (GLSL initializers included)."""
+    if spec.kind == "checkbox":
+        return bool(current)
+    if spec.kind == "slider_int":
+        return int(current)
+    if spec.kind == "slider_float":
+        return float(current)
+    if spec.kind in ("drag_float", "colour"):
+        return [float(v) for v in current]
+    if spec.kind == "drag_int":
+        return [int(v) for v in current]
+    return current
+
+
+class UniformWidgets:
+    """Remembers the GLSL type each widget-set uniform had, so a reload keeps values while name
+    and type stay, and drops a value whose uniform changed type (a float that became a vec3)."""
+
+    def __init__(self) -> None:
+        self._types: dict[tuple[str, str], str] = {}
+
+    def specs(self, uniforms: Mapping[str, tuple[str, int]]) -> list[tuple[str, WidgetSpec]]:
+        """Widgets for ``uniforms`` (name -> (type name, array length)), sorted by name."""
+        out = []
+        for name in sorted(uniforms):
+            type_name, length = uniforms[name]
+            spec = widget_for(name, type_name, length)
+            if spec is not None:
+                out.append((name, spec))
+        return out
+
+    def set(self, node: Node, name: str, spec: WidgetSpec, value: Any) -> None:
+        """Store a widget's value on the node, as the renderer expects it."""
+        if spec.kind in ("drag_float", "colour"):
+            node.uniforms[name] = tuple(float(v) for v in value)
+        elif spec.kind == "drag_int":
+            node.uniforms[name] = tuple(int(v) for v in value)
+        else:
+            node.uniforms[name] = value
+        self._types[(node.name, name)] = spec.type_name
+
+    def reconcile(self, node: Node, uniforms: Mapping[str, tuple[str, int]]) -> list[str]:
+        """After the node's program recompiled: drop widget values whose uniform has another type
+        now. A uniform that is merely absent keeps its value (drivers strip unused uniforms, and
+        the next edit may use it again). Returns the names dropped."""
+        dropped = []
+        for (node_name, name), type_name in list(self._types.items()):
+            if node_name != node.name:
+                continue
+            now = uniforms.get(name)
+            if now is not None and now[0] != type_name:
+                node.uniforms.pop(name, None)
+                del self._types[(node_name, name)]
+                dropped.append(name)
+        return dropped

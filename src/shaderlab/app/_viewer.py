@@ -1,0 +1,321 @@
+"""The interactive viewer: window, camera, live reload and the ImGui panels around one Renderer.
+
+It draws through the same Renderer as ``shaderlab render`` into the same kind of offscreen target,
+then presents that to the window, so an F12 screenshot equals a headless render of the same view.
+User mistakes never end it: a failed compile keeps the last good program drawing, puts every
+diagnostic in the Log (and on stderr) and shows a red banner until the next good save.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+from imgui_bundle import imgui
+
+import glfw  # isort: skip  (after imgui_bundle, see _window)
+import moderngl
+
+from shaderlab.app._camera import CameraController, MoveInput
+from shaderlab.app._log import LogBuffer
+from shaderlab.app._uniform_widgets import UniformWidgets
+from shaderlab.app._watcher import FileWatcher
+from shaderlab.app._window import Window
+from shaderlab.errors import ShaderError, ShaderlabError
+from shaderlab.gl import Presenter, Program, describe_context
+from shaderlab.render import FrameStats, Offscreen, Renderer, save_png
+from shaderlab.scene import Scene
+
+__all__ = ["SCREENSHOT_DIR", "Viewer", "ViewerState"]
+
+log = logging.getLogger(__name__)
+
+SCREENSHOT_DIR = Path("shaderlab-out")
+POLYGON_MODES = ("fill", "line", "point")
+
+
+@dataclass
+class ViewerState:
+    """What the panels show and edit, apart from the scene itself."""
+
+    show_gui: bool = True
+    show_log: bool = True
+    show_help: bool = False
+    polygon_mode: str = "fill"
+    selected: str | None = None  # node name
+    errors: dict[str, ShaderError] = field(default_factory=dict)  # program -> its latest failure
+    frame_ms: float = 0.0
+    stats: FrameStats = field(default_factory=FrameStats)
+    log_filter: str = ""
+    log_severities: dict[str, bool] = field(default_factory=lambda: {"error": True, "warning": True, "info": True})
+    log_seen: int = 0
+
+
+class Viewer:
+    """``Viewer(scene).run()`` opens the window and returns the exit status when it closes."""
+
+    def __init__(self, scene: Scene, *, stream: TextIO | None = None, size: tuple[int, int] | None = None) -> None:
+        self.scene = scene
+        self.log = LogBuffer(stream)
+        # Start on the first node that is not the skybox: the thing the shader is being written for.
+        nodes = scene.all_nodes()
+        subject = next((n for n in nodes if n.program != "skybox"), nodes[0] if nodes else None)
+        self.state = ViewerState(selected=subject.name if subject else None)
+        self.window = Window(f"shaderlab - {scene.name}", size or scene.render.size)
+        self.ctx = moderngl.create_context(require=410)
+        self.log.add("info", f"OpenGL: {describe_context(self.ctx)}")
+        self.renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
+        self.presenter = Presenter(self.ctx)
+        self.camera = CameraController(scene.camera)
+        self.widgets = UniformWidgets()
+        self.watcher = FileWatcher()
+        self._target: Offscreen | None = None
+        self._drag_from: tuple[float, float] | None = None
+        self._screenshots = 0
+        self._screenshot_requested = False
+        self._imgui_ready = False
+        self._setup_imgui()
+        for name, prog in self.renderer.programs.items():
+            self._log_compile(name, prog, None)
+        self._watch_program_files()
+
+    # -- setup --------------------------------------------------------------------------------
+
+    def _report(self, message: str) -> None:
+        self.log.add("warning", message)
+
+    def _setup_imgui(self) -> None:
+        imgui.create_context()
+        io = imgui.get_io()
+        io.set_ini_filename(None)  # never write imgui.ini into the user's folder
+        # No keyboard navigation: with it, a focused panel captures every key and R would stop
+        # reloading; without it ImGui claims the keyboard only while a widget is being edited.
+        scale = glfw.get_window_content_scale(self.window.handle)[0] or 1.0
+        imgui.get_style().font_scale_dpi = float(scale)
+        imgui.style_colors_dark()
+        imgui.backends.glfw_init_for_opengl(self.window.address, True)
+        imgui.backends.opengl3_init("#version 410")
+        self._imgui_ready = True
+
+    def _watch_program_files(self) -> None:
+        files: set[Path] = set()
+        for prog in self.renderer.programs.values():
+            files.update(_program_files(prog))
+        self.watcher.watch(files)
+
+    # -- reload and logging -------------------------------------------------------------------
+
+    def _log_compile(self, name: str, prog: Program, before: int | None) -> None:
+        """Log a program's latest compile: its failure, or (on success) its warnings."""
+        if prog.error is not None:
+            self.state.errors[name] = prog.error
+            keeps = "keeps drawing its last good version" if prog.ok else "draws with 'fallback' until it compiles"
+            self.log.add_diagnostics(prog.error.diagnostics or [], f"{prog.error}\n(program '{name}' {keeps})")
+            return
+        self.state.errors.pop(name, None)
+        if before is not None and prog.generation != before:
+            self.log.add("info", f"program '{name}' reloaded (generation {prog.generation})")
+        if prog.warnings:  # the driver's warnings and the interface checks, with source lines
+            self.log.add_diagnostics(prog.warnings, prog.format_warnings())
+
+    def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False) -> None:
+        """Recompile programs (all, or ``names``); failures keep their last good version."""
+        for name in list(names if names is not None else self.renderer.programs):
+            prog = self.renderer.programs[name]
+            before = prog.generation
+            had_error = prog.error is not None
+            prog.reload(only_if_changed=only_if_changed)
+            if prog.generation != before or prog.error is not None or had_error or not only_if_changed:
+                self._log_compile(name, prog, before)
+            if prog.generation != before:
+                uniforms = {n: (u.type_name.split("[")[0], u.array_length) for n, u in prog.uniforms.items()}
+                for node in self.scene.all_nodes():
+                    if node.program == name:
+                        for dropped in self.widgets.reconcile(node, uniforms):
+                            self.log.add("info", f"node '{node.name}': uniform '{dropped}' changed type; its value was reset")
+        self._watch_program_files()
+
+    def _reload_changed_files(self) -> bool:
+        changed = self.watcher.poll()
+        if not changed:
+            return False
+        names = [n for n, p in self.renderer.programs.items() if changed & _program_files(p)]
+        if names:
+            self.reload(names, only_if_changed=True)
+        return True
+
+    def banner(self) -> str | None:
+        """The red banner's text: the first error's file:line, or None when everything compiles."""
+        for name, err in self.state.errors.items():
+            first = next((d for d in err.diagnostics if d.severity == "error"), None)
+            if first is not None and first.file:
+                where = f"{first.file}:{first.line}" if first.line else first.file
+                return f"{name}: {where}: {first.message.splitlines()[0]}"
+            return f"{name}: {str(err).splitlines()[0]}"
+        return None
+
+    # -- input --------------------------------------------------------------------------------
+
+    def _handle_keys(self, keys: list[tuple[int, int]]) -> None:
+        io = imgui.get_io()
+        for key, _mods in keys:
+            typing = io.want_text_input
+            if key == glfw.KEY_ESCAPE and not typing:
+                self.window.close()
+            elif key == glfw.KEY_F1:
+                self.state.show_help = not self.state.show_help
+            elif key == glfw.KEY_F2:
+                self.state.show_gui = not self.state.show_gui
+            elif key == glfw.KEY_F3:
+                self.state.show_log = not self.state.show_log
+            elif key == glfw.KEY_F11:
+                self.window.toggle_fullscreen()
+            elif key == glfw.KEY_F12:
+                self._screenshot_requested = True  # taken after this frame's 3D view is drawn
+            elif typing or io.want_capture_keyboard:
+                continue
+            elif key == glfw.KEY_R:
+                self.log.add("info", "reloading every program (R)")
+                self.reload()
+            elif key == glfw.KEY_HOME:
+                self.camera.reset()
+            elif key == glfw.KEY_O:
+                self.camera.orbit = not self.camera.orbit
+                self.log.add("info", f"camera: {'orbit' if self.camera.orbit else 'fly'} mode")
+
+    def _move_input(self, scroll: float) -> MoveInput:
+        io = imgui.get_io()
+        win = self.window
+        look = (0.0, 0.0)
+        if win.mouse_down(0):
+            pos = win.cursor()
+            if self._drag_from is None:
+                # A drag that starts over a panel belongs to ImGui for its whole length.
+                self._drag_from = pos if not io.want_capture_mouse else (float("nan"), 0.0)
+            elif self._drag_from[0] == self._drag_from[0]:  # not NaN
+                look = (pos[0] - self._drag_from[0], pos[1] - self._drag_from[1])
+                self._drag_from = pos
+        else:
+            self._drag_from = None
+        move = MoveInput(look=look, wheel=0.0 if io.want_capture_mouse else scroll)
+        if not io.want_capture_keyboard:
+            def axis(plus: int, minus: int) -> float:
+                return float(win.key_down(plus)) - float(win.key_down(minus))
+
+            move.forward = axis(glfw.KEY_W, glfw.KEY_S)
+            move.right = axis(glfw.KEY_D, glfw.KEY_A)
+            move.up = axis(glfw.KEY_E, glfw.KEY_Q)
+            move.fast = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
+            move.slow = win.key_down(glfw.KEY_LEFT_CONTROL) or win.key_down(glfw.KEY_RIGHT_CONTROL)
+        return move
+
+    # -- frames -------------------------------------------------------------------------------
+
+    def _target_for(self, size: tuple[int, int]) -> Offscreen:
+        if self._target is None or self._target.size != size:
+            if self._target is not None:
+                self._target.release()
+            self._target = Offscreen(self.ctx, size, texture=True)
+        return self._target
+
+    def draw_scene(self, size: tuple[int, int]) -> Offscreen:
+        """Render the 3D view (no GUI) at ``size`` into the offscreen target."""
+        target = self._target_for(size)
+        ctx = self.ctx
+        ctx.wireframe = self.state.polygon_mode == "line"
+        mode = moderngl.POINTS if self.state.polygon_mode == "point" else moderngl.TRIANGLES
+        ctx.point_size = 3.0
+        try:
+            self.state.stats = self.renderer.draw(target.framebuffer, self.camera.camera(), mode=mode)
+        except ShaderlabError as exc:  # a texture or shape added from the panels that fails to load
+            self.log.add("error", str(exc))
+        finally:
+            ctx.wireframe = False
+        return target
+
+    def save_screenshot(self) -> Path | None:
+        """F12: the 3D view at framebuffer size as a new PNG under shaderlab-out/ (never overwriting)."""
+        if self._target is None:
+            return None
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        while True:
+            self._screenshots += 1
+            path = SCREENSHOT_DIR / f"{self.scene.name}-{stamp}-{self._screenshots}.png"
+            if not path.exists():
+                break
+        try:
+            save_png(self._target.read(), path)
+        except OSError as exc:
+            self.log.add("error", f"cannot save screenshot {path}: {exc.strerror or exc}")
+            return None
+        self.log.add("info", f"screenshot saved: {path.resolve()}")
+        return path
+
+    def frame(self) -> bool:
+        """One frame; False when the window is minimized (nothing drawn)."""
+        from shaderlab.app import _panels
+
+        start = time.perf_counter()
+        events = self.window.take_events()
+        self._reload_changed_files()
+        size = self.window.framebuffer_size
+        if size[0] == 0 or size[1] == 0:
+            return False
+        imgui.backends.opengl3_new_frame()
+        imgui.backends.glfw_new_frame()
+        imgui.new_frame()
+        self._handle_keys(events.keys_pressed)
+        self.camera.update(self.state.frame_ms / 1000.0 if self.state.frame_ms else 1.0 / 60.0, self._move_input(events.scroll))
+        target = self.draw_scene(size)
+        if self._screenshot_requested:
+            self._screenshot_requested = False
+            self.save_screenshot()
+        _panels.draw(self)
+        imgui.render()
+        self.presenter.present(target.color, size)  # type: ignore[arg-type]
+        imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
+        self.window.swap()
+        elapsed = (time.perf_counter() - start) * 1000.0
+        self.state.frame_ms = elapsed if not self.state.frame_ms else 0.9 * self.state.frame_ms + 0.1 * elapsed
+        return True
+
+    def run(self, *, max_frames: int | None = None, on_frame: Callable[[Viewer, int], None] | None = None) -> int:
+        """The main loop until Esc or the window closes; returns the exit status (0)."""
+        frames = 0
+        try:
+            while not self.window.should_close():
+                self.window.poll()
+                if not self.frame():
+                    self.window.poll(0.05)  # minimized: idle, but keep watching files
+                    continue
+                frames += 1
+                if on_frame is not None:
+                    on_frame(self, frames)
+                if max_frames is not None and frames >= max_frames:
+                    break
+        finally:
+            self.close()
+        return 0
+
+    def close(self) -> None:
+        self.watcher.stop()
+        if self._imgui_ready:
+            imgui.backends.opengl3_shutdown()
+            imgui.backends.glfw_shutdown()
+            imgui.destroy_context()
+            self._imgui_ready = False
+        if self._target is not None:
+            self._target.release()
+            self._target = None
+        self.renderer.release()
+        self.presenter.release()
+        self.window.destroy()
+
+
+def _program_files(prog: Program) -> set[Path]:
+    """Both main files and every file they include, as the last compile read them."""
+    return {Path(f).resolve() for f in (prog.source_files or prog.files)}

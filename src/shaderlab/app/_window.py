@@ -1,0 +1,162 @@
+"""The glfw window: an OpenGL 4.1 core context, input callbacks, fullscreen, HiDPI sizes.
+
+imgui_bundle is imported before glfw on purpose: it points the glfw package at its own libglfw,
+so the window and ImGui's glfw backend use the same library.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import logging
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from imgui_bundle import imgui  # noqa: F401  (before glfw: see the module docstring)
+
+import glfw  # isort: skip
+
+from shaderlab.errors import ShaderlabError
+
+__all__ = ["Window", "WindowEvents"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class WindowEvents:
+    """Input gathered by callbacks between two frames."""
+
+    keys_pressed: list[tuple[int, int]] = field(default_factory=list)  # (key, mods)
+    scroll: float = 0.0
+    resized: bool = False
+
+
+class Window:
+    """A glfw window with a current OpenGL 4.1 core context.
+
+    Our callbacks are installed before ImGui's backend, which chains them, so both see every
+    event; ``take_events()`` hands what arrived since the last frame to the viewer.
+    """
+
+    def __init__(self, title: str, size: tuple[int, int]) -> None:
+        if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+            raise ShaderlabError(
+                "no display: DISPLAY is not set, so no window can open. Run shaderlab view on a desktop, "
+                "under Xvfb (xvfb-run shaderlab view ...), or render headless with shaderlab render"
+            )
+        glfw.set_error_callback(lambda code, text: log.debug("glfw error %s: %s", code, text))
+        if not glfw.init():
+            raise ShaderlabError("glfw could not initialise the display; is the X server reachable (DISPLAY)?")
+        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 4)
+        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 1)
+        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+        glfw.window_hint(glfw.SCALE_TO_MONITOR, True)
+        self.handle = glfw.create_window(size[0], size[1], title, None, None)
+        if not self.handle:
+            glfw.terminate()
+            raise ShaderlabError(
+                "could not open an OpenGL 4.1 core window; the display's driver may be too old "
+                "(on Debian without a GPU: apt-get install -y libgl1-mesa-dri libglx-mesa0)"
+            )
+        glfw.make_context_current(self.handle)
+        glfw.swap_interval(1)
+        self.events = WindowEvents()
+        self._windowed: tuple[int, int, int, int] | None = None
+        glfw.set_key_callback(self.handle, self._on_key)
+        glfw.set_scroll_callback(self.handle, self._on_scroll)
+        glfw.set_framebuffer_size_callback(self.handle, self._on_resize)
+
+    # -- callbacks ----------------------------------------------------------------------------
+
+    def _on_key(self, _win: object, key: int, _scancode: int, action: int, mods: int) -> None:
+        if action == glfw.PRESS:
+            self.events.keys_pressed.append((key, mods))
+
+    def _on_scroll(self, _win: object, _dx: float, dy: float) -> None:
+        self.events.scroll += dy
+
+    def _on_resize(self, _win: object, _w: int, _h: int) -> None:
+        self.events.resized = True
+
+    def take_events(self) -> WindowEvents:
+        events, self.events = self.events, WindowEvents()
+        return events
+
+    # -- state --------------------------------------------------------------------------------
+
+    @property
+    def address(self) -> int:
+        """The GLFWwindow pointer, for ImGui's C++ backend."""
+        value = ctypes.cast(self.handle, ctypes.c_void_p).value
+        assert value is not None  # a created window always has one
+        return value
+
+    @property
+    def framebuffer_size(self) -> tuple[int, int]:
+        """Pixels to render (on HiDPI screens larger than the window size); (0, 0) when minimized."""
+        w, h = glfw.get_framebuffer_size(self.handle)
+        return int(w), int(h)
+
+    @property
+    def window_size(self) -> tuple[int, int]:
+        w, h = glfw.get_window_size(self.handle)
+        return int(w), int(h)
+
+    def should_close(self) -> bool:
+        return bool(glfw.window_should_close(self.handle))
+
+    def close(self) -> None:
+        glfw.set_window_should_close(self.handle, True)
+
+    def key_down(self, key: int) -> bool:
+        return glfw.get_key(self.handle, key) == glfw.PRESS
+
+    def mouse_down(self, button: int = 0) -> bool:
+        return glfw.get_mouse_button(self.handle, button) == glfw.PRESS
+
+    def cursor(self) -> tuple[float, float]:
+        x, y = glfw.get_cursor_pos(self.handle)
+        return float(x), float(y)
+
+    def set_title(self, title: str) -> None:
+        glfw.set_window_title(self.handle, title)
+
+    def toggle_fullscreen(self) -> None:
+        if self._windowed is None:
+            monitor = glfw.get_primary_monitor()
+            mode = glfw.get_video_mode(monitor) if monitor else None
+            if not monitor or mode is None:
+                log.warning("no monitor to go fullscreen on")
+                return
+            x, y = glfw.get_window_pos(self.handle)
+            w, h = self.window_size
+            self._windowed = (x, y, w, h)
+            glfw.set_window_monitor(self.handle, monitor, 0, 0, mode.size.width, mode.size.height, mode.refresh_rate)
+        else:
+            x, y, w, h = self._windowed
+            self._windowed = None
+            glfw.set_window_monitor(self.handle, None, x, y, w, h, 0)  # type: ignore[arg-type]
+
+    def swap(self) -> None:
+        glfw.swap_buffers(self.handle)
+
+    @staticmethod
+    def poll(timeout: float | None = None) -> None:
+        """Process pending events; with ``timeout``, wait up to that long for one (minimized)."""
+        if timeout is None:
+            glfw.poll_events()
+        else:
+            glfw.wait_events_timeout(timeout)
+
+    @staticmethod
+    def now() -> float:
+        return float(glfw.get_time())
+
+    def destroy(self) -> None:
+        glfw.destroy_window(self.handle)
+        glfw.terminate()
+
+
+KeyHandler = Callable[[int, int], None]

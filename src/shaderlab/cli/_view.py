@@ -1,0 +1,35 @@
+"""``view``: the interactive viewer, with live reload."""
+
+from __future__ import annotations
+
+import argparse
+
+from shaderlab.cli._common import add_common_flags, add_scene_arguments, load_scene_from_args
+from shaderlab.errors import ShaderlabError
+
+__all__ = ["register"]
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    view = sub.add_parser("view", help="open the interactive viewer (live reload, Log, uniform controls)")
+    add_scene_arguments(view)
+    add_common_flags(view, top=False)
+    view.set_defaults(run=cmd_view)
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    scene = load_scene_from_args(args)
+    try:
+        from shaderlab.app import Viewer
+    except ImportError as exc:
+        if (exc.name or "").split(".")[0] not in _VIEW_EXTRA:
+            raise  # a bug in shaderlab, not a missing extra
+        raise ShaderlabError(
+            f"the viewer needs the 'view' extra, and {exc.name} is missing: pip install 'shaderlab[view]' "
+            "(or make run, which installs it)"
+        ) from None
+    return Viewer(scene).run()
+
+
+# Modules of the 'view' extra (imgui_bundle brings its own libglfw for the glfw package).
+_VIEW_EXTRA = ("glfw", "imgui_bundle", "watchdog")

@@ -1,0 +1,191 @@
+"""The viewer's pure parts without a window: camera, uniform widgets, the log, the file watcher."""
+
+from __future__ import annotations
+
+import io
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shaderlab.app._camera import CameraController, MoveInput
+from shaderlab.app._log import LogBuffer, line_severity
+from shaderlab.app._uniform_widgets import UniformWidgets, initial_value, slider_range, widget_for
+from shaderlab.scene import Camera, Node, ShapeSpec
+
+# -- camera ----------------------------------------------------------------------------------
+
+
+def test_camera_starts_at_the_scene_camera():
+    home = Camera(position=(3.0, 4.0, 5.0), target=(1.0, 0.0, 0.0), fov_y=60.0)
+    cam = CameraController(home).camera()
+    assert np.allclose(cam.position, home.position) and np.allclose(cam.target, home.target)
+    assert cam.fov_y == 60.0 and np.allclose(cam.up, (0.0, 1.0, 0.0))
+
+
+def test_wasd_moves_along_the_view_with_shift_and_ctrl():
+    c = CameraController(Camera(position=(0.0, 0.0, 6.0)), speed=2.0)
+    c.update(0.5, MoveInput(forward=1.0))
+    assert np.allclose(c.position, (0.0, 0.0, 5.0))  # 2 units/s for 0.5 s toward -z
+    c.update(0.5, MoveInput(right=1.0, fast=True))
+    assert np.allclose(c.position, (4.0, 0.0, 5.0))  # x4
+    c.update(1.0, MoveInput(up=-1.0, slow=True))
+    assert np.allclose(c.position, (4.0, -0.5, 5.0))  # x0.25, Q is down
+
+
+def test_drag_turns_the_view_and_pitch_stays_below_the_pole():
+    c = CameraController(Camera(position=(0.0, 0.0, 6.0)), sensitivity=0.01)
+    c.update(0.0, MoveInput(look=(math.pi / 2 / 0.01, 0.0)))  # quarter turn to the right
+    assert np.allclose(c.forward, (1.0, 0.0, 0.0), atol=1e-9)
+    c.update(0.0, MoveInput(look=(0.0, -1e6)))  # far up
+    assert math.degrees(c.pitch) == pytest.approx(89.0)
+    assert np.isfinite(c.camera().view_matrix()).all()
+
+
+def test_orbit_keeps_the_target_and_distance_and_wheel_zooms():
+    c = CameraController(Camera(position=(0.0, 0.0, 6.0)), orbit=True)
+    c.update(0.0, MoveInput(look=(100.0, 40.0)))
+    assert np.allclose(c.target, (0.0, 0.0, 0.0), atol=1e-9)
+    assert np.linalg.norm(c.position) == pytest.approx(6.0)
+    c.update(0.0, MoveInput(wheel=1.0))
+    assert np.linalg.norm(c.position) == pytest.approx(5.4)
+
+
+def test_reset_returns_home_and_other_up_axes_work():
+    home = Camera(position=(0.0, -6.0, 0.0), target=(0.0, 0.0, 0.0), up=(0.0, 0.0, 1.0))
+    c = CameraController(home)
+    assert np.allclose(c.forward, (0.0, 1.0, 0.0))
+    c.update(1.0, MoveInput(forward=1.0, look=(50.0, 20.0)))
+    c.reset()
+    cam = c.camera()
+    assert np.allclose(cam.position, home.position) and np.allclose(cam.target, home.target, atol=1e-9)
+    c.update(1.0, MoveInput(up=1.0))
+    assert np.allclose(c.position, (0.0, -6.0, 2.0))  # E moves along the scene's up (+z here)
+
+
+# -- uniform widgets -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name, type_name, kind, components", [
+    ("strength", "float", "slider_float", 1),
+    ("count", "int", "slider_int", 1),
+    ("enabled", "bool", "checkbox", 1),
+    ("offset", "vec2", "drag_float", 2),
+    ("direction", "vec3", "drag_float", 3),
+    ("tint_colour", "vec3", "colour", 3),
+    ("baseColor", "vec4", "colour", 4),
+    ("plane", "vec4", "drag_float", 4),
+    ("cells", "ivec2", "drag_int", 2),
+    ("custom_matrix", "mat4", "matrix", 1),
+    ("noise_texture", "sampler2D", "sampler", 1),
+])
+def test_widget_by_glsl_type(name, type_name, kind, components):
+    spec = widget_for(name, type_name)
+    assert spec is not None and (spec.kind, spec.components) == (kind, components)
+
+
+@pytest.mark.parametrize("name", ["vertex_model_to_world", "light_position", "camera_position", "diffuse_colour",
+                                  "shininess_value", "ambient", "has_diffuse_texture", "use_normal_mapping"])
+def test_renderer_set_uniforms_get_no_widget(name):
+    assert widget_for(name, "vec3") is None
+
+
+def test_arrays_are_read_only():
+    assert widget_for("weights", "float", 4).kind == "readonly"
+
+
+def test_slider_ranges_and_initial_values():
+    assert slider_range("slider_float", 0.5) == (0.0, 1.0)
+    assert slider_range("slider_float", 3.0) == (0.0, 6.0)
+    assert slider_range("slider_float", -2.0) == (-4.0, 1.0)
+    assert slider_range("slider_int", 4) == (0.0, 10.0)
+    assert initial_value(widget_for("v", "vec3"), (1, 2, 3)) == [1.0, 2.0, 3.0]
+    assert initial_value(widget_for("on", "bool"), 1) is True
+
+
+def test_widget_values_survive_a_reload_while_name_and_type_stay():
+    node = Node(name="n", shape=ShapeSpec("sphere"))
+    widgets = UniformWidgets()
+    spec = widget_for("strength", "float")
+    widgets.set(node, "strength", spec, 0.25)
+    widgets.set(node, "tint_colour", widget_for("tint_colour", "vec3"), [1.0, 0.5, 0.0])
+    assert node.uniforms == {"strength": 0.25, "tint_colour": (1.0, 0.5, 0.0)}
+    # Same types after a recompile: kept. A uniform the driver stripped: kept too.
+    assert widgets.reconcile(node, {"strength": ("float", 1)}) == []
+    assert node.uniforms["tint_colour"] == (1.0, 0.5, 0.0)
+    # strength became a vec3: its old value would not fit, so it is dropped.
+    assert widgets.reconcile(node, {"strength": ("vec3", 1), "tint_colour": ("vec3", 1)}) == ["strength"]
+    assert "strength" not in node.uniforms and node.uniforms["tint_colour"] == (1.0, 0.5, 0.0)
+
+
+# -- log ------------------------------------------------------------------------------------
+
+
+def test_log_keeps_everything_mirrors_to_stderr_and_filters():
+    stream = io.StringIO()
+    log = LogBuffer(stream)
+    text = "a.frag:7:10: error: `x' undeclared\n    vec3 n = x;\n             ^"
+    log.add("error", text)
+    for i in range(2000):
+        log.add("info", f"message {i}")
+    assert len(log.entries) == 2001  # never truncated
+    assert stream.getvalue().startswith(text + "\n")
+    assert [e.text for e in log.visible("undeclared")] == [text]
+    assert len(log.visible(severities=["error"])) == 1
+    assert log.counts() == {"error": 1, "warning": 0, "info": 2000}
+    assert log.as_text(log.visible("message 1999")) == "message 1999"
+    log.clear()
+    assert log.entries == []
+
+
+def test_line_severity_colours_message_lines_only():
+    assert line_severity("a.frag:7:10: error: x") == "error"
+    assert line_severity("/p/b.vert:3: warning: unused") == "warning"
+    assert line_severity("error: linking failed") == "error"
+    assert line_severity("    vec3 n = x;") is None
+
+
+# -- file watcher ----------------------------------------------------------------------------
+
+
+def _wait(watcher, timeout: float = 5.0) -> set[Path]:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        got = watcher.poll()
+        if got:
+            return got
+        time.sleep(0.02)
+    return set()
+
+
+def test_watcher_sees_writes_renames_and_recreation(tmp_path):
+    from shaderlab.app._watcher import FileWatcher
+
+    a, other = tmp_path / "a.frag", tmp_path / "other.txt"
+    a.write_text("1")
+    watcher = FileWatcher(debounce=0.05)
+    try:
+        watcher.watch([a])
+        other.write_text("not watched")
+        time.sleep(0.2)
+        assert watcher.poll() == set()
+        a.write_text("2")  # in place
+        assert _wait(watcher) == {a.resolve()}
+        swap = tmp_path / ".a.frag.tmp"  # write a new file, rename it over (vim, VS Code)
+        swap.write_text("3")
+        swap.replace(a)
+        assert _wait(watcher) == {a.resolve()}
+        a.unlink()  # deleted, then recreated
+        time.sleep(0.1)
+        a.write_text("4")
+        assert a.resolve() in _wait(watcher)
+        # A burst of writes is reported once, after it goes quiet.
+        for i in range(10):
+            a.write_text(str(i))
+        assert _wait(watcher) == {a.resolve()}
+        time.sleep(0.2)
+        assert watcher.poll() == set()
+    finally:
+        watcher.stop()

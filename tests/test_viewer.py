@@ -1,0 +1,266 @@
+"""The viewer driven as a person would: a real window under Xvfb, keys from xdotool, real edits.
+
+Tolerance for screenshots against headless renders: 2 levels of 255 (the window and the headless
+renderer share the draw code and llvmpipe, so in practice they are identical).
+"""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+pytestmark = pytest.mark.gpu
+
+VERT = """#version 410
+layout (location = 0) in vec3 vertex;
+layout (location = 1) in vec3 normal;
+uniform mat4 vertex_model_to_world;
+uniform mat4 normal_model_to_world;
+uniform mat4 vertex_world_to_clip;
+out vec3 world_normal;
+void main()
+{
+    world_normal = (normal_model_to_world * vec4(normal, 0.0)).xyz;
+    gl_Position = vertex_world_to_clip * vertex_model_to_world * vec4(vertex, 1.0);
+}
+"""
+FRAG = """#version 410
+uniform vec3 tint;
+in vec3 world_normal;
+out vec4 frag_color;
+void main()
+{
+    float light = max(dot(normalize(world_normal), normalize(vec3(-1.0, 1.0, 1.0))), 0.0);
+    frag_color = vec4(COLOUR * (0.2 + 0.8 * light), 1.0);
+}
+"""
+SCENE = """
+name = "viewertest"
+[render]
+size = [320, 240]
+[programs.mine]
+vertex = "mine.vert"
+fragment = "mine.frag"
+[[nodes]]
+name = "ball"
+shape = { type = "sphere", radius = 1.5, longitude_splits = 48, latitude_splits = 24 }
+program = "mine"
+"""
+
+
+def _frag(colour: str) -> str:
+    return FRAG.replace("COLOUR", colour)
+
+
+class Session:
+    """A running `shaderlab view` with its stderr in a file."""
+
+    def __init__(self, display, folder: Path, scene: str = "scene.toml") -> None:
+        self.display = display
+        self.folder = folder
+        self.err_path = folder / "stderr.txt"
+        self.err = self.err_path.open("w")
+        self.proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "view", scene], cwd=folder,
+                                     env=display.env, stdout=subprocess.DEVNULL, stderr=self.err)
+        try:
+            self.window = display.find_window("shaderlab - viewertest")
+        except TimeoutError as exc:
+            self.proc.kill()
+            raise AssertionError(f"{exc}; the viewer's stderr:\n{self.stderr()}") from None
+        self.shots = folder / "shaderlab-out"
+
+    def stderr(self) -> str:
+        return self.err_path.read_text()
+
+    def wait_stderr(self, pattern: str, timeout: float = 20.0, after: int = 0) -> re.Match:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            m = re.search(pattern, self.stderr()[after:], re.MULTILINE)
+            if m:
+                return m
+            if self.proc.poll() is not None:
+                break
+            time.sleep(0.05)
+        raise AssertionError(f"stderr never matched {pattern!r}; it holds:\n{self.stderr()}")
+
+    def key(self, *keys: str) -> None:
+        self.display.key(self.window, *keys)
+
+    def screenshot(self, timeout: float = 30.0) -> np.ndarray:
+        before = set(self.shots.glob("*.png")) if self.shots.exists() else set()
+        deadline = time.monotonic() + timeout
+        pressed = 0.0
+        while time.monotonic() < deadline:
+            if time.monotonic() - pressed > 5.0:  # again, if the window was not mapped yet
+                self.key("F12")
+                pressed = time.monotonic()
+            new = (set(self.shots.glob("*.png")) if self.shots.exists() else set()) - before
+            if new:
+                path = min(new, key=lambda p: p.stat().st_mtime_ns)  # the first one saved
+                self.wait_stderr(re.escape(f"screenshot saved: {path.resolve()}"))
+                return np.asarray(Image.open(path).convert("RGB"))
+            time.sleep(0.05)
+        raise AssertionError(f"F12 saved no screenshot; stderr:\n{self.stderr()}")
+
+    def screenshot_until(self, differs_from: np.ndarray, timeout: float = 20.0) -> np.ndarray:
+        """Screenshots until one differs from ``differs_from`` (a reload shows on a later frame)."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            shot = self.screenshot()
+            if shot.shape != differs_from.shape or (shot != differs_from).any():
+                return shot
+            time.sleep(0.1)
+        raise AssertionError("the picture never changed")
+
+    def close(self) -> int:
+        if self.proc.poll() is None:
+            self.key("Escape")
+        try:
+            return self.proc.wait(timeout=20)
+        finally:
+            if self.proc.poll() is None:
+                self.proc.kill()
+            self.err.close()
+
+
+def _headless(folder: Path, size: str = "320x240") -> np.ndarray:
+    out = folder / "headless.png"
+    subprocess.run([sys.executable, "-m", "shaderlab", "render", "scene.toml", "--size", size, "-o", str(out)],
+                   cwd=folder, check=True, capture_output=True)
+    return np.asarray(Image.open(out).convert("RGB"))
+
+
+def _close(a: np.ndarray, b: np.ndarray, atol: int = 2) -> bool:
+    return a.shape == b.shape and int(np.abs(a.astype(int) - b.astype(int)).max()) <= atol
+
+
+@pytest.fixture
+def folder(tmp_path: Path) -> Path:
+    (tmp_path / "scene.toml").write_text(SCENE)
+    (tmp_path / "mine.vert").write_text(VERT)
+    (tmp_path / "mine.frag").write_text(_frag("vec3(0.9, 0.3, 0.2)"))
+    return tmp_path
+
+
+def test_viewer_live_session(display, folder):
+    s = Session(display, folder)
+    try:
+        # It opens and renders what `shaderlab render` renders.
+        first = s.screenshot()
+        assert _close(first, _headless(folder)), "F12 screenshot differs from shaderlab render"
+        assert (first != first[0, 0]).any(), "the screenshot is one flat colour"
+
+        # A typo is reported on stderr at its file and line; the last good picture stays.
+        mark = len(s.stderr())
+        frag = folder / "mine.frag"
+        broken = _frag("vec3(0.9, 0.3, 0.2)").replace("float light", "flot light")
+        frag.write_text(broken)
+        line = next(i for i, text in enumerate(broken.splitlines(), 1) if "flot light" in text)
+        s.wait_stderr(re.escape(f"{frag.resolve()}:{line}:") + r"\d*:? ?error", after=mark)
+        assert _close(s.screenshot(), first), "a failed compile changed the picture"
+        assert s.proc.poll() is None
+
+        # Fixing it reloads by itself, and the picture changes (now blue).
+        mark = len(s.stderr())
+        frag.write_text(_frag("vec3(0.2, 0.3, 0.9)"))
+        s.wait_stderr(r"program 'mine' reloaded", after=mark)
+        blue = s.screenshot_until(first)
+        centre = blue[120, 160].astype(int)
+        assert centre[2] > centre[0], f"expected the ball blue after the fix, centre pixel {centre}"
+        (folder / "mine.frag").write_text(_frag("vec3(0.2, 0.3, 0.9)"))  # same content again
+        assert _close(blue, _headless(folder))
+
+        # R recompiles every program.
+        mark = len(s.stderr())
+        s.key("r")
+        s.wait_stderr(r"reloading every program \(R\)", after=mark)
+        s.wait_stderr(r"program 'mine' reloaded", after=mark)
+
+        # A resize keeps rendering, at the new size, still what headless renders at that size.
+        s.display.xdotool("windowsize", "--sync", s.window, "400", "300", check=False)
+        deadline = time.monotonic() + 20
+        while True:
+            shot = s.screenshot()
+            if shot.shape[:2] == (300, 400) or time.monotonic() > deadline:
+                break
+            time.sleep(0.2)
+        assert shot.shape[:2] == (300, 400), f"screenshot after resize is {shot.shape}"
+        assert _close(shot, _headless(folder, "400x300"))
+    finally:
+        code = s.close()
+    assert code == 0, f"Esc should exit 0, got {code}; stderr:\n{s.stderr()}"
+
+
+def test_viewer_starts_with_a_broken_shader_and_recovers(display, folder):
+    frag = folder / "mine.frag"
+    frag.write_text(_frag("vec3(0.9, 0.3, 0.2)").replace("out vec4 frag_color;", "out vec4 frag_color"))
+    s = Session(display, folder)
+    try:
+        s.wait_stderr(re.escape(f"{frag.resolve()}:") + r"\d+")
+        s.wait_stderr(r"draws with 'fallback' until it compiles")
+        fallback = s.screenshot()
+        mark = len(s.stderr())
+        frag.write_text(_frag("vec3(0.9, 0.3, 0.2)"))
+        s.wait_stderr(r"program 'mine' reloaded", after=mark)
+        fixed = s.screenshot_until(fallback)
+        assert _close(fixed, _headless(folder))
+    finally:
+        code = s.close()
+    assert code == 0
+
+
+def test_editor_style_saves_are_seen(display, folder):
+    """Write-to-temp-and-rename (vim, VS Code) and delete-then-recreate both trigger a reload."""
+    s = Session(display, folder)
+    try:
+        frag = folder / "mine.frag"
+        mark = len(s.stderr())
+        tmp = folder / ".mine.frag.swp"
+        tmp.write_text(_frag("vec3(0.1, 0.9, 0.1)"))
+        tmp.replace(frag)
+        s.wait_stderr(r"program 'mine' reloaded \(generation 2\)", after=mark)
+        mark = len(s.stderr())
+        frag.unlink()
+        time.sleep(0.3)
+        frag.write_text(_frag("vec3(0.9, 0.9, 0.1)"))
+        s.wait_stderr(r"program 'mine' reloaded \(generation 3\)", after=mark)
+        assert s.proc.poll() is None
+    finally:
+        code = s.close()
+    assert code == 0
+
+
+def test_view_without_display_is_a_clear_error(folder):
+    env = {k: v for k, v in __import__("os").environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    out = subprocess.run([sys.executable, "-m", "shaderlab", "view", "scene.toml"], cwd=folder, env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 1
+    assert "no display" in out.stderr and "shaderlab render" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_editing_an_included_file_reloads_the_program(display, folder):
+    (folder / "colour.glsl").write_text("vec3 base_colour() { return vec3(0.9, 0.3, 0.2); }\n")
+    frag = _frag("base_colour()").replace("in vec3 world_normal;", '#include "colour.glsl"\nin vec3 world_normal;')
+    (folder / "mine.frag").write_text(frag)
+    s = Session(display, folder)
+    try:
+        first = s.screenshot()
+        mark = len(s.stderr())
+        (folder / "colour.glsl").write_text("vec3 base_colour() { return vec3(0.1, 0.9, 0.1); }\n")
+        s.wait_stderr(r"program 'mine' reloaded", after=mark)
+        green = s.screenshot_until(first)
+        assert green[120, 160, 1] > green[120, 160, 0]
+        # An error in the included file is reported at that file's line.
+        mark = len(s.stderr())
+        (folder / "colour.glsl").write_text("\nvec3 base_colour() { return vec3(0.1, 0.9, 0.1) }\n")
+        s.wait_stderr(re.escape(f"{(folder / 'colour.glsl').resolve()}:2:"), after=mark)
+    finally:
+        code = s.close()
+    assert code == 0
