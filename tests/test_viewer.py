@@ -220,6 +220,7 @@ def test_editor_style_saves_are_seen(display, folder):
     """Write-to-temp-and-rename (vim, VS Code) and delete-then-recreate both trigger a reload."""
     s = Session(display, folder)
     try:
+        s.screenshot()  # the first frame is drawn: the viewer is up and watching
         frag = folder / "mine.frag"
         mark = len(s.stderr())
         tmp = folder / ".mine.frag.swp"

@@ -82,6 +82,9 @@ class Viewer:
         for name, prog in self.renderer.programs.items():
             self._log_compile(name, prog, None)
         self._watch_program_files()
+        # A save between the first compile and the watch starting would go unseen: look once more
+        # now that the watch is on (only compiles when the text differs).
+        self.reload([n for n, p in self.renderer.programs.items() if p.error is None], only_if_changed=True)
 
     # -- setup --------------------------------------------------------------------------------
 
