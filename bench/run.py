@@ -159,9 +159,10 @@ def compare(ctx: moderngl.Context, scene: Scene, frames: int, rounds: int = 20) 
     for draw in (ours_draw, plain_draw):
         time_frames(draw, ctx, max(3, frames // 10))
     ours, base = [], []
+    per_round = max(1, frames // rounds)
     for _ in range(rounds):
-        ours += time_frames(ours_draw, ctx, frames // rounds)
-        base += time_frames(plain_draw, ctx, frames // rounds)
+        ours += time_frames(ours_draw, ctx, per_round)
+        base += time_frames(plain_draw, ctx, per_round)
     stats = renderer.draw(fbo)
     target.release()
     renderer.release()

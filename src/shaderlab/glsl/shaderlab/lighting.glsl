@@ -1,7 +1,8 @@
 // shaderlab/lighting.glsl: the Phong reflection model and tangent-space normal mapping.
 //
-// Include it from any shader with  #include "shaderlab/lighting.glsl"  (shaderlab finds it in its
-// built-in library). Every vector is in one space, the caller's choice (world space in the
+// Include it from any shader by the name "shaderlab/lighting.glsl" (shaderlab finds it in its
+// built-in library; the directive's spelling is kept out of this comment because moderngl expands
+// it even inside comments). Every vector is in one space, the caller's choice (world space in the
 // built-in programs), and n, L, V are unit vectors: n the surface normal, L towards the light,
 // V towards the camera.
 

@@ -1,0 +1,38 @@
+"""The benchmarks still run and still compare like with like (no timings are asserted here)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+BENCH = Path(__file__).resolve().parent.parent / "bench"
+
+pytestmark = pytest.mark.gpu
+
+
+def test_renderer_benchmark_runs_and_draws_what_the_baseline_draws(tmp_path):
+    out = tmp_path / "bench.json"
+    run = subprocess.run([sys.executable, str(BENCH / "run.py"), "--frames", "4", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    result = json.loads(out.read_text())
+    for name, draws in (("default_1280x720", 2), ("grid1000_64x64", 1000)):
+        case = result["cases"][name]
+        assert case["draw_calls"] == draws
+        # The plain moderngl loop must draw the same picture, or the ratio means nothing.
+        assert case["max_pixel_difference"] <= 1
+        assert case["shaderlab_ms"]["median"] > 0 and case["moderngl_ms"]["median"] > 0
+    assert result["sphere_1000x1000"]["vertices"] == 1002 * 1002
+
+
+def test_reload_latency_benchmark_sees_its_reloads(display, tmp_path):
+    out = tmp_path / "latency.json"
+    run = subprocess.run([sys.executable, str(BENCH / "reload_latency.py"), "--saves", "2", "--out", str(out)],
+                         env=display.env, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    result = json.loads(out.read_text())
+    assert result["saves"] == 2 and result["save_to_frame_ms"]["median"] > 0
