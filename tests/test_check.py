@@ -248,3 +248,16 @@ def test_strict_without_glslang_says_how_to_get_it(monkeypatch, capsys) -> None:
     captured = capsys.readouterr()
     assert captured.out == ""
     assert "--strict needs glslangValidator" in captured.err and "apt-get install glslang-tools" in captured.err
+
+
+def test_a_scene_folder_checks_its_scenes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`shaderlab init DIR` then `shaderlab check DIR`: the folder's scene, and the shaders it uses."""
+    folder = tmp_path / "lab"
+    assert main(["init", str(folder)]) == 0
+    capsys.readouterr()
+    assert main(["check", str(folder)]) == 0
+    assert capsys.readouterr().out.strip().endswith("checked 3 programs: 0 errors, 0 warnings")
+    frag = folder / "shaders" / "phong.frag"
+    frag.write_text(frag.read_text().replace("vec3 n = normalize(", "vec3 n = light_pos + normalize(", 1))
+    assert main(["check", str(folder)]) == 1
+    assert f"{frag.resolve()}:" in capsys.readouterr().out

@@ -169,7 +169,7 @@ table#results { border-collapse: collapse; margin-top: 1em; }
 #results > thead th { text-align: left; padding: .4em .6em; border-bottom: 2px solid #bbb; }
 #results > tbody > tr > td { padding: .5em .6em; border-bottom: 1px solid #ddd; vertical-align: top; }
 td.name .badge { display: inline-block; margin-bottom: .3em; }
-td.image img { display: block; max-width: 320px; height: auto; image-rendering: pixelated; background: #000; }
+td.image img { display: block; max-width: min(320px, 18vw); height: auto; image-rendering: pixelated; background: #000; }
 td.image.empty { color: #999; font-style: italic; min-width: 6em; }
 .label { color: #666; font-size: .9em; }
 table.metrics th { text-align: left; font-weight: normal; color: #555; padding: 0 .8em 0 0; white-space: nowrap; }

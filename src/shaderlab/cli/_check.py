@@ -216,9 +216,15 @@ def _jobs(run: _Run) -> list[_Job]:
     from shaderlab.scene import builtin_scenes, load_scene, resolve_scene_source
 
     jobs: list[_Job] = []
-    for target in run.args.targets:
+    targets = list(run.args.targets)
+    for target in targets:
         path = Path(target)
-        if path.is_dir():
+        if path.is_dir() and not any(_stage_of(p) in _SHADER_STAGES for p in path.iterdir() if p.is_file()) \
+                and any(path.glob("*.toml")):
+            # A scene folder (what `shaderlab init` writes): check its scenes, and through them
+            # the shaders they use wherever those live.
+            targets += [str(p) for p in sorted(path.glob("*.toml"))]
+        elif path.is_dir():
             jobs += _folder_jobs(path, run)
         elif path.is_file() and path.suffix.lower() != ".toml":
             jobs.append(_file_job(path, run))
