@@ -249,7 +249,19 @@ def test_binary_ply_from_trimesh(tmp_path: Path) -> None:
     box.visual = trimesh.visual.TextureVisuals(uv=np.random.default_rng(1).random((len(box.vertices), 2)))
     box.export(tmp_path / "box.ply")
     model = load_model(tmp_path / "box.ply")
-    assert model.mesh.vertex_count == 8 and model.mesh.triangle_count == 12 and model.has_texcoords
+    # The file has no normals: the cube's 8 corners split into 4 per face, each face flat.
+    assert model.mesh.vertex_count == 24 and model.mesh.triangle_count == 12 and model.has_texcoords
+    assert np.unique(np.round(model.mesh.normals, 6), axis=0).shape == (6, 3)
+
+
+def test_missing_normals_smooth_gentle_curves_and_keep_sharp_edges(tmp_path: Path) -> None:
+    ball = trimesh.creation.icosphere(subdivisions=3)
+    trimesh.Trimesh(ball.vertices, ball.faces, process=False).export(tmp_path / "ball.ply")
+    model = load_model(tmp_path / "ball.ply")
+    mesh = model.mesh
+    assert mesh.vertex_count == len(ball.vertices)  # nowhere sharper than the crease angle: no splits
+    radial = mesh.positions / np.linalg.norm(mesh.positions, axis=1, keepdims=True)
+    assert (mesh.normals * radial).sum(axis=1).min() > 0.999
 
 
 def test_stl_is_flat_shaded_with_unit_face_normals(tmp_path: Path) -> None:

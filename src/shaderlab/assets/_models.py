@@ -28,7 +28,7 @@ import numpy as np
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
 from shaderlab.assets._materials import ModelMaterial, ModelTexture, material_from_pbr, read_obj_materials
 from shaderlab.errors import AssetError, GeometryError
-from shaderlab.geometry import MeshData, generate_tangents, vertex_normals
+from shaderlab.geometry import MeshData, crease_normals, generate_tangents
 
 __all__ = ["MODEL_FORMATS", "ModelData", "load_model"]
 
@@ -142,8 +142,11 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
         p = np.asarray(geom.vertices, dtype=np.float64)
         f = np.asarray(geom.faces, dtype=np.int64)
         n = _file_normals(geom)
+        source = None
         if n is None:
-            n = vertex_normals(p, f)
+            # No normals in the file: smooth where faces meet gently, split along sharp edges.
+            n, f, source = crease_normals(p, f)
+            p = p[source]
         m3 = transform[:3, :3]
         p = p @ m3.T + transform[:3, 3]
         # Normals go through the inverse transpose, as normal_model_to_world does on the GPU.
@@ -155,6 +158,8 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
             f = f[:, ::-1]  # a mirroring transform turns counter-clockwise into clockwise
         t = np.zeros((len(p), 3))  # texcoords (u, v, 0), as the course framework passes them
         uv = getattr(geom.visual, "uv", None)
+        if uv is not None and source is not None and len(uv) == len(geom.vertices):
+            uv = np.asarray(uv)[source]
         if uv is not None and len(uv) == len(p):
             t[:, :2] = np.asarray(uv, dtype=np.float64)[:, :2]
         else:

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+from shaderlab.geometry._creases import CREASE_DEGREES, crease_normals
 from shaderlab.geometry._mesh import MeshData
 from shaderlab.geometry._shapes import circle_ring, parametric, quad, sphere, torus
 from shaderlab.geometry._tangents import generate_tangents, orthonormal_basis, vertex_normals
 
 __all__ = [
+    "CREASE_DEGREES",
     "MeshData",
     "circle_ring",
+    "crease_normals",
     "generate_tangents",
     "orthonormal_basis",
     "parametric",
