@@ -265,3 +265,54 @@ def test_editing_an_included_file_reloads_the_program(display, folder):
     finally:
         code = s.close()
     assert code == 0
+
+
+MINIMIZED = r"""
+import sys
+from shaderlab.app import Viewer
+from shaderlab.app import _window
+from shaderlab.scene import load_scene
+
+viewer = Viewer(load_scene(sys.argv[1]))
+real = _window.Window.framebuffer_size
+_window.Window.framebuffer_size = property(lambda self: (0, 0))  # what glfw reports when minimized
+drawn = [viewer.frame() for _ in range(5)]
+_window.Window.framebuffer_size = real
+drawn.append(viewer.frame())
+viewer.window.close()
+viewer.close()
+print(drawn)
+"""
+
+
+def test_a_minimized_window_draws_nothing_and_comes_back(display, folder):
+    # In its own process: an EGL context (the other tests') before a GLX window aborts a process.
+    out = subprocess.run([sys.executable, "-c", MINIMIZED, str(folder / "scene.toml")], env=display.env,
+                         capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[False, False, False, False, False, True]"
+
+
+def test_saving_the_scene_file_reloads_the_scene(display, folder):
+    scene = folder / "scene.toml"
+    s = Session(display, folder)
+    try:
+        first = s.screenshot()
+        assert tuple(first[2, 2]) == (26, 26, 26)  # the default background, 0.1
+        mark = len(s.stderr())
+        scene.write_text(SCENE.replace("size = [320, 240]", "size = [320, 240]\nbackground = [0.5, 0.0, 0.0]"))
+        s.wait_stderr(r"scene reloaded", after=mark)
+        red = s.screenshot_until(first)
+        assert tuple(red[2, 2]) == (128, 0, 0)
+        # A mistake in the scene file is reported at its line; the last good scene stays.
+        mark = len(s.stderr())
+        broken = SCENE.replace('program = "mine"', 'program = "mine"\ncull = "sideways"')
+        scene.write_text(broken)
+        line = broken.splitlines().index('cull = "sideways"') + 1
+        s.wait_stderr(re.escape(f"{scene.resolve()}:{line}:") + r".*cull", after=mark)
+        s.wait_stderr(r"still showing the last good scene", after=mark)
+        assert _close(s.screenshot(), red)
+        assert s.proc.poll() is None
+    finally:
+        code = s.close()
+    assert code == 0

@@ -69,7 +69,10 @@ def _banner(viewer: Viewer) -> None:
     flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
              | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move)
     imgui.begin("##error banner", None, flags)
-    imgui.text(f"compile failed, last good program still drawing - {text}")
+    if viewer.state.scene_error is not None:
+        imgui.text(f"scene file not loaded, last good scene still showing - {text}")
+    else:
+        imgui.text(f"compile failed, last good program still drawing - {text}")
     imgui.end()
     imgui.pop_style_color()
 

@@ -48,6 +48,7 @@ class ViewerState:
     polygon_mode: str = "fill"
     selected: str | None = None  # node name
     errors: dict[str, ShaderError] = field(default_factory=dict)  # program -> its latest failure
+    scene_error: str | None = None  # the scene file's latest mistake, while it lasts
     frame_ms: float = 0.0
     stats: FrameStats = field(default_factory=FrameStats)
     log_filter: str = ""
@@ -58,17 +59,31 @@ class ViewerState:
 class Viewer:
     """``Viewer(scene).run()`` opens the window and returns the exit status when it closes."""
 
-    def __init__(self, scene: Scene, *, stream: TextIO | None = None, size: tuple[int, int] | None = None) -> None:
+    def __init__(
+        self,
+        scene: Scene,
+        *,
+        stream: TextIO | None = None,
+        size: tuple[int, int] | None = None,
+        load_scene: Callable[[], Scene] | None = None,
+    ) -> None:
+        """``load_scene`` reads the scene file again (with the command line's overrides): given it,
+        saving the scene file reloads the scene too."""
         self.scene = scene
+        self._load_scene = load_scene
         self.log = LogBuffer(stream)
         # Start on the first node that is not the skybox: the thing the shader is being written for.
         nodes = scene.all_nodes()
         subject = next((n for n in nodes if n.program != "skybox"), nodes[0] if nodes else None)
         self.state = ViewerState(selected=subject.name if subject else None)
         self.window = Window(f"shaderlab - {scene.name}", size or scene.render.size)
-        self.ctx = moderngl.create_context(require=410)
-        self.log.add("info", f"OpenGL: {describe_context(self.ctx)}")
-        self.renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
+        try:
+            self.ctx = moderngl.create_context(require=410)
+            self.log.add("info", f"OpenGL: {describe_context(self.ctx)}")
+            self.renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
+        except BaseException:  # a missing texture, say: no window left behind
+            self.window.destroy()
+            raise
         self.presenter = Presenter(self.ctx)
         self.camera = CameraController(scene.camera)
         self.widgets = UniformWidgets()
@@ -108,7 +123,39 @@ class Viewer:
         files: set[Path] = set()
         for prog in self.renderer.programs.values():
             files.update(_program_files(prog))
+        if self._load_scene is not None and self.scene.path is not None:
+            files.add(self.scene.path.resolve())
         self.watcher.watch(files)
+
+    def reload_scene(self) -> bool:
+        """Read the scene file again; on a mistake keep the scene as it was and say so."""
+        if self._load_scene is None:
+            return False
+        try:
+            scene = self._load_scene()
+            renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
+        except ShaderlabError as exc:
+            self.state.scene_error = str(exc).splitlines()[0]
+            self.log.add("error", f"{exc}\n(the scene file has a mistake: still showing the last good scene)")
+            return False
+        self.renderer.release()
+        if scene.camera != self.scene.camera:
+            orbit = self.camera.orbit
+            self.camera = CameraController(scene.camera, orbit=orbit)
+        if scene.name != self.scene.name:
+            self.window.set_title(f"shaderlab - {scene.name}")
+        self.scene, self.renderer = scene, renderer
+        self.widgets = UniformWidgets()
+        self.state.scene_error = None
+        self.state.errors.clear()
+        if self.state.selected is None or scene.find_node(self.state.selected) is None:
+            nodes = scene.all_nodes()
+            self.state.selected = nodes[0].name if nodes else None
+        self.log.add("info", f"scene reloaded: {scene.path}")
+        for name, prog in renderer.programs.items():
+            self._log_compile(name, prog, None)
+        self._watch_program_files()
+        return True
 
     # -- reload and logging -------------------------------------------------------------------
 
@@ -146,6 +193,8 @@ class Viewer:
         changed = self.watcher.poll()
         if not changed:
             return False
+        if self.scene.path is not None and self.scene.path.resolve() in changed and self.reload_scene():
+            return True  # the new renderer compiled everything afresh
         names = [n for n, p in self.renderer.programs.items() if changed & _program_files(p)]
         if names:
             self.reload(names, only_if_changed=True)
@@ -153,6 +202,8 @@ class Viewer:
 
     def banner(self) -> str | None:
         """The red banner's text: the first error's file:line, or None when everything compiles."""
+        if self.state.scene_error is not None:
+            return f"scene: {self.state.scene_error}"
         for name, err in self.state.errors.items():
             first = next((d for d in err.diagnostics if d.severity == "error"), None)
             if first is not None and first.file:

@@ -28,7 +28,7 @@ def cmd_view(args: argparse.Namespace) -> int:
             f"the viewer needs the 'view' extra, and {exc.name} is missing: pip install 'shaderlab[view]' "
             "(or make run, which installs it)"
         ) from None
-    return Viewer(scene).run()
+    return Viewer(scene, load_scene=lambda: load_scene_from_args(args)).run()
 
 
 # Modules of the 'view' extra (imgui_bundle brings its own libglfw for the glfw package).
