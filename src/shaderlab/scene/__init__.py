@@ -7,15 +7,7 @@ that the renderer turns into GPU objects.
 from __future__ import annotations
 
 from shaderlab.scene._builtins import builtin_programs, builtin_scene_path, builtin_scenes, glsl_dir
-from shaderlab.scene._loader import (
-    SHAPES,
-    apply_overrides,
-    load_scene,
-    parse_scene,
-    parse_uniform_value,
-    resolve_scene_source,
-    validate_scene,
-)
+from shaderlab.scene._loader import SHAPES, load_scene, parse_scene, resolve_scene_source
 from shaderlab.scene._model import (
     Camera,
     CullMode,
@@ -29,6 +21,8 @@ from shaderlab.scene._model import (
     TextureSpec,
     UniformValue,
 )
+from shaderlab.scene._text import parse_uniform_value
+from shaderlab.scene._validate import apply_overrides, validate_scene
 
 __all__ = [
     "SHAPES",

@@ -12,14 +12,14 @@ import math
 import re
 import tomllib
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from shaderlab import geometry
 from shaderlab.assets import BUILTIN_PREFIX, CUBE_FACES, ModelData, load_model, resolve_builtin
 from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError
-from shaderlab.scene._builtins import builtin_programs, builtin_scene_path, builtin_scenes, glsl_dir
+from shaderlab.scene._builtins import builtin_scene_path, builtin_scenes, glsl_dir
 from shaderlab.scene._model import (
     Camera,
     Light,
@@ -30,19 +30,12 @@ from shaderlab.scene._model import (
     Scene,
     ShapeSpec,
     TextureSpec,
-    UniformValue,
 )
+from shaderlab.scene._text import _did_you_mean, _Locator, _show, _uniform_value, _vec
+from shaderlab.scene._validate import validate_scene
 from shaderlab.shaders import define_text
 
-__all__ = [
-    "SHAPES",
-    "apply_overrides",
-    "load_scene",
-    "parse_scene",
-    "parse_uniform_value",
-    "resolve_scene_source",
-    "validate_scene",
-]
+__all__ = ["SHAPES", "load_scene", "parse_scene", "resolve_scene_source"]
 
 SHAPES: dict[str, Callable[..., geometry.MeshData]] = {
     "sphere": geometry.sphere,
@@ -115,72 +108,6 @@ def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = ()) -
             detail += " at the end of the file (is a bracket or a quote left open?)"
         raise SceneError(f"{where}: invalid TOML: {detail}") from None
     return _Parser(text, path, shader_dirs).scene(data)
-
-
-def parse_uniform_value(text: str) -> UniformValue:
-    """A uniform value written as on the command line: ``0.5``, ``true``, ``[1, 0, 0]``."""
-    try:
-        value = tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
-        raise SceneError(
-            f"cannot read uniform value {text!r}; write a number (0.5), a bool (true) "
-            "or a list of numbers ([1.0, 0.0, 0.0])"
-        ) from None
-    result = _uniform_value(value)
-    if result is None:
-        raise SceneError(f"uniform value {text!r} is not a number, a bool or a list of up to 16 numbers")
-    return result
-
-
-def _uniform_value(value: Any) -> UniformValue | None:
-    if isinstance(value, bool | int):
-        return value
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, list) and 1 <= len(value) <= 16 and all(
-        isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value
-    ):
-        if all(isinstance(v, int) for v in value):
-            return tuple(int(v) for v in value)
-        return tuple(float(v) for v in value)
-    return None
-
-
-@dataclass
-class _Locator:
-    """Finds the line of a key in the scene text, for pointing the reader at it."""
-
-    lines: list[str]
-
-    def table(self, header: str, nth: int = 0) -> int | None:
-        pattern = re.compile(r"^\s*\[+\s*" + re.escape(header) + r"\s*\]+\s*(#.*)?$")
-        hits = [i + 1 for i, line in enumerate(self.lines) if pattern.match(line)]
-        return hits[nth] if nth < len(hits) else None
-
-    def section(self, name: str) -> int | None:
-        """The line of a top-level key: its ``[name]`` header, a ``[name.sub]`` header or ``name =``."""
-        header = re.compile(r"^\s*\[+\s*" + re.escape(name) + r"\s*[.\]]")
-        assign = re.compile(r"^\s*" + re.escape(name) + r"\s*[.=]")
-        for i, line in enumerate(self.lines):
-            if header.match(line) or assign.match(line):
-                return i + 1
-        return None
-
-    def name(self, name: str, start: int | None = None, nth: int = 0) -> int | None:
-        """The line of the ``nth`` ``name = "NAME"`` at or after line ``start``."""
-        pattern = re.compile(r"(^|[{,\s])name\s*=\s*[\"']" + re.escape(name) + r"[\"']")
-        hits = [i + 1 for i in range((start or 1) - 1, len(self.lines)) if pattern.search(self.lines[i])]
-        return hits[nth] if nth < len(hits) else None
-
-    def key(self, key: str, start: int | None = None) -> int | None:
-        pattern = re.compile(r"(^|[{,\s])" + re.escape(key) + r"\s*=")
-        begin = (start or 1) - 1
-        for i in range(begin, len(self.lines)):
-            if pattern.search(self.lines[i].split("#", 1)[0]):
-                return i + 1
-            if i > begin and start is not None and self.lines[i].lstrip().startswith("["):
-                break
-        return start
 
 
 class _Parser:
@@ -543,75 +470,10 @@ class _Parser:
         return m
 
 
-def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
-    """Check the names nodes refer to: programs, textures, unique node names. Raises SceneError."""
-    programs = sorted({*builtin_programs(), *scene.programs})
-    seen: dict[str, int] = {}
-
-    def fail(node: Node, problem: str, key: str | None = None, line: int | None = None) -> SceneError:
-        if parser is not None:
-            name_line, anchor = parser.node_lines.get(id(node), (None, None))
-            if line is None:
-                line = (parser.loc.key(key, anchor) if key and anchor else None) or name_line
-            return parser.fail(line, f"node '{node.name}'", problem)
-        return SceneError(f"{scene.path or scene.name}: node '{node.name}': {problem}")
-
-    specs = {**builtin_programs(), **scene.programs}
-    for node in scene.all_nodes():
-        if node.name in seen:
-            first = parser.node_lines.get(id(scene.find_node(node.name)), (None, None))[0] if parser else None
-            again = parser.loc.name(node.name, nth=seen[node.name]) if parser else None
-            where = f" (first at line {first})" if first else ""
-            raise fail(node, f"another node has the same name{where}; give each node its own name",
-                       line=again)
-        seen[node.name] = seen.get(node.name, 0) + 1
-        if node.program not in programs:
-            raise fail(node, f"program '{node.program}' is not defined{_did_you_mean(node.program, programs)}; "
-                             f"known programs: {', '.join(programs)} (add a [programs.{node.program}] table "
-                             "with vertex and fragment files to define it)", key="program")
-        for sampler, tex in node.textures.items():
-            if tex not in scene.textures:
-                known = ", ".join(sorted(scene.textures)) or "none (add a [textures.NAME] table)"
-                raise fail(node, f"texture '{sampler}' refers to '{tex}'{_did_you_mean(tex, list(scene.textures))}; "
-                                 f"known textures: {known}", key="textures")
-        if node.shape.type == _MODEL:
-            problem = _normal_map_without_texcoords(node, specs.get(node.program), parser)
-            if problem:
-                raise fail(node, problem, key="shape")
-
-
 def _model_material(model: ModelData) -> Material:
     """The scene's default material with the values the model file gives put in."""
     given = {k: getattr(model.material, k) for k in _MATERIAL_KEYS if getattr(model.material, k) is not None}
     return replace(Material(), **given)
-
-
-def _normal_map_without_texcoords(node: Node, program: ProgramSpec | None, parser: _Parser | None) -> str | None:
-    """Why this model node cannot be normal-mapped (it has no texture coordinates), or None."""
-    if "normals_texture" not in node.textures or node.uniforms.get("use_normal_mapping", True) in (False, 0):
-        return None
-    if program is None or not _samples_normal_map(program):
-        return None
-    file = node.shape.kwargs()["file"]
-    model = parser.models.get(node.shape) if parser is not None else None
-    try:
-        model = model or load_model(file)
-    except AssetError as exc:
-        return f"shape: {exc}"
-    if model.has_texcoords:
-        return None
-    return (f"model {file} has no texture coordinates, but program '{node.program}' normal-maps it with "
-            f"normals_texture, which needs them to place the map; give the model UVs (unwrap it in a modeller "
-            f"and re-export), draw it with program = \"phong\", or set uniforms = {{ use_normal_mapping = false }}")
-
-
-def _samples_normal_map(program: ProgramSpec) -> bool:
-    if program.name == "normal_mapping":
-        return True
-    try:
-        return "normals_texture" in program.fragment.read_text(encoding="utf-8", errors="replace")
-    except OSError:
-        return False
 
 
 def _builtin_data_path(rel: Path) -> Path:
@@ -621,71 +483,3 @@ def _builtin_data_path(rel: Path) -> Path:
         return Path("<built-in assets>") / rel
 
 
-def _did_you_mean(word: str, options: Sequence[str]) -> str:
-    import difflib
-
-    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
-
-
-def _vec(values: Sequence[float]) -> str:
-    return "[" + ", ".join(f"{v:g}" for v in values) + "]"
-
-
-def _show(value: Any) -> str:
-    if isinstance(value, str):
-        return repr(value)
-    if isinstance(value, dict):
-        return "a table"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, list):  # as TOML writes it: [true, 'a'], not Python's [True, 'a']
-        return "[" + ", ".join(_show(v) for v in value) + "]"
-    return repr(value)
-
-
-def apply_overrides(
-    scene: Scene,
-    programs: Sequence[str] = (),
-    uniforms: Sequence[str] = (),
-) -> None:
-    """Apply command-line overrides in place: ``NODE=PROGRAM`` and ``NODE.UNIFORM=VALUE``.
-
-    Raises SceneError naming the override when its node does not exist or its text is malformed.
-    """
-    names = [n.name for n in scene.all_nodes()]
-
-    def node_for(name: str, text: str, flag: str) -> Node:
-        node = scene.find_node(name)
-        if node is None:
-            raise SceneError(
-                f"{flag} {text}: no node named '{name}'{_did_you_mean(name, names)}; "
-                f"nodes: {', '.join(names) or 'none'}"
-            )
-        return node
-
-    known = sorted({*builtin_programs(), *scene.programs})
-    for text in programs:
-        name, sep, prog = text.partition("=")
-        name, prog = name.strip(), prog.strip()
-        if not sep or not name or not prog:
-            raise SceneError(f"--program {text}: write NODE=PROGRAM, e.g. --program demo=phong")
-        node = node_for(name, text, "--program")
-        if prog not in known:
-            raise SceneError(
-                f"--program {text}: no program named '{prog}'{_did_you_mean(prog, known)}; "
-                f"known programs: {', '.join(known)}"
-            )
-        node.program = prog
-    for text in uniforms:
-        target, sep, value = text.partition("=")
-        name, dot, uniform = target.strip().rpartition(".")
-        name, uniform = name.strip(), uniform.strip()
-        if not sep or not dot or not name or not uniform or not value.strip():
-            raise SceneError(f"--set {text}: write NODE.UNIFORM=VALUE, e.g. --set demo.use_normal_mapping=false")
-        node = node_for(name, text, "--set")
-        try:
-            node.uniforms[uniform] = parse_uniform_value(value.strip())
-        except SceneError as exc:
-            raise SceneError(f"--set {text}: {exc}") from None
-    validate_scene(scene)

@@ -1,0 +1,134 @@
+"""Checks across a whole scene (names nodes refer to, unique names) and command-line overrides."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from shaderlab.assets import load_model
+from shaderlab.errors import AssetError, SceneError, ShaderError
+from shaderlab.scene._builtins import builtin_programs
+from shaderlab.scene._model import Node, ProgramSpec, Scene
+from shaderlab.scene._text import _did_you_mean, parse_uniform_value
+from shaderlab.shaders import load_source
+
+if TYPE_CHECKING:
+    from shaderlab.scene._loader import _Parser
+
+__all__ = ["apply_overrides", "validate_scene"]
+
+_MODEL = "model"
+
+
+def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
+    """Check the names nodes refer to: programs, textures, unique node names. Raises SceneError."""
+    programs = sorted({*builtin_programs(), *scene.programs})
+    seen: dict[str, int] = {}
+
+    def fail(node: Node, problem: str, key: str | None = None, line: int | None = None) -> SceneError:
+        if parser is not None:
+            name_line, anchor = parser.node_lines.get(id(node), (None, None))
+            if line is None:
+                line = (parser.loc.key(key, anchor) if key and anchor else None) or name_line
+            return parser.fail(line, f"node '{node.name}'", problem)
+        return SceneError(f"{scene.path or scene.name}: node '{node.name}': {problem}")
+
+    specs = {**builtin_programs(), **scene.programs}
+    for node in scene.all_nodes():
+        if node.name in seen:
+            first = parser.node_lines.get(id(scene.find_node(node.name)), (None, None))[0] if parser else None
+            again = parser.loc.name(node.name, nth=seen[node.name]) if parser else None
+            where = f" (first at line {first})" if first else ""
+            raise fail(node, f"another node has the same name{where}; give each node its own name",
+                       line=again)
+        seen[node.name] = seen.get(node.name, 0) + 1
+        if node.program not in programs:
+            raise fail(node, f"program '{node.program}' is not defined{_did_you_mean(node.program, programs)}; "
+                             f"known programs: {', '.join(programs)} (add a [programs.{node.program}] table "
+                             "with vertex and fragment files to define it)", key="program")
+        for sampler, tex in node.textures.items():
+            if tex not in scene.textures:
+                known = ", ".join(sorted(scene.textures)) or "none (add a [textures.NAME] table)"
+                raise fail(node, f"texture '{sampler}' refers to '{tex}'{_did_you_mean(tex, list(scene.textures))}; "
+                                 f"known textures: {known}", key="textures")
+        if node.shape.type == _MODEL:
+            problem = _normal_map_without_texcoords(node, specs.get(node.program), parser)
+            if problem:
+                raise fail(node, problem, key="shape")
+
+
+def _normal_map_without_texcoords(node: Node, program: ProgramSpec | None, parser: _Parser | None) -> str | None:
+    """Why this model node cannot be normal-mapped (it has no texture coordinates), or None."""
+    if "normals_texture" not in node.textures or node.uniforms.get("use_normal_mapping", True) in (False, 0):
+        return None
+    if program is None or not _samples_normal_map(program):
+        return None
+    file = node.shape.kwargs()["file"]
+    model = parser.models.get(node.shape) if parser is not None else None
+    try:
+        model = model or load_model(file)
+    except AssetError as exc:
+        return f"shape: {exc}"
+    if model.has_texcoords:
+        return None
+    return (f"model {file} has no texture coordinates, but program '{node.program}' normal-maps it with "
+            f"normals_texture, which needs them to place the map; give the model UVs (unwrap it in a modeller "
+            f"and re-export), draw it with program = \"phong\", or set uniforms = {{ use_normal_mapping = false }}")
+
+
+def _samples_normal_map(program: ProgramSpec) -> bool:
+    """Whether the program's fragment stage, includes followed, mentions ``normals_texture``."""
+    if program.name == "normal_mapping":
+        return True
+    try:
+        text = load_source(program.fragment, "fragment", include_dirs=program.include_dirs).text
+    except ShaderError:  # a broken shader is the compiler's to report, not the scene's
+        return False
+    return "normals_texture" in text
+
+
+def apply_overrides(
+    scene: Scene,
+    programs: Sequence[str] = (),
+    uniforms: Sequence[str] = (),
+) -> None:
+    """Apply command-line overrides in place: ``NODE=PROGRAM`` and ``NODE.UNIFORM=VALUE``.
+
+    Raises SceneError naming the override when its node does not exist or its text is malformed.
+    """
+    names = [n.name for n in scene.all_nodes()]
+
+    def node_for(name: str, text: str, flag: str) -> Node:
+        node = scene.find_node(name)
+        if node is None:
+            raise SceneError(
+                f"{flag} {text}: no node named '{name}'{_did_you_mean(name, names)}; "
+                f"nodes: {', '.join(names) or 'none'}"
+            )
+        return node
+
+    known = sorted({*builtin_programs(), *scene.programs})
+    for text in programs:
+        name, sep, prog = text.partition("=")
+        name, prog = name.strip(), prog.strip()
+        if not sep or not name or not prog:
+            raise SceneError(f"--program {text}: write NODE=PROGRAM, e.g. --program demo=phong")
+        node = node_for(name, text, "--program")
+        if prog not in known:
+            raise SceneError(
+                f"--program {text}: no program named '{prog}'{_did_you_mean(prog, known)}; "
+                f"known programs: {', '.join(known)}"
+            )
+        node.program = prog
+    for text in uniforms:
+        target, sep, value = text.partition("=")
+        name, dot, uniform = target.strip().rpartition(".")
+        name, uniform = name.strip(), uniform.strip()
+        if not sep or not dot or not name or not uniform or not value.strip():
+            raise SceneError(f"--set {text}: write NODE.UNIFORM=VALUE, e.g. --set demo.use_normal_mapping=false")
+        node = node_for(name, text, "--set")
+        try:
+            node.uniforms[uniform] = parse_uniform_value(value.strip())
+        except SceneError as exc:
+            raise SceneError(f"--set {text}: {exc}") from None
+    validate_scene(scene)
