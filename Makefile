@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT := shaderlab-out
 
-.PHONY: setup run render test bench references assets readme-image clean
+.PHONY: setup run render test lint bench references assets readme-image clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,11 @@ render: run
 
 test: setup
 	$(PY) -m pytest -q
+
+# Style and types (ruff, mypy; settings in pyproject.toml).
+lint: setup
+	$(VENV)/bin/ruff check src tests bench tools
+	$(VENV)/bin/mypy
 
 # Renderer against plain moderngl, and the viewer's save-to-frame latency (Xvfb if no display).
 bench: setup
