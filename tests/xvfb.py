@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import os
+import select
 import shutil
 import subprocess
 import time
-from pathlib import Path
 
 import pytest
 
@@ -14,21 +14,21 @@ MISSING = [tool for tool in ("Xvfb", "xdotool") if shutil.which(tool) is None]
 
 
 def start_xvfb(size: str = "1600x1000x24") -> tuple[subprocess.Popen, str]:
-    """Start Xvfb on the first free display from :90 on; returns the process and DISPLAY."""
-    for number in range(90, 140):
-        if Path(f"/tmp/.X11-unix/X{number}").exists() or Path(f"/tmp/.X{number}-lock").exists():
-            continue
-        display = f":{number}"
-        proc = subprocess.Popen(["Xvfb", display, "-screen", "0", size, "-nolisten", "tcp"],
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        for _ in range(100):
-            if Path(f"/tmp/.X11-unix/X{number}").exists():
-                return proc, display
-            if proc.poll() is not None:
-                break
-            time.sleep(0.05)
+    """Start Xvfb on a display it picks itself (-displayfd: no race with other X servers or test
+    sessions); returns the process and the DISPLAY value once the server accepts clients."""
+    read_end, write_end = os.pipe()
+    proc = subprocess.Popen(["Xvfb", "-displayfd", str(write_end), "-screen", "0", size, "-nolisten", "tcp"],
+                            pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write_end)
+    try:
+        ready, _, _ = select.select([read_end], [], [], 30.0)
+        number = os.read(read_end, 64).decode().strip() if ready else ""
+    finally:
+        os.close(read_end)
+    if not number.isdigit() or proc.poll() is not None:
         proc.kill()
-    raise RuntimeError("could not start Xvfb on any display from :90 to :139")
+        raise RuntimeError("Xvfb did not start (is the xvfb package installed?)")
+    return proc, f":{number}"
 
 
 class Display:

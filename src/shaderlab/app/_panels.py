@@ -8,18 +8,18 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+import moderngl
 from imgui_bundle import ImVec2, ImVec4, imgui
 
 from shaderlab.app._log import line_severity
-from shaderlab.app._uniform_widgets import initial_value, slider_range
+from shaderlab.app._uniform_widgets import default_value, describe_value, slider_range, widget_value
 from shaderlab.app._viewer import POLYGON_MODES
-from shaderlab.errors import ShaderlabError
 from shaderlab.scene import Node
 
 if TYPE_CHECKING:
     from shaderlab.app._viewer import Viewer
 
-__all__ = ["HELP", "draw"]
+__all__ = ["HELP", "MIN_GUI_SIZE", "draw"]
 
 HELP = (
     ("drag (left mouse)", "look around (fly) or orbit the target (orbit mode)"),
@@ -44,10 +44,17 @@ _COLOURS = {
 }
 _CULLS = ("back", "none", "front")
 _FIRST = imgui.Cond_.first_use_ever
+# Below this window size (in ImGui's units) the panels are not drawn: ImGui keeps every window it
+# draws inside the display, and in a window a few pixels wide that would pile them all up in the
+# corner, partly off-screen, for good. Skipped, they come back where they were.
+MIN_GUI_SIZE = (200.0, 150.0)
 
 
 def draw(viewer: Viewer) -> None:
     _banner(viewer)
+    vp = imgui.get_main_viewport()
+    if vp.work_size.x < MIN_GUI_SIZE[0] or vp.work_size.y < MIN_GUI_SIZE[1]:
+        return
     if viewer.state.show_help:
         _help(viewer)
     if not viewer.state.show_gui:
@@ -67,18 +74,22 @@ def _banner(viewer: Viewer) -> None:
     imgui.set_next_window_pos(ImVec2(vp.work_pos.x + vp.work_size.x * 0.5, vp.work_pos.y + 8), 0, ImVec2(0.5, 0.0))
     imgui.push_style_color(imgui.Col_.window_bg, ImVec4(0.7, 0.05, 0.05, 0.92))
     flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
-             | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move)
+             | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move
+             | imgui.WindowFlags_.no_inputs)  # clicks reach the panel under it
     imgui.begin("##error banner", None, flags)
+    imgui.push_text_wrap_pos(max(100.0, vp.work_size.x - 40))  # a long message wraps inside the window
     if viewer.state.scene_error is not None:
-        imgui.text(f"scene file not loaded, last good scene still showing - {text}")
+        imgui.text_wrapped(f"scene file not loaded, last good scene still showing - {text}")
     else:
-        imgui.text(f"compile failed, last good program still drawing - {text}")
+        imgui.text_wrapped(f"compile failed, last good program still drawing - {text}")
+    imgui.pop_text_wrap_pos()
     imgui.end()
     imgui.pop_style_color()
 
 
 def _help(viewer: Viewer) -> None:
-    imgui.set_next_window_pos(ImVec2(360, 60), _FIRST)
+    vp = imgui.get_main_viewport()  # centred across the window the first time it opens
+    imgui.set_next_window_pos(ImVec2(vp.work_pos.x + vp.work_size.x * 0.5, vp.work_pos.y + 60), _FIRST, ImVec2(0.5, 0.0))
     opened, keep = imgui.begin("Keys (F1)", True, imgui.WindowFlags_.always_auto_resize)
     if opened:
         for key, what in HELP:
@@ -90,10 +101,36 @@ def _help(viewer: Viewer) -> None:
         viewer.state.show_help = False
 
 
+def _layout() -> dict[str, tuple[ImVec2, ImVec2]]:
+    """Where each panel starts (position, size), fitted to the window: Scene over Uniforms on the
+    left, below the banner's place; the Log along the bottom to their right. Used on first use
+    only, so a panel the user moves or resizes stays so."""
+    vp = imgui.get_main_viewport()
+    x0, y0 = vp.work_pos.x, vp.work_pos.y
+    width, height = vp.work_size.x, vp.work_size.y
+    top = 40.0  # below the error banner's place
+    column = min(340.0, max(220.0, width * 0.45))
+    room = max(120.0, height - top - 20.0)  # for both left panels and the gap between them
+    scene_h = min(440.0, room * 0.66)
+    uniforms_h = min(400.0, room - scene_h)
+    log_x = column + 20.0
+    log_h = min(220.0, max(100.0, height * 0.35))
+    return {
+        "Scene": (ImVec2(x0 + 10, y0 + top), ImVec2(column, scene_h)),
+        "Uniforms": (ImVec2(x0 + 10, y0 + top + scene_h + 10), ImVec2(column, uniforms_h)),
+        "Log": (ImVec2(x0 + log_x, y0 + height - log_h - 10), ImVec2(max(200.0, width - log_x - 10), log_h)),
+    }
+
+
+def _place(name: str) -> None:
+    pos, size = _layout()[name]
+    imgui.set_next_window_pos(pos, _FIRST)
+    imgui.set_next_window_size(size, _FIRST)
+
+
 def _scene_panel(viewer: Viewer) -> None:
     scene, state = viewer.scene, viewer.state
-    imgui.set_next_window_pos(ImVec2(10, 40), _FIRST)  # below the error banner's place
-    imgui.set_next_window_size(ImVec2(340, 440), _FIRST)
+    _place("Scene")
     if imgui.begin("Scene")[0]:
         nodes = scene.all_nodes()
         names = [n.name for n in nodes]
@@ -128,14 +165,7 @@ def _node_controls(viewer: Viewer, node: Node) -> None:
     current = programs.index(node.program) if node.program in programs else 0
     changed, current = imgui.combo("program", current, programs)
     if changed and programs[current] != node.program:
-        try:
-            prog = viewer.renderer.program(programs[current])
-        except ShaderlabError as exc:
-            viewer.log.add("error", str(exc))
-        else:
-            node.program = programs[current]
-            viewer._log_compile(node.program, prog, None)
-            viewer._watch_program_files()
+        viewer.switch_program(node, programs[current])
     _, node.visible = imgui.checkbox("visible", node.visible)
     cull = _CULLS.index(node.cull)
     changed, cull = imgui.combo("cull", cull, list(_CULLS))
@@ -160,8 +190,7 @@ def _node_controls(viewer: Viewer, node: Node) -> None:
 
 
 def _uniforms_panel(viewer: Viewer) -> None:
-    imgui.set_next_window_pos(ImVec2(10, 490), _FIRST)  # under the Scene panel
-    imgui.set_next_window_size(ImVec2(340, 260), _FIRST)
+    _place("Uniforms")
     if imgui.begin("Uniforms")[0]:
         node = viewer.scene.find_node(viewer.state.selected or "")
         prog = viewer.renderer.programs.get(node.program) if node is not None else None
@@ -178,22 +207,44 @@ def _uniforms_panel(viewer: Viewer) -> None:
     imgui.end()
 
 
+def _driver_value(info: Any) -> Any:
+    """The value the program holds now (GLSL initializers included), None if it cannot be read."""
+    try:
+        return info.member.value
+    except Exception:  # some drivers' arrays cannot be read back
+        return None
+
+
 def _uniform_widget(viewer: Viewer, node: Node, prog: Any, name: str, spec: Any) -> None:
     info = prog.uniforms[name]
     if spec.kind == "sampler":
         bound = node.textures.get(name)
-        imgui.text(f"{name} ({spec.type_name}): {bound or 'nothing bound'}")
+        texture = viewer.renderer.textures.get(bound) if bound else None
+        cube = isinstance(texture, moderngl.TextureCube)
+        if bound is None:
+            _wrapped(_COLOURS[None], f"{name} ({spec.type_name}): nothing bound (reads black)")
+        elif texture is not None and cube != info.is_cube_sampler:
+            what = "a cube map" if cube else "a 2D texture"
+            _wrapped(_COLOURS["warning"], f"{name} ({spec.type_name}): {bound} is {what}; left unbound")
+        else:
+            imgui.text_wrapped(f"{name} ({spec.type_name}): {bound}")
         return
     if spec.kind in ("matrix", "readonly"):
-        try:
-            value = info.member.value
-        except Exception:  # some drivers' arrays cannot be read back
-            value = "?"
-        imgui.text_colored(_COLOURS[None], f"{name} ({spec.type_name}) = {value}")
+        held = _driver_value(info)
+        if spec.kind == "matrix" and held is not None:
+            imgui.text_colored(_COLOURS[None], f"{name} ({spec.type_name}), rows:")
+            for row in _matrix_rows(held, spec.type_name):
+                imgui.text_colored(_COLOURS[None], "  " + describe_value(row))
+        else:
+            _wrapped(_COLOURS[None], f"{name} ({info.type_name}) = {'?' if held is None else describe_value(held, 400)}")
         return
-    current: Any = node.uniforms.get(name)
-    if current is None:
-        current = initial_value(spec, info.member.value)
+    stored: Any = node.uniforms.get(name)
+    current = widget_value(spec, stored) if stored is not None else None
+    if current is None:  # nothing set, or a value that does not fit: show what the program holds
+        held = _driver_value(info)
+        current = widget_value(spec, held) if held is not None else None
+        if current is None:
+            current = default_value(spec)
     changed, value = False, current
     if spec.kind == "slider_float":
         lo, hi = slider_range(spec.kind, float(current))
@@ -214,12 +265,39 @@ def _uniform_widget(viewer: Viewer, node: Node, prog: Any, name: str, spec: Any)
         changed, value = drag_i(name, [int(v) for v in current])
     if changed:
         viewer.widgets.set(node, name, spec, value)
+    elif stored is not None and widget_value(spec, stored) is None:
+        # From the scene file, --set or the shader's previous version: the renderer does not send
+        # it (and says so in the Log); editing the widget replaces it.
+        _wrapped(_COLOURS["warning"], f"{describe_value(stored)} does not fit {spec.type_name}; edit to replace it")
+
+
+def _wrapped(colour: ImVec4, text: str) -> None:
+    """Coloured text wrapped at the panel's edge, so nothing is cut off in a narrow panel."""
+    imgui.push_style_color(imgui.Col_.text, colour)
+    imgui.text_wrapped(text)
+    imgui.pop_style_color()
+
+
+def _matrix_rows(value: Any, type_name: str) -> list[list[float]]:
+    """A GL (column-major) matrix value as mathematical rows: matCxR has C columns of R."""
+    flat = [float(v) for v in value]
+    dims = type_name.removeprefix("d").removeprefix("mat")
+    cols, _, rows = dims.partition("x")
+    n_cols = int(cols) if cols.isdigit() else 4
+    n_rows = int(rows) if rows.isdigit() else n_cols
+    if len(flat) != n_cols * n_rows:
+        return [flat]
+    return [[flat[c * n_rows + r] for c in range(n_cols)] for r in range(n_rows)]
 
 
 def _stats_panel(viewer: Viewer) -> None:
     vp = imgui.get_main_viewport()
-    imgui.set_next_window_pos(ImVec2(vp.work_pos.x + vp.work_size.x - 10, 40), _FIRST, ImVec2(1.0, 0.0))
-    flags = imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_focus_on_appearing
+    # Pinned to the top right corner every frame: it grows leftwards as its numbers widen, and
+    # follows the corner when the window is resized.
+    imgui.set_next_window_pos(ImVec2(vp.work_pos.x + vp.work_size.x - 10, vp.work_pos.y + 40),
+                              imgui.Cond_.always, ImVec2(1.0, 0.0))
+    flags = (imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_focus_on_appearing
+             | imgui.WindowFlags_.no_move)
     if imgui.begin("Stats", None, flags)[0]:
         ms = viewer.state.frame_ms
         imgui.text(f"frame: {ms:.2f} ms ({1000.0 / ms if ms else 0.0:.0f} FPS)")
@@ -232,15 +310,16 @@ def _stats_panel(viewer: Viewer) -> None:
 
 def _log_panel(viewer: Viewer) -> None:
     state = viewer.state
-    vp = imgui.get_main_viewport()
-    imgui.set_next_window_pos(ImVec2(360, vp.work_size.y - 230), _FIRST)
-    imgui.set_next_window_size(ImVec2(max(300.0, vp.work_size.x - 370), 220), _FIRST)
+    _place("Log")
     opened, keep = imgui.begin("Log", True)
     if opened:
-        imgui.set_next_item_width(180)
+        # One row when the panel is wide enough; in a narrow one the filter gets a row of its own.
+        wide = imgui.get_content_region_avail().x >= 520
+        imgui.set_next_item_width(180 if wide else -1)
         _, state.log_filter = imgui.input_text_with_hint("##filter", "filter", state.log_filter)
-        for severity in ("error", "warning", "info"):
-            imgui.same_line()
+        for i, severity in enumerate(("error", "warning", "info")):
+            if wide or i:
+                imgui.same_line()
             _, state.log_severities[severity] = imgui.checkbox(severity, state.log_severities[severity])
         entries = viewer.log.visible(state.log_filter, [s for s, on in state.log_severities.items() if on])
         imgui.same_line()

@@ -7,19 +7,37 @@ reads scene uniforms too), so a headless render of the same scene gets the same 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from shaderlab.conventions import renderer_uniforms
 from shaderlab.scene import Node
 
-__all__ = ["UniformWidgets", "WidgetSpec", "initial_value", "slider_range", "widget_for"]
+__all__ = [
+    "UniformWidgets",
+    "WidgetSpec",
+    "default_value",
+    "describe_value",
+    "initial_value",
+    "slider_range",
+    "widget_for",
+    "widget_value",
+]
 
 _RENDERER_SET = frozenset(renderer_uniforms())
 _VEC = {"vec2": 2, "vec3": 3, "vec4": 4, "dvec2": 2, "dvec3": 3, "dvec4": 4}
 _IVEC = {"ivec2": 2, "ivec3": 3, "ivec4": 4, "uvec2": 2, "uvec3": 3, "uvec4": 4}
 _BVEC = {"bvec2": 2, "bvec3": 3, "bvec4": 4}
+# What ImGui's int widgets hold (a C int), by the GLSL type they edit.
+_INT_RANGE = {"uint": (0, 2**31 - 1), "uvec2": (0, 2**31 - 1), "uvec3": (0, 2**31 - 1), "uvec4": (0, 2**31 - 1)}
+_C_INT = (-(2**31), 2**31 - 1)
+# The widest ranges ImGui's sliders accept (it asserts beyond half of the type's range).
+_SLIDER_INT = (-(2**30), 2**30 - 1)
+_SLIDER_FLOAT = (-1e37, 1e37)
 
 
 @dataclass(frozen=True)
@@ -68,16 +86,20 @@ def widget_for(name: str, type_name: str, array_length: int = 1) -> WidgetSpec |
 
 def slider_range(kind: str, value: float) -> tuple[float, float]:
     """A stable slider range around a starting value: [0, 1] for floats (ints [0, 10]), widened to
-    twice the value when it lies outside. Ctrl+click on a slider types any value."""
+    twice the value when it lies outside, within what ImGui's sliders accept. Ctrl+click on a
+    slider types any value."""
     if kind == "slider_int":
         lo, hi = 0.0, 10.0
     else:
         lo, hi = 0.0, 1.0
+    if not math.isfinite(value):  # nan or inf from a scene file: the slider still needs real ends
+        return lo, hi
     if value < lo:
         lo = 2.0 * value
     if value > hi:
         hi = 2.0 * value
-    return lo, hi
+    bounds = _SLIDER_INT if kind == "slider_int" else _SLIDER_FLOAT
+    return max(lo, float(bounds[0])), min(hi, float(bounds[1]))
 
 
 def initial_value(spec: WidgetSpec, current: Any) -> Any:
@@ -93,6 +115,63 @@ def initial_value(spec: WidgetSpec, current: Any) -> Any:
     if spec.kind == "drag_int":
         return [int(v) for v in current]
     return current
+
+
+def widget_value(spec: WidgetSpec, value: Any) -> Any | None:
+    """``value`` in the form the widget for ``spec`` edits (a number, a bool or a list), or None
+    when it does not fit the widget: a value from the scene file, ``--set`` or an earlier version
+    of the shader may have another count (a list for a float, a float for a vec3), be a fraction
+    for an int or lie outside what an int widget holds. Counts follow ``pack_uniform``: ``[0.5]``
+    fits a float."""
+    if not spec.editable:
+        return value
+    try:
+        flat = np.asarray(value, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):  # a string, a ragged list
+        return None
+    if flat.size != spec.components:
+        return None
+    if spec.kind == "checkbox":
+        return bool(flat[0])
+    if spec.kind == "slider_float":
+        return float(flat[0])
+    if spec.kind in ("drag_float", "colour"):
+        return [float(v) for v in flat]
+    lo, hi = _INT_RANGE.get(spec.type_name, _C_INT)
+    if not all(math.isfinite(v) and v == round(v) and lo <= v <= hi for v in flat):
+        return None
+    whole = [int(v) for v in flat]
+    return whole[0] if spec.kind == "slider_int" else whole
+
+
+def default_value(spec: WidgetSpec) -> Any:
+    """Zero in the widget's form: what a widget shows when neither the node nor the driver has a
+    value that fits."""
+    if spec.kind == "checkbox":
+        return False
+    if spec.kind == "slider_float":
+        return 0.0
+    if spec.kind == "slider_int":
+        return 0
+    if spec.kind == "drag_int":
+        return [0] * spec.components
+    return [0.0] * spec.components
+
+
+def describe_value(value: Any, limit: int = 60) -> str:
+    """A short, readable form of a uniform value for the panel: numbers to 4 significant digits,
+    long texts cut with an ellipsis."""
+    def one(v: Any) -> str:
+        if isinstance(v, bool | np.bool_):
+            return "true" if v else "false"
+        if isinstance(v, float | np.floating):
+            return f"{float(v):.4g}"
+        if isinstance(v, list | tuple | np.ndarray):
+            return "[" + ", ".join(one(x) for x in v) + "]"
+        return str(v)
+
+    text = one(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 class UniformWidgets:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import logging
 import time
+import traceback
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,7 +29,7 @@ from shaderlab.app._window import Window
 from shaderlab.errors import ShaderError, ShaderlabError
 from shaderlab.gl import Presenter, Program, describe_context
 from shaderlab.render import FrameStats, Offscreen, Renderer, save_png
-from shaderlab.scene import Scene
+from shaderlab.scene import Node, Scene
 
 __all__ = ["SCREENSHOT_DIR", "Viewer", "ViewerState"]
 
@@ -85,6 +86,12 @@ class Viewer:
             self.window.destroy()
             raise
         self.presenter = Presenter(self.ctx)
+        # Bound to every sampler unit before each frame: a sampler with no texture then reads black,
+        # as in a fresh headless context, instead of the window's last frame (the Presenter leaves
+        # the 3D view's own texture on unit 0) or a texture an earlier frame left on its unit.
+        black = bytes((0, 0, 0, 255))
+        self._blank_2d = self.ctx.texture((1, 1), 4, black)
+        self._blank_cube = self.ctx.texture_cube((1, 1), 4, black * 6)
         self.camera = CameraController(scene.camera)
         self.widgets = UniformWidgets()
         self.watcher = FileWatcher()
@@ -93,6 +100,8 @@ class Viewer:
         self._screenshots = 0
         self._screenshot_requested = False
         self._imgui_ready = False
+        self._draw_error: str | None = None  # the last failure of the 3D view or a panel, logged once
+        self._panel_error: str | None = None
         self._setup_imgui()
         for name, prog in self.renderer.programs.items():
             self._log_compile(name, prog, None)
@@ -110,6 +119,7 @@ class Viewer:
         imgui.create_context()
         io = imgui.get_io()
         io.set_ini_filename(None)  # never write imgui.ini into the user's folder
+        io.config_error_recovery_enable_tooltip = False  # a panel's failure goes to the Log instead
         # No keyboard navigation: with it, a focused panel captures every key and R would stop
         # reloading; without it ImGui claims the keyboard only while a widget is being edited.
         scale = glfw.get_window_content_scale(self.window.handle)[0] or 1.0
@@ -138,6 +148,11 @@ class Viewer:
             self.state.scene_error = str(exc).splitlines()[0]
             self.log.add("error", f"{exc}\n(the scene file has a mistake: still showing the last good scene)")
             return False
+        except Exception as exc:  # a mistake the loader does not foresee must not end the session
+            self.state.scene_error = f"{type(exc).__name__}: {exc}".splitlines()[0]
+            self.log.add("error", f"could not reload the scene {self.scene.path}: {type(exc).__name__}: {exc}\n"
+                                  f"{traceback.format_exc().rstrip()}\n(still showing the last good scene)")
+            return False
         self.renderer.release()
         if scene.camera != self.scene.camera:
             orbit = self.camera.orbit
@@ -157,6 +172,26 @@ class Viewer:
         self._watch_program_files()
         return True
 
+    def switch_program(self, node: Node, name: str) -> bool:
+        """The Scene panel's program combo: draw ``node`` with program ``name`` from now on
+        (compiling it on first use). Widget values whose uniform has another type in the new
+        program are dropped. False, with the reason in the Log, when there is no such program."""
+        try:
+            prog = self.renderer.program(name)
+        except ShaderlabError as exc:
+            self.log.add("error", str(exc))
+            return False
+        node.program = name
+        self._log_compile(name, prog, None)
+        self._reconcile_widgets(node, prog)
+        self._watch_program_files()
+        return True
+
+    def _reconcile_widgets(self, node: Node, prog: Program) -> None:
+        uniforms = {n: (u.type_name.split("[")[0], u.array_length) for n, u in prog.uniforms.items()}
+        for dropped in self.widgets.reconcile(node, uniforms):
+            self.log.add("info", f"node '{node.name}': uniform '{dropped}' changed type; its value was reset")
+
     # -- reload and logging -------------------------------------------------------------------
 
     def _log_compile(self, name: str, prog: Program, before: int | None) -> None:
@@ -164,7 +199,9 @@ class Viewer:
         if prog.error is not None:
             self.state.errors[name] = prog.error
             keeps = "keeps drawing its last good version" if prog.ok else "draws with 'fallback' until it compiles"
-            self.log.add_diagnostics(prog.error.diagnostics or [], f"{prog.error}\n(program '{name}' {keeps})")
+            # An error whatever its diagnostics say: a missing file or an include that cannot be
+            # found has none, and the Log's error filter must still show it.
+            self.log.add("error", f"{prog.error}\n(program '{name}' {keeps})")
             return
         self.state.errors.pop(name, None)
         if before is not None and prog.generation != before:
@@ -182,11 +219,9 @@ class Viewer:
             if prog.generation != before or prog.error is not None or had_error or not only_if_changed:
                 self._log_compile(name, prog, before)
             if prog.generation != before:
-                uniforms = {n: (u.type_name.split("[")[0], u.array_length) for n, u in prog.uniforms.items()}
                 for node in self.scene.all_nodes():
                     if node.program == name:
-                        for dropped in self.widgets.reconcile(node, uniforms):
-                            self.log.add("info", f"node '{node.name}': uniform '{dropped}' changed type; its value was reset")
+                        self._reconcile_widgets(node, prog)
         self._watch_program_files()
 
     def _reload_changed_files(self) -> bool:
@@ -283,13 +318,47 @@ class Viewer:
         ctx.wireframe = self.state.polygon_mode == "line"
         mode = moderngl.POINTS if self.state.polygon_mode == "point" else moderngl.TRIANGLES
         ctx.point_size = 3.0
+        units = max((unit for p in self.renderer.programs.values() for _, unit in p.samplers.values()), default=0)
+        for unit in range(units + 1):
+            self._blank_2d.use(unit)
+            self._blank_cube.use(unit)
         try:
             self.state.stats = self.renderer.draw(target.framebuffer, self.camera.camera(), mode=mode)
-        except ShaderlabError as exc:  # a texture or shape added from the panels that fails to load
-            self.log.add("error", str(exc))
+        except (ShaderlabError, moderngl.Error) as exc:  # e.g. a value the driver refuses
+            message = f"{exc}" if isinstance(exc, ShaderlabError) else f"the 3D view could not be drawn: {exc}"
+            if message != self._draw_error:  # once, not every frame
+                self.log.add("error", message)
+            self._draw_error = message
+        else:
+            self._draw_error = None
         finally:
             ctx.wireframe = False
         return target
+
+    def _draw_panels(self) -> None:
+        """The panels, and should one fail, ImGui's windows closed again and the failure logged
+        once, so the frame still ends and the 3D view keeps drawing."""
+        from shaderlab.app import _panels
+
+        saved = imgui.internal.ErrorRecoveryState()
+        imgui.internal.error_recovery_store_state(saved)
+        try:
+            _panels.draw(self)
+        except Exception as exc:
+            io = imgui.get_io()
+            asserting = io.config_error_recovery_enable_assert
+            io.config_error_recovery_enable_assert = False  # what is left open is expected now
+            try:
+                imgui.internal.error_recovery_try_to_recover_state(saved)
+            finally:
+                io.config_error_recovery_enable_assert = asserting
+            message = f"{type(exc).__name__}: {exc}"
+            if message != self._panel_error:
+                self.log.add("error", f"a panel failed to draw (a bug in shaderlab; the rest keeps working): "
+                                      f"{message}\n{traceback.format_exc().rstrip()}")
+            self._panel_error = message
+        else:
+            self._panel_error = None
 
     def save_screenshot(self) -> Path | None:
         """F12: the 3D view at framebuffer size as a new PNG under shaderlab-out/ (never overwriting)."""
@@ -311,8 +380,6 @@ class Viewer:
 
     def frame(self) -> bool:
         """One frame; False when the window is minimized (nothing drawn)."""
-        from shaderlab.app import _panels
-
         start = time.perf_counter()
         events = self.window.take_events()
         self._reload_changed_files()
@@ -328,7 +395,7 @@ class Viewer:
         if self._screenshot_requested:
             self._screenshot_requested = False
             self.save_screenshot()
-        _panels.draw(self)
+        self._draw_panels()
         imgui.render()
         self.presenter.present(target.color, size)  # type: ignore[arg-type]
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
@@ -367,6 +434,8 @@ class Viewer:
             self._target = None
         self.renderer.release()
         self.presenter.release()
+        self._blank_2d.release()
+        self._blank_cube.release()
         self.window.destroy()
 
 
