@@ -129,10 +129,11 @@ def compare_images(a: np.ndarray, b: np.ndarray, tolerance: Tolerance | None = N
     tol = tolerance or Tolerance()
     x, y = _common_layout(_check(a, names[0]), _check(b, names[1]))
     if x.shape != y.shape:
+        fix = (f"render at the reference's size, e.g. --size {y.shape[1]}x{y.shape[0]}" if max(y.shape[:2]) <= 16384
+               else "shaderlab renders at most 16384x16384: use a smaller reference")
         raise AssetError(
             f"cannot compare images of different sizes: {names[0]} is {x.shape[1]}x{x.shape[0]}, "
-            f"{names[1]} is {y.shape[1]}x{y.shape[0]} (render at the reference's size, e.g. "
-            f"--size {y.shape[1]}x{y.shape[0]})"
+            f"{names[1]} is {y.shape[1]}x{y.shape[0]} ({fix})"
         )
     diff = np.abs(x.astype(np.int16) - y.astype(np.int16))
     per_pixel = diff.max(axis=2)

@@ -6,6 +6,9 @@ The command line prints ``str(error)`` and exits non-zero; ``--debug`` adds the 
 
 from __future__ import annotations
 
+import errno
+import os
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -19,6 +22,7 @@ __all__ = [
     "ShaderError",
     "ShaderlabError",
     "UniformError",
+    "cannot_write",
 ]
 
 
@@ -52,3 +56,24 @@ class ShaderError(ShaderlabError):
     def __init__(self, message: str, diagnostics: list[Diagnostic] | None = None) -> None:
         super().__init__(message)
         self.diagnostics: list[Diagnostic] = list(diagnostics or [])
+
+
+def cannot_write(path: str | os.PathLike[str], exc: OSError | ValueError) -> ShaderlabError:
+    """The error for an output ``path`` that could not be written (or its folder made), saying why.
+
+    ``exc`` is what the write raised: an OSError, or the ValueError Python gives for a NUL in a name.
+    """
+    out = Path(path)
+    if isinstance(exc, ValueError):
+        return ShaderlabError(f"cannot write {str(out)!r}: a file name cannot hold a NUL character; pick another name")
+    code = exc.errno
+    if code in (errno.EEXIST, errno.ENOTDIR):
+        # mkdir of a folder on the way, or the file itself, ran into a file of that name.
+        for parent in (out, *out.parents):
+            if os.path.isfile(parent):
+                return ShaderlabError(f"cannot write {out}: {parent} is a file, not a folder; pick another output path")
+    if code == errno.ENAMETOOLONG:
+        return ShaderlabError(f"cannot write {out}: the name is too long for the file system; pick a shorter one")
+    if code in (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOENT):
+        return ShaderlabError(f"cannot write {out}: {exc.strerror}; pick a folder you can write to")
+    return ShaderlabError(f"cannot write {out}: {exc.strerror or exc}")

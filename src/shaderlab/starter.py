@@ -15,11 +15,12 @@ Nothing is ever overwritten: a file that exists is skipped and reported.
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from shaderlab.errors import ShaderlabError
+from shaderlab.errors import ShaderlabError, cannot_write
 from shaderlab.scene import glsl_dir
 
 __all__ = ["STARTER_PROGRAMS", "InitResult", "init_folder", "starter_files"]
@@ -159,12 +160,12 @@ def starter_files() -> dict[str, str]:
 def init_folder(folder: str | Path) -> InitResult:
     """Write the starter folder into ``folder`` (made if needed), never overwriting a file."""
     dest = Path(folder)
-    if dest.exists() and not dest.is_dir():
+    if os.path.exists(dest) and not os.path.isdir(dest):  # os.path: no exception for a name too long
         raise ShaderlabError(f"{dest} is a file; give a folder for the starter scene (it may exist already)")
     result = InitResult(dest)
     for rel, text in starter_files().items():
         path = dest / rel
-        if path.exists():
+        if os.path.exists(path):
             result.skipped.append(path)
             continue
         try:
@@ -174,8 +175,8 @@ def init_folder(folder: str | Path) -> InitResult:
         except FileExistsError:
             result.skipped.append(path)
             continue
-        except OSError as exc:
-            raise ShaderlabError(f"cannot write {path}: {exc.strerror or exc}") from None
+        except (OSError, ValueError) as exc:
+            raise cannot_write(path, exc) from None
         result.written.append(path)
     return result
 

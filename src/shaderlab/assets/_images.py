@@ -321,7 +321,8 @@ def _faces_from_folder(folder: str) -> dict[str, str]:
         raise AssetError(f"cube map {folder}: more than one file for a face: {details}; keep one of each")
     missing = [name for name, found in candidates.items() if not found]
     if missing:
-        listing = _list_entries(entries)
+        # A folder named like a face (posx.png/) is shown as one: it is why that face is missing.
+        listing = _list_entries([e + "/" if os.path.isdir(os.path.join(folder, e)) else e for e in entries])
         raise AssetError(
             f"cube map {folder}: missing face(s) {', '.join(missing)}; expected files "
             f"{', '.join(CUBE_FACES)} with extension {', '.join(CUBE_FACE_EXTENSIONS)}; "

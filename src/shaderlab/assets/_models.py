@@ -108,6 +108,12 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
     try:
         scene: Any = trimesh.load(str(path), force="scene", process=False)
     except Exception as exc:  # trimesh raises many types for a broken file; each means "cannot parse"
+        if isinstance(exc, ImportError) and (exc.name or "").split(".")[0] in ("charset_normalizer", "chardet"):
+            # trimesh guesses the encoding of text that is not UTF-8 with a package it does not depend on.
+            raise AssetError(
+                f"cannot read {fmt} model {path}: trimesh cannot read it as {fmt}, and it is not UTF-8 text (a broken "
+                f"or truncated file, or text in another encoding); re-export it, or save its text as UTF-8"
+            ) from None
         raise AssetError(
             f"cannot read {fmt} model {path}: {type(exc).__name__}: {exc} (is it a valid {fmt} file? re-export it)"
         ) from None
@@ -176,6 +182,9 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     idx = np.concatenate(indices)
     if not (np.isfinite(pos).all() and np.isfinite(tex).all()):
         raise AssetError(f"model {path}: vertex positions or texture coordinates hold NaN or infinite values")
+    if np.abs(pos).max(initial=0.0) > 3.4028234663852886e38 or np.abs(tex).max(initial=0.0) > 3.4028234663852886e38:
+        raise AssetError(f"model {path}: vertex positions or texture coordinates beyond 3.4e38, which 32-bit floats "
+                         f"cannot hold; scale the model down in a modeller and re-export it")
     length = np.linalg.norm(nrm, axis=1)
     bad = ~np.isfinite(length) | (length < 1e-12)
     nrm = np.where(bad[:, None], 0.0, nrm / np.where(bad, 1.0, length)[:, None])

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.cli._common import add_common_flags
+from shaderlab.cli._common import add_common_flags, shader_dir
 from shaderlab.errors import ShaderError, ShaderlabError
 
 if TYPE_CHECKING:
@@ -53,7 +53,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="a scene .toml file or built-in scene name, a folder of shaders, or a shader file")
     check.add_argument("-D", dest="defines", action="append", default=[], type=_define, metavar="NAME[=VALUE]",
                        help="insert #define NAME VALUE after #version in every stage (NAME alone: 1; repeatable)")
-    check.add_argument("--shader-dir", action="append", default=[], metavar="DIR",
+    check.add_argument("--shader-dir", action="append", default=[], type=shader_dir, metavar="DIR",
                        help="also look for shader files and #include files here (repeatable)")
     check.add_argument("--werror", action="store_true", help="exit with status 1 on warnings too")
     check.add_argument("--strict", action="store_true",
@@ -296,8 +296,8 @@ def _file_source(d: Diagnostic) -> ShaderSource | None:
     if d.file is None or d.line is None:
         return None
     try:
-        text = Path(d.file).read_text(encoding="utf-8", errors="replace").replace("\r\n", "\n")
-    except OSError:
+        text = Path(d.file).read_bytes().decode("utf-8").replace("\r\n", "\n")
+    except (OSError, UnicodeDecodeError):  # not text: its "line" would print binary garbage
         return None
     return ShaderSource(text="", files=(d.file,), originals=(text,), stage=d.stage or "fragment")
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -11,7 +12,8 @@ from shaderlab.errors import ShaderlabError
 if TYPE_CHECKING:
     from shaderlab.scene import Scene
 
-__all__ = ["DEFAULT_OUT_DIR", "add_common_flags", "add_scene_arguments", "check_png", "load_scene_from_args", "positive_int", "size"]
+__all__ = ["DEFAULT_OUT_DIR", "add_common_flags", "add_scene_arguments", "check_png", "load_scene_from_args", "positive_int",
+           "shader_dir", "size"]
 
 DEFAULT_OUT_DIR = Path("shaderlab-out")
 
@@ -37,6 +39,14 @@ def positive_int(text: str) -> int:
     return value
 
 
+def shader_dir(text: str) -> str:
+    """A --shader-dir: a folder that exists (a typo would otherwise be searched silently, in vain)."""
+    if not os.path.isdir(text):
+        what = "is a file, not a folder" if os.path.isfile(text) else "is no folder"
+        raise argparse.ArgumentTypeError(f"{text!r} {what} (from {Path.cwd()}); give a folder of shaders and textures")
+    return text
+
+
 def add_common_flags(parser: argparse.ArgumentParser, *, top: bool) -> None:
     # Also accepted after the command (``shaderlab render x --debug``); there the default is
     # SUPPRESS so an absent flag leaves the value given before the command.
@@ -49,7 +59,7 @@ def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scene", nargs="?", default="default",
                         help="a scene .toml file or a built-in scene name (default: default)")
     parser.add_argument("--size", type=size, metavar="WxH", help="framebuffer size (default: the scene's)")
-    parser.add_argument("--shader-dir", action="append", default=[], metavar="DIR",
+    parser.add_argument("--shader-dir", action="append", default=[], type=shader_dir, metavar="DIR",
                         help="also look for shader and texture files here (repeatable)")
     parser.add_argument("--program", action="append", default=[], metavar="NODE=PROGRAM",
                         help="draw NODE with PROGRAM instead (repeatable)")
@@ -71,7 +81,7 @@ def load_scene_from_args(args: argparse.Namespace) -> Scene:
 def check_png(out: Path) -> None:
     if out.suffix.lower() != ".png":
         raise ShaderlabError(f"output {out}: shaderlab writes PNG images; give a file name ending in .png")
-    if out.is_dir():
+    if os.path.isdir(out):  # os.path: False, not an exception, for a name too long or holding a NUL
         raise ShaderlabError(f"output {out} is a folder; give a file name ending in .png")
 
 

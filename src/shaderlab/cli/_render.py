@@ -24,7 +24,7 @@ from shaderlab.cli._common import (
     positive_int,
 )
 from shaderlab.cli._compare import EXIT_BAD_INPUT, add_tolerance_flags, report_comparison
-from shaderlab.errors import ShaderlabError
+from shaderlab.errors import ShaderlabError, cannot_write
 
 __all__ = ["DEFAULT_FRAMES", "register"]
 
@@ -85,6 +85,10 @@ def cmd_render(args: argparse.Namespace) -> int:
             return EXIT_BAD_INPUT
     elif args.max_diff is not None or args.min_psnr is not None or args.diff is not None:
         raise ShaderlabError("--max-diff, --min-psnr and --diff go with --compare REF.png")
+    if reference is not None and not args.size and max(reference.shape[:2]) > 16384:
+        print(f"shaderlab: error: --compare: {args.compare} is {reference.shape[1]}x{reference.shape[0]} pixels; "
+              "shaderlab renders at most 16384x16384: compare with a smaller reference", file=sys.stderr)
+        return EXIT_BAD_INPUT
     scene = load_scene_from_args(args)
     if reference is not None and not args.size:  # compare like with like: the reference's size
         scene.render.size = (reference.shape[1], reference.shape[0])
@@ -93,8 +97,8 @@ def cmd_render(args: argparse.Namespace) -> int:
     pixels = render_image(scene)
     try:
         path = save_png(pixels, out)
-    except OSError as exc:
-        raise ShaderlabError(f"cannot write {out}: {exc.strerror or exc}") from None
+    except (OSError, ValueError) as exc:
+        raise cannot_write(out, exc) from None
     print(path)
     if reference is not None:
         return report_comparison(pixels, reference, args, names=(str(path), str(args.compare)))

@@ -10,13 +10,14 @@ references are missing, 2 on bad arguments.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.cli._common import add_common_flags, size
+from shaderlab.cli._common import add_common_flags, shader_dir, size
 from shaderlab.cli._compare import add_tolerance_flags, tolerance
-from shaderlab.errors import ShaderlabError
+from shaderlab.errors import ShaderlabError, cannot_write
 
 if TYPE_CHECKING:
     import moderngl
@@ -48,7 +49,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         help="with --programs: the node(s) to redraw (default: every node not drawn by 'skybox')")
     parser.add_argument("--size", type=size, metavar="WxH",
                         help="render size (default: each reference's, or the scene's where it has none)")
-    parser.add_argument("--shader-dir", action="append", default=[], metavar="DIR",
+    parser.add_argument("--shader-dir", action="append", default=[], type=shader_dir, metavar="DIR",
                         help="also look for shader and texture files here (repeatable)")
     parser.add_argument("--title", default="shaderlab report", help="the page's title")
     parser.add_argument("--write-missing", action="store_true",
@@ -65,7 +66,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
     if args.output.suffix.lower() not in (".html", ".htm"):
         raise ShaderlabError(f"--output {args.output}: the report is an HTML page; give a name ending in .html")
-    if args.references.exists() and not args.references.is_dir():
+    if os.path.exists(args.references) and not os.path.isdir(args.references):
         raise ShaderlabError(f"--references {args.references} is a file; give the folder of reference PNGs")
     if args.diff is not None:
         raise ShaderlabError("--diff writes one heat map; the report shows a heat map in every row instead")
@@ -83,9 +84,16 @@ def cmd_report(args: argparse.Namespace) -> int:
     if args.write_missing:
         for row in rows:
             if row.status == "missing" and row.render is not None:
-                path = save_png(row.render, args.references / f"{row.name}.png")
+                path = args.references / f"{row.name}.png"
+                try:
+                    save_png(row.render, path)
+                except (OSError, ValueError) as exc:
+                    raise cannot_write(path, exc) from None
                 notes.append(f"wrote missing reference {path}")
-    out = write_report(rows, args.output, title=args.title, tolerance=tol, notes=notes)
+    try:
+        out = write_report(rows, args.output, title=args.title, tolerance=tol, notes=notes)
+    except (OSError, ValueError) as exc:
+        raise cannot_write(args.output, exc) from None
     counts = {s: sum(1 for r in rows if r.status == s) for s in ("pass", "fail", "missing", "error")}
     for row in rows:
         if row.status != "pass":
@@ -140,7 +148,8 @@ def _render_row(ctx: moderngl.Context, scene: Scene, name: str, label: str, args
     if not args.size and reference.is_file():  # compare like with like: render at the reference's size
         try:
             with Image.open(reference) as img:
-                scene.render.size = img.size
+                if max(img.size) <= 16384:  # else compare_row reports the sizes that differ
+                    scene.render.size = img.size
         except (OSError, ValueError, SyntaxError):
             pass  # compare_row reports the unreadable file
     try:

@@ -505,6 +505,12 @@ def _mesh(
 # -- parameter checks ---------------------------------------------------------------------------
 
 
+#: The most vertices a built-in shape may have (see _check_vertex_count).
+_MAX_VERTICES = 2**25
+#: The largest length a shape takes: positions up to twice it (a torus) still fit a 32-bit float.
+_MAX_LENGTH = 1e38
+
+
 def _check_length(shape: str, name: str, value: object, *, allow_zero: bool = False) -> float:
     bound = ">= 0" if allow_zero else "> 0"
     if isinstance(value, bool) or not isinstance(value, Real):
@@ -514,6 +520,9 @@ def _check_length(shape: str, name: str, value: object, *, allow_zero: bool = Fa
         raise GeometryError(f"{shape}: {name} must be a finite number {bound}, got {x!r}")
     if x < 0.0 or (x == 0.0 and not allow_zero):
         raise GeometryError(f"{shape}: {name} must be {bound}, got {x!r}")
+    if x > _MAX_LENGTH:
+        raise GeometryError(f"{shape}: {name} must be at most {_MAX_LENGTH:g} (vertex positions are 32-bit floats, "
+                            f"which end at 3.4e38), got {x!r}")
     return x
 
 
@@ -538,6 +547,13 @@ def _check_vertex_count(shape: str, nu: int, nv: int) -> None:
     if (nu + 1) * (nv + 1) > np.iinfo(np.uint32).max:
         raise GeometryError(
             f"{shape}: {nu + 1} x {nv + 1} vertices do not fit 32-bit indices; use fewer splits"
+        )
+    # Building one takes about 200 bytes per vertex at its peak: past this cap, gigabytes, and numpy's
+    # MemoryError (or the system's out-of-memory killer) instead of a picture.
+    if (nu + 1) * (nv + 1) > _MAX_VERTICES:
+        raise GeometryError(
+            f"{shape}: {nu + 1} x {nv + 1} = {(nu + 1) * (nv + 1):,} vertices is more than shaderlab builds "
+            f"({_MAX_VERTICES:,}, a 5792 x 5792 grid); use fewer splits"
         )
 
 

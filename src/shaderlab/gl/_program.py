@@ -6,6 +6,7 @@ import logging
 import os
 import re
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +26,7 @@ from shaderlab.shaders import (
     load_source,
     parse_log,
 )
+from shaderlab.shaders._source import blank_comments, parse_version, version_of
 
 __all__ = ["ATTRIBUTE_SLOTS", "Program"]
 
@@ -195,10 +197,15 @@ class Program:
         return vs, fs
 
     def _build(self, vs: ShaderSource, fs: ShaderSource) -> moderngl.Program:
+        mismatch = _version_mismatch(vs, fs)
+        if mismatch is not None:  # Mesa: "all shaders must use same shading language version", naming neither
+            raise ShaderError(f"program '{self.name}' failed to link:\n{format_diagnostics([mismatch], (vs, fs))}",
+                              [mismatch])
         try:
             return self.ctx.program(vertex_shader=_for_driver(vs.text), fragment_shader=_for_driver(fs.text))
         except moderngl.Error as exc:
             diags, source = self._diagnostics(str(exc), vs, fs)
+            diags = [_lacks_main_file(d, vs, fs) for d in diags]
             if source is vs:
                 # moderngl stops at the first stage that fails; compile the fragment stage on its
                 # own too, so one run shows the errors of both files.
@@ -280,6 +287,45 @@ _INCLUDE_WORD = re.compile(r"#(include)")
 
 def _for_driver(text: str) -> str:
     return _INCLUDE_WORD.sub(r"# \1", text)
+
+
+def _version_mismatch(vs: ShaderSource, fs: ShaderSource) -> Diagnostic | None:
+    """An error at the fragment file's ``#version`` when the stages cannot link for their versions.
+
+    Desktop GLSL versions link with one another; GLSL ES (``300 es``, and ``100``, GLSL ES 1.00)
+    links only with GLSL ES of the same version.
+    """
+    found = []
+    for source in (vs, fs):
+        where = version_of(blank_comments(source.originals[0]))
+        if where is not None and where[1] is None:
+            return None  # not a valid #version: the compiler says so, at its line
+        line, arg = where if where is not None else (None, None)
+        number, profile = parse_version(arg or "410")
+        es = profile == "es" or number == 100
+        found.append((line, arg, number if es else None, es))
+    (_, v_arg, v_es_number, v_es), (f_line, f_arg, f_es_number, f_es) = found
+    if v_es == f_es and v_es_number == f_es_number:
+        return None
+
+    def shown(arg: str | None) -> str:
+        return f"#version {arg}" if arg else "#version 410 (the default for a file without #version)"
+
+    message = (f"this fragment shader is {shown(f_arg)} but its vertex shader {vs.files[0]} is {shown(v_arg)}: GLSL ES "
+               "links only with GLSL ES of the same version, not with desktop GLSL; give both files the same #version")
+    return Diagnostic("error", message, fs.files[0], f_line, None, 0, message, "fragment")
+
+
+_LACKS_MAIN = re.compile(r"(vertex|fragment) shader lacks `main'")
+
+
+def _lacks_main_file(d: Diagnostic, vs: ShaderSource, fs: ShaderSource) -> Diagnostic:
+    """Mesa's link error "fragment shader lacks `main'" names no file: put the stage's file on it."""
+    match = _LACKS_MAIN.search(d.message)
+    if d.file is not None or match is None:
+        return d
+    source = vs if match.group(1) == "vertex" else fs
+    return replace(d, file=source.files[0], message=f"{d.message}: define void main() in it")
 
 
 _QUOTED_NAME = re.compile(r"[`'\"]([A-Za-z_]\w*)['\"]")

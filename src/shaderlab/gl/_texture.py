@@ -5,6 +5,7 @@ from __future__ import annotations
 import moderngl
 
 from shaderlab.assets import CubeFaces, ImageData
+from shaderlab.errors import AssetError
 
 __all__ = ["cube_map", "texture_2d"]
 
@@ -17,6 +18,7 @@ def texture_2d(
 ) -> moderngl.Texture:
     """Upload ``image`` (rows bottom first, as ``assets.load_image`` gives them) with trilinear
     filtering and anisotropy (clamped to what the driver offers), repeating at the edges."""
+    _check_size(ctx, "GL_MAX_TEXTURE_SIZE", image.width, image.height, image.path)
     tex = ctx.texture((image.width, image.height), image.components, image.pixels.tobytes(), alignment=1)
     if image.components in _SWIZZLE:
         tex.swizzle = _SWIZZLE[image.components]
@@ -34,6 +36,7 @@ def cube_map(ctx: moderngl.Context, faces: CubeFaces, *, mipmaps: bool = True) -
     """Upload six faces in +X, -X, +Y, -Y, +Z, -Z order, each first image row at t = 0 as the
     OpenGL major-axis table expects (so the faces are not flipped). Seamless filtering is enabled
     on the context when it is created."""
+    _check_size(ctx, "GL_MAX_CUBE_MAP_TEXTURE_SIZE", faces.size, faces.size, faces.faces[0].path)
     data = b"".join(face.pixels.tobytes() for face in faces.faces)
     tex = ctx.texture_cube((faces.size, faces.size), faces.components, data, alignment=1)
     if faces.components in _SWIZZLE:
@@ -44,3 +47,11 @@ def cube_map(ctx: moderngl.Context, faces: CubeFaces, *, mipmaps: bool = True) -
     else:
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
     return tex
+
+
+def _check_size(ctx: moderngl.Context, limit_name: str, width: int, height: int, path: str) -> None:
+    """Past the driver's limit the upload fails without an exception and the texture samples black."""
+    limit = int(ctx.info.get(limit_name, 16384))
+    if width > limit or height > limit:
+        raise AssetError(f"image {path} is {width}x{height} pixels; this OpenGL driver takes textures up to "
+                         f"{limit}x{limit}: resize it")

@@ -36,6 +36,13 @@ _MATRIX_SHAPES = {
     0x8B67: (3, 2), 0x8B68: (3, 4), 0x8B69: (4, 2), 0x8B6A: (4, 3),
 }
 _DTYPES = {"f": np.float32, "i": np.int32, "I": np.uint32, "d": np.float64, "?": np.int32}
+_BOOL_TYPES = {0x8B56, 0x8B57, 0x8B58, 0x8B59}
+# What each stored type holds, for the message when a value does not fit (it would wrap or become inf).
+_RANGES: dict[type, tuple[float, float, str]] = {
+    np.float32: (-3.4028234663852886e38, 3.4028234663852886e38, "a 32-bit float, -3.4e38 to 3.4e38"),
+    np.int32: (-(2**31), 2**31 - 1, f"a 32-bit int, {-(2**31)} to {2**31 - 1}"),
+    np.uint32: (0, 2**32 - 1, f"a 32-bit unsigned int, 0 to {2**32 - 1}"),
+}
 
 
 def glsl_type_name(gl_type: int) -> str:
@@ -91,7 +98,11 @@ def pack_uniform(info: UniformInfo, value: Any) -> bytes:
     """
     shape = _MATRIX_SHAPES.get(info.gl_type)
     # PyGLM matrices read through numpy as mathematical matrices too (their buffer is strided).
-    arr = np.asarray(value, dtype=np.float64)
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except OverflowError:  # an int of hundreds of digits (TOML allows them): no float holds it
+        raise UniformError(f"uniform '{info.name}' is {info.type_name}: {_show(value)} is too large for any GLSL "
+                           "type") from None
     if shape is not None and arr.ndim >= 2:
         # (rows, cols) mathematical matrix -> column-major, per array element.
         cols, rows = shape
@@ -105,8 +116,15 @@ def pack_uniform(info: UniformInfo, value: Any) -> bytes:
     if flat.size == 0 or flat.size % per or flat.size // per > info.array_length:
         count = f"{per} values" if info.array_length == 1 else f"{per} values per element, up to {info.array_length} elements"
         raise UniformError(f"uniform '{info.name}' is {info.type_name}: needs {count}, got {flat.size} ({_show(value)})")
+    if info.gl_type in _BOOL_TYPES:
+        flat = (flat != 0).astype(np.float64)  # GLSL: any non-zero value is true; 2**32 must not wrap to 0
     if info.dtype is not np.float32 and info.dtype is not np.float64 and not np.all(flat == np.round(flat)):
         raise UniformError(f"uniform '{info.name}' is {info.type_name}: needs whole numbers, got {_show(value)}")
+    low, high, what = _RANGES.get(info.dtype, (-np.inf, np.inf, ""))
+    outside = flat[(flat < low) | (flat > high)]
+    if outside.size:
+        raise UniformError(f"uniform '{info.name}' is {info.type_name}: {outside[0]:.10g} does not fit {what} "
+                           f"(got {_show(value)})")
     return flat.astype(info.dtype).tobytes()
 
 

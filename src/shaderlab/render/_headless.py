@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from numbers import Integral
 from pathlib import Path
 
 import moderngl
@@ -23,9 +24,21 @@ class Offscreen:
     the pixels are the same either way."""
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], *, texture: bool = False) -> None:
-        width, height = size
+        try:
+            width, height = size
+        except (TypeError, ValueError):
+            raise ShaderlabError(f"render size must be (width, height) in whole pixels, like (640, 480); got {size!r}") from None
+        if not all(isinstance(v, Integral) and not isinstance(v, bool) for v in (width, height)):
+            raise ShaderlabError(f"render size must be whole pixels, like (640, 480); got {size!r}")
+        width, height = int(width), int(height)
         if width < 1 or height < 1:
             raise ShaderlabError(f"render size must be at least 1x1 pixels, got {width}x{height}")
+        # The framebuffer would be incomplete (and moderngl's error says nothing of the size) past these.
+        limit = min(int(ctx.info.get("GL_MAX_RENDERBUFFER_SIZE", 16384)), int(ctx.info.get("GL_MAX_TEXTURE_SIZE", 16384)),
+                    *(int(v) for v in ctx.info.get("GL_MAX_VIEWPORT_DIMS", (16384, 16384))))
+        if width > limit or height > limit:
+            raise ShaderlabError(f"render size {width}x{height} is larger than this OpenGL driver draws "
+                                 f"({limit}x{limit} at most); render smaller")
         self.ctx = ctx
         self.size = (width, height)
         self.color: moderngl.Renderbuffer | moderngl.Texture = (

@@ -274,7 +274,12 @@ class Renderer:
             if info is None or info.is_sampler:
                 return
             try:
-                writes[name] = _packed(info, value, node, prog)
+                data = _packed(info, value, node, prog, self.scene.path or self.scene.name)
+                # A uniform array given fewer elements than it has (pack_uniform allows that):
+                # moderngl writes whole arrays only, so the rest are zeros. (element_size is
+                # missing from moderngl's type stubs.)
+                full = info.member.array_length * int(getattr(info.member, "element_size", 0) or 0)
+                writes[name] = data.ljust(full, b"\0")
             except UniformError as exc:
                 if self.strict:
                     raise
@@ -306,7 +311,8 @@ class Renderer:
             if (is_cube and not info.is_cube_sampler) or (not is_cube and not info.is_2d_sampler):
                 kind = "a cube map" if is_cube else "a 2D texture"
                 problem = (
-                    f"node '{node.name}': sampler '{sampler}' is a {info.type_name} in program "
+                    f"{self.scene.path or self.scene.name}: node '{node.name}': sampler '{sampler}' is a "
+                    f"{info.type_name} in program "
                     f"'{prog.name}', but texture '{tex_name}' is {kind}; bind a "
                     f"{'2D texture' if is_cube else 'cube map'} or change the sampler's type"
                 )
@@ -326,8 +332,8 @@ def _material_key(node: Node) -> tuple[Any, ...]:
     return (m.ambient, m.diffuse, m.specular, m.emissive, m.shininess)
 
 
-def _packed(info: UniformInfo, value: Any, node: Node, prog: Program) -> bytes:
+def _packed(info: UniformInfo, value: Any, node: Node, prog: Program, where: Path | str) -> bytes:
     try:
         return pack_uniform(info, value)
     except UniformError as exc:
-        raise UniformError(f"node '{node.name}', program '{prog.name}': {exc}") from None
+        raise UniformError(f"{where}: node '{node.name}', program '{prog.name}': {exc}") from None

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 from collections.abc import Iterable, Iterator
 from dataclasses import replace
 from pathlib import Path
@@ -24,7 +25,7 @@ from typing import Literal
 import moderngl
 import numpy as np
 
-from shaderlab.errors import ShaderlabError
+from shaderlab.errors import ShaderlabError, cannot_write
 from shaderlab.gl import create_headless_context
 from shaderlab.render._headless import Offscreen, save_png
 from shaderlab.render._renderer import Renderer
@@ -126,7 +127,7 @@ def render_frames(
 def frame_format(out: Path) -> FrameFormat:
     """What ``out`` asks for: ``.gif``, ``.mp4``, or a folder (no extension, or an existing folder)."""
     suffix = out.suffix.lower()
-    if out.is_dir() or suffix == "":
+    if os.path.isdir(out) or suffix == "":  # os.path: no exception for a name too long or holding a NUL
         return "folder"
     if suffix in (".gif", ".mp4"):
         return "gif" if suffix == ".gif" else "mp4"
@@ -157,13 +158,20 @@ def write_frames(frames: Iterable[np.ndarray], out: Path, *, count: int, fps: fl
         import imageio.v3 as iio
     except ImportError:
         raise ShaderlabError("writing GIF or MP4 needs imageio: pip install imageio (or write to a folder)") from None
-    out.parent.mkdir(parents=True, exist_ok=True)
+    try:  # can the file be made? Asked before any frame is rendered, and ffmpeg would only print it
+        out.parent.mkdir(parents=True, exist_ok=True)
+        existed = os.path.exists(out)
+        out.open("ab").close()  # "ab": an earlier output stays whole until the new one is written
+        if not existed:
+            out.unlink()
+    except (OSError, ValueError) as exc:
+        raise cannot_write(out, exc) from None
     if kind == "gif":
         images = np.stack(list(frames))
         try:
             iio.imwrite(out, images, extension=".gif", duration=1000.0 / fps, loop=0)
-        except OSError as exc:
-            raise ShaderlabError(f"cannot write {out}: {exc}") from None
+        except (OSError, ValueError) as exc:
+            raise cannot_write(out, exc) from None
         return [out]
     try:
         import imageio_ffmpeg  # noqa: F401  (imageio's FFMPEG plugin needs it)
@@ -179,19 +187,24 @@ def write_frames(frames: Iterable[np.ndarray], out: Path, *, count: int, fps: fl
             writer.append_data(_even(frame))
     finally:
         writer.close()
+    if not os.path.isfile(out) or os.path.getsize(out) == 0:  # ffmpeg failed, and said so on stderr only
+        raise ShaderlabError(f"cannot write {out}: ffmpeg wrote nothing (its messages are above)")
     return [out]
 
 
 def _write_folder(frames: Iterable[np.ndarray], out: Path, count: int) -> list[Path]:
-    if out.exists() and not out.is_dir():
+    if os.path.exists(out) and not os.path.isdir(out):
         raise ShaderlabError(f"output {out} is a file; give a folder for frame_0000.png...")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except (OSError, ValueError) as exc:
+        raise cannot_write(out / frame_name(0, count), exc) from None
     written = []
     for i, frame in enumerate(frames):
         try:
             written.append(save_png(frame, out / frame_name(i, count)))
-        except OSError as exc:
-            raise ShaderlabError(f"cannot write {out / frame_name(i, count)}: {exc.strerror or exc}") from None
+        except (OSError, ValueError) as exc:
+            raise cannot_write(out / frame_name(i, count), exc) from None
     stale = sorted(p.name for p in out.glob("frame_*.png") if p not in written)
     if stale:
         log.warning("%s also holds %d frame file(s) from an earlier run (%s...); they were left alone",

@@ -31,9 +31,9 @@ from shaderlab.scene._model import (
     ShapeSpec,
     TextureSpec,
 )
-from shaderlab.scene._text import _did_you_mean, _Locator, _show, _uniform_value, _vec
+from shaderlab.scene._text import _did_you_mean, _Locator, _show, _toml_key, _uniform_value, _vec
 from shaderlab.scene._validate import validate_scene
-from shaderlab.shaders import define_text
+from shaderlab.shaders import define_text, stage_for_path
 
 __all__ = ["SHAPES", "load_scene", "parse_scene", "resolve_scene_source"]
 
@@ -80,7 +80,7 @@ def load_scene(source: str | Path, shader_dirs: Sequence[str | Path] = ()) -> Sc
     file, then each of ``shader_dirs``, then the built-ins."""
     path = resolve_scene_source(source)
     try:
-        raw = path.read_bytes().decode("utf-8")
+        raw = path.read_bytes().decode("utf-8-sig")  # -sig: a byte-order mark (Notepad writes one) is dropped
     except UnicodeDecodeError as exc:
         raise SceneError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except OSError as exc:
@@ -92,6 +92,8 @@ def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = ()) -
     """Validate TOML ``text`` as a scene; ``path`` names it in errors and anchors relative paths."""
     try:
         data = tomllib.loads(text)
+    except RecursionError:
+        raise SceneError(_TOO_DEEP.format(path=path)) from None
     except tomllib.TOMLDecodeError as exc:
         msg = str(exc)
         m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
@@ -107,7 +109,19 @@ def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = ()) -
         if "(at end of document)" in msg:
             detail += " at the end of the file (is a bracket or a quote left open?)"
         raise SceneError(f"{where}: invalid TOML: {detail}") from None
-    return _Parser(text, path, shader_dirs).scene(data)
+    try:
+        return _Parser(text, path, shader_dirs).scene(data)
+    except RecursionError:
+        raise SceneError(_TOO_DEEP.format(path=path)) from None
+
+
+_TOO_DEEP = ("{path}: nested too deeply to read (about 150 levels of children, tables or arrays inside one "
+             "another is the most); flatten the hierarchy")
+# Vertex data, uniforms and matrices are 32-bit floats: a larger value would become infinity.
+_FLOAT32_MAX = 3.4028234663852886e38
+# The depth buffer has 24 bits: beyond about 1.6e7 x near every depth rounds to the far plane's, and
+# the geometry there is not drawn. far / near up to 1e7 keeps everything up to far visible.
+_MAX_FAR_NEAR = 1e7
 
 
 class _Parser:
@@ -146,17 +160,22 @@ class _Parser:
         return value
 
     def number(self, value: Any, where: str, line: int | None, *, positive: bool = False) -> float:
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        # An int is never NaN; math.isfinite would overflow on a 400-digit one (the range check takes it).
+        if isinstance(value, bool) or not isinstance(value, int | float) or (isinstance(value, float) and not math.isfinite(value)):
             raise self.fail(line, where, f"must be a number, got {_show(value)}")
+        if abs(value) > _FLOAT32_MAX:
+            raise self.fail(line, where, f"must be between -3.4e38 and 3.4e38 (a 32-bit float), got {_show(value)}")
         if positive and value <= 0:
             raise self.fail(line, where, f"must be > 0, got {value}")
         return float(value)
 
     def vec3(self, value: Any, where: str, line: int | None) -> tuple[float, float, float]:
         if not isinstance(value, list) or len(value) != 3 or not all(
-            isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value
+            isinstance(v, int | float) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v)) for v in value
         ):
             raise self.fail(line, where, f"must be a list of 3 numbers like [0.0, 1.0, 0.0], got {_show(value)}")
+        if any(abs(v) > _FLOAT32_MAX for v in value):
+            raise self.fail(line, where, f"numbers must be between -3.4e38 and 3.4e38 (32-bit floats), got {_show(value)}")
         x, y, z = (float(v) for v in value)
         return (x, y, z)
 
@@ -167,6 +186,10 @@ class _Parser:
         name = data.get("name", self.path.stem)
         if not isinstance(name, str) or not name:
             raise self.fail(self.loc.key("name", 1), "name", f"must be a non-empty string, got {_show(name)}")
+        if re.search(r"[/\\\x00-\x1f\x7f]", name):
+            raise self.fail(self.loc.key("name", 1), "name",
+                            f"names output files (shaderlab-out/<name>.png, references <name>.png), so it cannot hold "
+                            f"'/', '\\' or control characters; got {name!r}")
         scene = Scene(name=name, path=self.path)
         if "camera" in data:
             scene.camera = self.camera(data["camera"])
@@ -215,6 +238,13 @@ class _Parser:
                             f"must be between 0 and 180 degrees (exclusive), got {c.fov_y}; 45.0 is usual")
         if c.far <= c.near:
             raise self.fail(self.loc.key("far", line), "[camera] far", f"must be greater than near ({c.near}), got {c.far}")
+        if c.far / c.near > _MAX_FAR_NEAR:
+            key = "near" if "near" in cam else "far"
+            raise self.fail(self.loc.key(key, line), f"[camera] {key}",
+                            f"far / near is {c.far / c.near:.3g} (near = {c.near:g}, far = {c.far:g}): the 24-bit depth "
+                            f"buffer would round every depth beyond about {1.6e7 * c.near:.3g} to the far plane and draw "
+                            f"nothing there; keep far / near at most 1e7: raise near to {c.far / _MAX_FAR_NEAR:g} or "
+                            f"more, or lower far")
         direction = [t - p for t, p in zip(c.target, c.position)]
         if math.hypot(*direction) == 0.0:
             raise self.fail(self.loc.key("target" if "target" in cam else "position", line), "[camera]",
@@ -225,10 +255,11 @@ class _Parser:
                  direction[0] * c.up[1] - direction[1] * c.up[0])
         if math.hypot(*cross) <= 1e-9 * math.hypot(*direction) * max(math.hypot(*c.up), 1e-300):
             hint = "[0.0, 0.0, -1.0]" if abs(direction[1]) > 0 else "[0.0, 1.0, 0.0]"
-            problem = "is zero" if math.hypot(*c.up) == 0.0 else "is parallel to the view direction"
+            problem = ("is zero" if math.hypot(*c.up) == 0.0 else
+                       f"is parallel to the view direction {_vec(direction)} (from position {_vec(c.position)} "
+                       f"to target {_vec(c.target)})")
             raise self.fail(self.loc.key("up" if "up" in cam else "position", line), "[camera] up",
-                            f"up {_vec(c.up)} {problem} {_vec(direction)} (from position {_vec(c.position)} "
-                            f"to target {_vec(c.target)}); set up to a direction across the view, e.g. up = {hint}")
+                            f"up {_vec(c.up)} {problem}; set up to a direction across the view, e.g. up = {hint}")
         try:
             c.view_matrix()
         except ValueError as exc:  # what the checks above missed (an up vector of length 1e-12...)
@@ -254,7 +285,7 @@ class _Parser:
         return s
 
     def program(self, name: str, value: Any) -> ProgramSpec:
-        line = self.loc.table(f"programs.{name}") or self.loc.key(name, self.loc.table("programs"))
+        line = self.loc.table(f"programs.{_toml_key(name)}") or self.loc.key(name, self.loc.table("programs"))
         where = f"program '{name}'"
         spec = self.table(value, where, line)
         self.check_keys(spec, ("vertex", "fragment", "defines"), where, line)
@@ -263,6 +294,16 @@ class _Parser:
             if stage not in spec:
                 raise self.fail(line, where, f"needs a '{stage}' file, e.g. {stage} = \"shaders/{name}.{stage[:4]}\"")
             files[stage] = self.file(spec[stage], f"{where} {stage}", self.loc.key(stage, line), shaders=True)
+            try:
+                named = stage_for_path(files[stage])
+            except ShaderError:  # .glsl, .txt...: the extension says nothing, the key decides
+                named = stage
+            if named != stage:  # compiled as `stage` anyway, it fails with messages about something else
+                other = "fragment" if stage == "vertex" else "vertex"
+                hint = f" (are {stage} and {other} swapped?)" if named == other else ""
+                raise self.fail(self.loc.key(stage, line), f"{where} {stage}",
+                                f"'{spec[stage]}' is a {named} shader by its extension, not a {stage} shader; "
+                                f"give a .{stage[:4]} file here{hint}")
         defines = self.defines(spec.get("defines", {}), where, self.loc.key("defines", line) if "defines" in spec else line)
         return ProgramSpec(name, files["vertex"], files["fragment"], defines=defines,
                            include_dirs=(self.base, *self.shader_dirs))
@@ -285,7 +326,7 @@ class _Parser:
         return tuple(out)
 
     def texture(self, name: str, value: Any) -> TextureSpec:
-        line = self.loc.table(f"textures.{name}") or self.loc.key(name, self.loc.table("textures"))
+        line = self.loc.table(f"textures.{_toml_key(name)}") or self.loc.key(name, self.loc.table("textures"))
         where = f"texture '{name}'"
         spec = self.table(value, where, line)
         self.check_keys(spec, ("file", "cube"), where, line)
@@ -326,6 +367,12 @@ class _Parser:
         for cand in candidates:
             if (cand.is_dir() if folder else cand.is_file()):
                 return cand.resolve()
+        other = next((c for c in candidates if c.exists()), None)  # a folder where a file is wanted, or the reverse
+        if other is not None and folder:
+            raise self.fail(line, where, f"'{value}' is a file ({other.resolve()}), not a folder; give the folder that "
+                                         f"holds {', '.join(CUBE_FACES)} images, or a table of the six face files")
+        if other is not None:
+            raise self.fail(line, where, f"'{value}' is a folder ({other.resolve()}), not a file; name a file in it")
         kind = "folder" if folder else "file"
         searched = ", ".join(str(c) for c in candidates)
         raise self.fail(line, where, f"{kind} '{value}' not found; looked in: {searched}")

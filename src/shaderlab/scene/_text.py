@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import datetime
 import difflib
 import math
 import re
@@ -13,13 +14,16 @@ from typing import Any
 from shaderlab.errors import SceneError
 from shaderlab.scene._model import UniformValue
 
-__all__ = ["_Locator", "_did_you_mean", "_show", "_uniform_value", "_vec", "parse_uniform_value"]
+__all__ = ["_Locator", "_did_you_mean", "_show", "_toml_key", "_uniform_value", "_vec", "parse_uniform_value"]
 
 
 def parse_uniform_value(text: str) -> UniformValue:
     """A uniform value written as on the command line: ``0.5``, ``true``, ``[1, 0, 0]``."""
     try:
-        value = tomllib.loads(f"v = {text}")["v"]
+        data = tomllib.loads(f"v = {text}")
+        if list(data) != ["v"]:  # a new-line in the text went on to set other keys: not one value
+            raise tomllib.TOMLDecodeError("more than one value")
+        value = data["v"]
     except tomllib.TOMLDecodeError:
         raise SceneError(
             f"cannot read uniform value {text!r}; write a number (0.5), a bool (true) "
@@ -37,7 +41,7 @@ def _uniform_value(value: Any) -> UniformValue | None:
     if isinstance(value, float):
         return value if math.isfinite(value) else None
     if isinstance(value, list) and 1 <= len(value) <= 16 and all(
-        isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in value
+        isinstance(v, int | float) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v)) for v in value
     ):
         if all(isinstance(v, int) for v in value):
             return tuple(int(v) for v in value)
@@ -92,9 +96,18 @@ def _vec(values: Sequence[float]) -> str:
     return "[" + ", ".join(f"{v:g}" for v in values) + "]"
 
 
+def _toml_key(name: str) -> str:
+    """``name`` as a TOML key: bare where it may be (``my_phong``), else quoted (``"my phong"``)."""
+    return name if re.fullmatch(r"[A-Za-z0-9_-]+", name) else '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
 def _show(value: Any) -> str:
     if isinstance(value, str):
         return repr(value)
+    if isinstance(value, datetime.datetime | datetime.date | datetime.time):  # as TOML writes it, not datetime.date(...)
+        kind = ("a date-time" if isinstance(value, datetime.datetime)
+                else "a date" if isinstance(value, datetime.date) else "a time")
+        return f"{kind} {value.isoformat()}"
     if isinstance(value, dict):
         return "a table"
     if isinstance(value, bool):

@@ -9,7 +9,7 @@ from shaderlab.assets import load_model
 from shaderlab.errors import AssetError, SceneError, ShaderError
 from shaderlab.scene._builtins import builtin_programs
 from shaderlab.scene._model import Node, ProgramSpec, Scene
-from shaderlab.scene._text import _did_you_mean, parse_uniform_value
+from shaderlab.scene._text import _did_you_mean, _toml_key, parse_uniform_value
 from shaderlab.shaders import load_source
 
 if TYPE_CHECKING:
@@ -44,7 +44,7 @@ def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
         seen[node.name] = seen.get(node.name, 0) + 1
         if node.program not in programs:
             raise fail(node, f"program '{node.program}' is not defined{_did_you_mean(node.program, programs)}; "
-                             f"known programs: {', '.join(programs)} (add a [programs.{node.program}] table "
+                             f"known programs: {', '.join(programs)} (add a [programs.{_toml_key(node.program)}] table "
                              "with vertex and fragment files to define it)", key="program")
         for sampler, tex in node.textures.items():
             if tex not in scene.textures:

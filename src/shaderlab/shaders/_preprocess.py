@@ -222,4 +222,7 @@ def load_source(
     if stage is None:
         stage = stage_for_path(p)
     text = read_shader_text(p)
+    if not blank_comments(text).strip():  # else the driver says "0:10: syntax error, unexpected end of file"
+        raise ShaderError(f"{p}: the {stage} shader file is empty; write a #version line and a void main() in it "
+                          f"(start from a built-in one: shaderlab init writes copies)")
     return preprocess(text, str(p), stage, default_version, include_dirs=include_dirs, defines=defines)
