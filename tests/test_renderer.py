@@ -165,3 +165,29 @@ def test_failed_image_comparison_saves_actual_expected_and_diff(tmp_path, monkey
     with pytest.raises(pytest.fail.Exception, match="max difference 9"):
         assert_close("sample", a, b, atol=2)
     assert {p.name for p in tmp_path.iterdir()} == {"sample.actual.png", "sample.expected.png", "sample.diff.png"}
+
+
+def test_unbound_samplers_read_black_in_any_draw_order(ctx, tmp_path):
+    """A sampler the node binds nothing to must not read the texture an earlier node left bound."""
+    from PIL import Image
+
+    Image.new("RGB", (2, 2), (255, 0, 0)).save(tmp_path / "red.png")
+    (tmp_path / "tex.vert").write_text(
+        "layout (location = 0) in vec3 vertex;\nuniform mat4 vertex_model_to_world;\nuniform mat4 vertex_world_to_clip;\n"
+        "void main() { gl_Position = vertex_world_to_clip * vertex_model_to_world * vec4(vertex, 1.0); }\n")
+    (tmp_path / "tex.frag").write_text(  # samples whether bound or not: no has_ check
+        "uniform sampler2D diffuse_texture;\nout vec4 c;\n"
+        "void main() { c = vec4(texture(diffuse_texture, vec2(0.5)).rgb + vec3(0.0, 0.0, 0.5), 1.0); }\n")
+    red = Node(name="red", shape=sphere_shape(0.5, 16, 8), program="tex", translate=(-1.0, 0.0, 0.0),
+               textures={"diffuse_texture": "red"})
+    bare = Node(name="bare", shape=sphere_shape(0.5, 16, 8), program="tex", translate=(1.0, 0.0, 0.0))
+    scene = one_node_scene(red, SIZE, programs={"tex": ProgramSpec("tex", tmp_path / "tex.vert", tmp_path / "tex.frag")},
+                           textures={"red": TextureSpec("red", "2d", file=tmp_path / "red.png")})
+    pictures = []
+    for order in ([red, bare], [bare, red]):
+        scene.nodes = order
+        pictures.append(render_image(scene, ctx=ctx))
+    assert (pictures[0] == pictures[1]).all()
+    right = pictures[0][:, SIZE[0] // 2 + 5:]
+    drawn = right.max(axis=-1) > 0
+    assert drawn.sum() > 20 and (right[drawn][:, 0] == 0).all()  # the bare node reads black, not red

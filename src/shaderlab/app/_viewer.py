@@ -86,12 +86,6 @@ class Viewer:
             self.window.destroy()
             raise
         self.presenter = Presenter(self.ctx)
-        # Bound to every sampler unit before each frame: a sampler with no texture then reads black,
-        # as in a fresh headless context, instead of the window's last frame (the Presenter leaves
-        # the 3D view's own texture on unit 0) or a texture an earlier frame left on its unit.
-        black = bytes((0, 0, 0, 255))
-        self._blank_2d = self.ctx.texture((1, 1), 4, black)
-        self._blank_cube = self.ctx.texture_cube((1, 1), 4, black * 6)
         self.camera = CameraController(scene.camera)
         self.widgets = UniformWidgets()
         self.watcher = FileWatcher()
@@ -318,10 +312,6 @@ class Viewer:
         ctx.wireframe = self.state.polygon_mode == "line"
         mode = moderngl.POINTS if self.state.polygon_mode == "point" else moderngl.TRIANGLES
         ctx.point_size = 3.0
-        units = max((unit for p in self.renderer.programs.values() for _, unit in p.samplers.values()), default=0)
-        for unit in range(units + 1):
-            self._blank_2d.use(unit)
-            self._blank_cube.use(unit)
         try:
             self.state.stats = self.renderer.draw(target.framebuffer, self.camera.camera(), mode=mode)
         except (ShaderlabError, moderngl.Error) as exc:  # e.g. a value the driver refuses
@@ -434,8 +424,6 @@ class Viewer:
             self._target = None
         self.renderer.release()
         self.presenter.release()
-        self._blank_2d.release()
-        self._blank_cube.release()
         self.window.destroy()
 
 

@@ -79,6 +79,7 @@ class Renderer:
         self.strict = strict
         self._report = report or (lambda message: log.warning("%s", message))
         self._reported: set[str] = set()
+        self._blanks: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
         self.programs: dict[str, Program] = {}
         self.textures: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
         self.meshes: dict[ShapeSpec, GpuMesh] = {}
@@ -161,7 +162,20 @@ class Renderer:
             self._reported.add(message)
             self._report(message)
 
+    def _blank_texture(self, cube: bool) -> moderngl.Texture | moderngl.TextureCube:
+        """A 1x1 opaque black 2D texture or cube map, made once."""
+        key = "cube" if cube else "2d"
+        tex = self._blanks.get(key)
+        if tex is None:
+            black = bytes((0, 0, 0, 255))
+            tex = self.ctx.texture_cube((1, 1), 4, black * 6) if cube else self.ctx.texture((1, 1), 4, black)
+            self._blanks[key] = tex
+        return tex
+
     def release(self) -> None:
+        for tex in self._blanks.values():
+            tex.release()
+        self._blanks.clear()
         for mesh in self.meshes.values():
             mesh.release()
         for tex in self.textures.values():
@@ -204,6 +218,7 @@ class Renderer:
         prepared: set[int] = set()
 
         cull: str | None = None
+        bound: dict[int, Any] = {}  # texture unit -> what this frame bound there
         for node, state in self._visible(scene.nodes):
             prog = self.programs.get(node.program) or self.program(node.program)
             if not prog.ok:  # never compiled (non-strict only): show the silhouette meanwhile
@@ -227,7 +242,9 @@ class Renderer:
                     ctx.cull_face = "back" if node.cull == "back" else "front"
                 cull = node.cull
             for tex, unit in state.textures:
-                tex.use(unit)
+                if bound.get(unit) is not tex:  # nodes sharing textures skip the rebind
+                    tex.use(unit)
+                    bound[unit] = tex
             for member, data in state.writes:
                 member.write(data)
             assert state.vao is not None
@@ -321,6 +338,12 @@ class Renderer:
                 self.report_once(problem + " (left unbound)")
                 continue
             textures.append((texture, unit))
+        # Samplers the node binds nothing to read black, whatever an earlier node or frame left on
+        # their unit: the same picture in any draw order, in the viewer as headless.
+        taken = {unit for _, unit in textures}
+        for info, unit in prog.samplers.values():
+            if unit not in taken and (info.is_2d_sampler or info.is_cube_sampler):
+                textures.append((self._blank_texture(info.is_cube_sampler), unit))
         state.writes = [(uniforms[name].member, data) for name, data in writes.items()]
         state.textures = textures
         state.vao = mesh.vertex_array(prog)
