@@ -364,3 +364,13 @@ def test_check_names_the_file_of_link_errors(tmp_path: Path, capsys: pytest.Capt
     assert main(["check", str(tmp_path / "binary.frag")]) == 1
     text = capsys.readouterr().out
     assert "not valid UTF-8" in text and "garbage" not in text  # the bytes are not printed as a line
+
+
+def test_report_into_a_missing_references_folder_says_how_to_start(tmp_path, capsys):
+    from shaderlab.cli import main
+
+    code = main(["report", "sphere", "--size", "16x16", "--references", str(tmp_path / "nosuch"),
+                 "-o", str(tmp_path / "r.html")])
+    assert code == 3
+    err = capsys.readouterr().err
+    assert "does not exist yet" in err and "--write-missing" in err

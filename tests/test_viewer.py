@@ -316,3 +316,15 @@ def test_saving_the_scene_file_reloads_the_scene(display, folder):
     finally:
         code = s.close()
     assert code == 0
+
+
+def test_view_with_a_dead_display_names_it(folder):
+    import os
+
+    number = next(n for n in range(200, 300) if not Path(f"/tmp/.X11-unix/X{n}").exists())
+    env = {**os.environ, "DISPLAY": f":{number}"}
+    env.pop("WAYLAND_DISPLAY", None)
+    out = subprocess.run([sys.executable, "-m", "shaderlab", "view", "scene.toml"], cwd=folder, env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 1 and "Traceback" not in out.stderr
+    assert f"cannot open the display ':{number}'" in out.stderr and "shaderlab render" in out.stderr

@@ -47,7 +47,11 @@ class Window:
             )
         glfw.set_error_callback(lambda code, text: log.debug("glfw error %s: %s", code, text))
         if not glfw.init():
-            raise ShaderlabError("glfw could not initialise the display; is the X server reachable (DISPLAY)?")
+            where = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+            raise ShaderlabError(
+                f"cannot open the display {where!r}: no X server answers there. Check DISPLAY (is the "
+                "desktop or Xvfb running?), or render headless with shaderlab render"
+            )
         glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 4)
         glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 1)
         glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)

@@ -102,6 +102,9 @@ def cmd_report(args: argparse.Namespace) -> int:
     print(out)
     print(f"{len(rows)} rows: {counts['pass']} passed, {counts['fail']} failed, {counts['missing']} missing, "
           f"{counts['error']} could not render")
+    if counts["missing"] and not args.write_missing and not os.path.isdir(args.references):
+        print(f"note: the references folder {args.references} does not exist yet; add --write-missing to "
+              "save these renders there as the references (look at them first)", file=sys.stderr)
     if counts["fail"] or counts["error"]:
         return 1
     return EXIT_MISSING if counts["missing"] else 0
