@@ -261,3 +261,14 @@ def test_a_scene_folder_checks_its_scenes(tmp_path: Path, capsys: pytest.Capture
     frag.write_text(frag.read_text().replace("vec3 n = normalize(", "vec3 n = light_pos + normalize(", 1))
     assert main(["check", str(folder)]) == 1
     assert f"{frag.resolve()}:" in capsys.readouterr().out
+
+
+def test_a_lone_es_shader_gets_an_es_partner(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Stages of one program must all be ES or all desktop GLSL: the stub partner follows the file."""
+    lone = tmp_path / "lone.frag"
+    lone.write_text("#version 300 es\nprecision mediump float;\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n")
+    assert main(["check", str(lone)]) == 0
+    assert capsys.readouterr().out.strip() == "checked 1 program: 0 errors, 0 warnings"
+    lone.write_text("#version 300 es\nprecision mediump float;\nout vec4 c;\nvoid main() { c = vec4(x); }\n")
+    assert main(["check", str(lone)]) == 1
+    assert f"{lone}:4:" in capsys.readouterr().out

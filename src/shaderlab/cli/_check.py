@@ -148,10 +148,23 @@ def _files_job(files: dict[str, Path], run: _Run, shown: str) -> _Job:
 
     stub = library_dir() / "shaderlab"
     alone = None if len(files) == 2 else next(iter(files))
-    vertex = files.get("vertex", stub / "stub.vert")
-    fragment = files.get("fragment", stub / "stub.frag")
+    # Stages of one program must all be ES or all desktop GLSL: the partner follows the lone file.
+    es = alone is not None and _is_es(files[alone])
+    vertex = files.get("vertex", stub / ("stub_es.vert" if es else "stub.vert"))
+    fragment = files.get("fragment", stub / ("stub_es.frag" if es else "stub.frag"))
     return _Job(shown, vertex, fragment, tuple(Path(d) for d in run.args.shader_dir), dict(run.args.defines),
                 UniformSetters(program=shown), alone)
+
+
+def _is_es(path: Path) -> bool:
+    """Whether the file's ``#version`` line says ``es`` (an OpenGL ES shader)."""
+    try:
+        with path.open(encoding="utf-8", errors="replace") as f:
+            head = f.read(4096)
+    except OSError:
+        return False
+    m = re.search(r"^\s*#\s*version\s+\d+\s+es\b", head, re.MULTILINE)
+    return m is not None
 
 
 def _folder_jobs(folder: Path, run: _Run) -> list[_Job]:
