@@ -35,10 +35,6 @@ class LogEntry:
     text: str
     time: float = field(default_factory=time.time)
 
-    @property
-    def first_line(self) -> str:
-        return self.text.split("\n", 1)[0]
-
 
 class LogBuffer:
     """All messages of a session, oldest first, never truncated; each one also written to

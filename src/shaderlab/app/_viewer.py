@@ -93,6 +93,7 @@ class Viewer:
         self._drag_from: tuple[float, float] | None = None
         self._screenshots = 0
         self._screenshot_requested = False
+        self._last_frame: float | None = None
         self._imgui_ready = False
         self._draw_error: str | None = None  # the last failure of the 3D view or a panel, logged once
         self._panel_error: str | None = None
@@ -380,7 +381,11 @@ class Viewer:
         imgui.backends.glfw_new_frame()
         imgui.new_frame()
         self._handle_keys(events.keys_pressed)
-        self.camera.update(self.state.frame_ms / 1000.0 if self.state.frame_ms else 1.0 / 60.0, self._move_input(events.scroll))
+        # Movement follows wall time between frames (vsync waits included), capped so a stall
+        # (a long compile, a dragged window) does not fling the camera.
+        dt = min(start - self._last_frame, 0.1) if self._last_frame is not None else 1.0 / 60.0
+        self._last_frame = start
+        self.camera.update(dt, self._move_input(events.scroll))
         target = self.draw_scene(size)
         if self._screenshot_requested:
             self._screenshot_requested = False

@@ -88,10 +88,6 @@ class FileWatcher:
                 del self._pending[p]
         return ready
 
-    def pending(self) -> bool:
-        with self._lock:
-            return bool(self._pending)
-
     def stop(self) -> None:
         self._observer.stop()
         self._observer.join(timeout=2.0)

@@ -9,7 +9,6 @@ from __future__ import annotations
 import ctypes
 import logging
 import os
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from imgui_bundle import imgui  # noqa: F401  (before glfw: see the module docstring)
@@ -29,7 +28,6 @@ class WindowEvents:
 
     keys_pressed: list[tuple[int, int]] = field(default_factory=list)  # (key, mods)
     scroll: float = 0.0
-    resized: bool = False
 
 
 class Window:
@@ -70,7 +68,6 @@ class Window:
         self._windowed: tuple[int, int, int, int] | None = None
         glfw.set_key_callback(self.handle, self._on_key)
         glfw.set_scroll_callback(self.handle, self._on_scroll)
-        glfw.set_framebuffer_size_callback(self.handle, self._on_resize)
 
     # -- callbacks ----------------------------------------------------------------------------
 
@@ -80,9 +77,6 @@ class Window:
 
     def _on_scroll(self, _win: object, _dx: float, dy: float) -> None:
         self.events.scroll += dy
-
-    def _on_resize(self, _win: object, _w: int, _h: int) -> None:
-        self.events.resized = True
 
     def take_events(self) -> WindowEvents:
         events, self.events = self.events, WindowEvents()
@@ -162,5 +156,3 @@ class Window:
         glfw.destroy_window(self.handle)
         glfw.terminate()
 
-
-KeyHandler = Callable[[int, int], None]

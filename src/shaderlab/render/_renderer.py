@@ -28,8 +28,6 @@ __all__ = ["FrameStats", "Renderer"]
 log = logging.getLogger(__name__)
 
 
-
-
 @dataclass
 class FrameStats:
     """What one ``Renderer.draw`` did."""
