@@ -50,6 +50,7 @@ class Program:
 
     ``#include`` resolves relative to the including file, then each of ``include_dirs``, then the
     built-in library; ``defines`` (name -> value) are inserted after ``#version`` in both stages.
+    With ``root``, an include that leaves that folder (other than into the library) is an error.
     After each attempt, ``source_files`` lists every file it read (for a file watcher),
     ``sources`` the prepared stages (None where a file could not be read), and after a success
     ``warnings`` the driver's warnings plus the link-interface findings of
@@ -67,12 +68,14 @@ class Program:
         include_dirs: Sequence[os.PathLike[str] | str] = (),
         defines: Mapping[str, DefineValue] | None = None,
         check_interface: bool = True,
+        root: os.PathLike[str] | str | None = None,
     ) -> None:
         self.ctx = ctx
         self.vertex_path = Path(vertex)
         self.fragment_path = Path(fragment)
         self.name = name or self.vertex_path.stem
         self.include_dirs: tuple[Path, ...] = tuple(Path(d) for d in include_dirs)
+        self.root = Path(root) if root is not None else None
         self.defines: dict[str, DefineValue] = dict(defines or {})
         self.check_interface = check_interface
         self.generation = 0
@@ -184,7 +187,8 @@ class Program:
             loaded = []
             for path, stage in ((self.vertex_path, "vertex"), (self.fragment_path, "fragment")):
                 try:
-                    source = load_source(path, stage, include_dirs=self.include_dirs, defines=self.defines)
+                    source = load_source(path, stage, include_dirs=self.include_dirs, defines=self.defines,
+                                         root=self.root)
                 except IncludeError as exc:
                     read.extend(exc.paths)
                     raise

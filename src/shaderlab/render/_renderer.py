@@ -100,7 +100,7 @@ class Renderer:
                 known = ", ".join(sorted(self.program_specs()))
                 raise SceneError(f"program '{name}' is not defined; known programs: {known}")
             prog = Program(self.ctx, spec.vertex, spec.fragment, name, strict=self.strict,
-                           include_dirs=spec.include_dirs, defines=dict(spec.defines))
+                           include_dirs=spec.include_dirs, defines=dict(spec.defines), root=spec.root)
             self.programs[name] = prog
         return prog
 

@@ -3,6 +3,12 @@
 Every mistake raises SceneError with the file, the line where it can be found, the key, the value
 and what would be valid. TOML's parser gives no line numbers for values, so ``_Locator`` finds them
 in the text; a line is a pointer for the reader, the key path is what identifies the value.
+
+Confined loading (``root``, as ``shaderlab grade`` reads a student's submission): every file the
+scene names (shaders, textures, cube maps, models) must lie inside ``root``, symbolic links
+followed, or be a ``builtin:`` asset; relative paths are looked for in the scene's folder only (no
+``--shader-dir``, no fall-back to the built-in files), and every program's ``#include`` is confined
+the same way. A path that leaves the folder is a SceneError naming the key and the path.
 """
 
 from __future__ import annotations
@@ -34,6 +40,7 @@ from shaderlab.scene._model import (
 from shaderlab.scene._text import _did_you_mean, _Locator, _show, _toml_key, _uniform_value, _vec
 from shaderlab.scene._validate import validate_scene
 from shaderlab.shaders import define_text, stage_for_path
+from shaderlab.shaders._include import is_inside
 
 __all__ = ["SHAPES", "load_scene", "parse_scene", "resolve_scene_source"]
 
@@ -75,9 +82,10 @@ def resolve_scene_source(source: str | Path) -> Path:
     raise SceneError(f"scene file not found: {path.resolve()}")
 
 
-def load_scene(source: str | Path, shader_dirs: Sequence[str | Path] = ()) -> Scene:
+def load_scene(source: str | Path, shader_dirs: Sequence[str | Path] = (), *, root: str | Path | None = None) -> Scene:
     """Read and validate a scene file (or built-in scene name); paths resolve relative to the
-    file, then each of ``shader_dirs``, then the built-ins."""
+    file, then each of ``shader_dirs``, then the built-ins. ``root`` confines every path to that
+    folder (see the module docstring)."""
     path = resolve_scene_source(source)
     try:
         raw = path.read_bytes().decode("utf-8-sig")  # -sig: a byte-order mark (Notepad writes one) is dropped
@@ -85,11 +93,13 @@ def load_scene(source: str | Path, shader_dirs: Sequence[str | Path] = ()) -> Sc
         raise SceneError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except OSError as exc:
         raise SceneError(f"{path}: cannot read: {exc.strerror}") from None
-    return parse_scene(raw, path, shader_dirs)
+    return parse_scene(raw, path, shader_dirs, root=root)
 
 
-def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = ()) -> Scene:
-    """Validate TOML ``text`` as a scene; ``path`` names it in errors and anchors relative paths."""
+def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = (), *, root: str | Path | None = None,
+                base: str | Path | None = None) -> Scene:
+    """Validate TOML ``text`` as a scene; ``path`` names it in errors and anchors relative paths
+    (``base``, where given, anchors them instead); ``root`` confines them (module docstring)."""
     try:
         data = tomllib.loads(text)
     except RecursionError:
@@ -110,7 +120,7 @@ def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = ()) -
             detail += " at the end of the file (is a bracket or a quote left open?)"
         raise SceneError(f"{where}: invalid TOML: {detail}") from None
     try:
-        return _Parser(text, path, shader_dirs).scene(data)
+        return _Parser(text, path, shader_dirs, root=root, base=base).scene(data)
     except RecursionError:
         raise SceneError(_TOO_DEEP.format(path=path)) from None
 
@@ -125,10 +135,13 @@ _MAX_FAR_NEAR = 1e7
 
 
 class _Parser:
-    def __init__(self, text: str, path: Path, shader_dirs: Sequence[str | Path]) -> None:
+    def __init__(self, text: str, path: Path, shader_dirs: Sequence[str | Path], *, root: str | Path | None = None,
+                 base: str | Path | None = None) -> None:
         self.path = path
-        self.base = path.parent
-        self.shader_dirs = [Path(d) for d in shader_dirs]
+        self.base = Path(base) if base is not None else path.parent
+        self.root = Path(root).resolve() if root is not None else None
+        # Confined, only the scene's own folder is searched: no shader folders, no built-in fall-back.
+        self.shader_dirs = [Path(d) for d in shader_dirs] if self.root is None else []
         self.loc = _Locator(text.splitlines())
         self.checked_shapes: set[ShapeSpec] = set()
         # Model files read while parsing, and the textures they bring (added to the scene's).
@@ -306,7 +319,7 @@ class _Parser:
                                 f"give a .{stage[:4]} file here{hint}")
         defines = self.defines(spec.get("defines", {}), where, self.loc.key("defines", line) if "defines" in spec else line)
         return ProgramSpec(name, files["vertex"], files["fragment"], defines=defines,
-                           include_dirs=(self.base, *self.shader_dirs))
+                           include_dirs=(self.base, *self.shader_dirs), root=self.root)
 
     def defines(self, value: Any, where: str, line: int | None) -> tuple[tuple[str, str], ...]:
         """``defines = { NAME = value }``: each a string, a number or a bool, as GLSL text."""
@@ -362,10 +375,14 @@ class _Parser:
                 raise self.fail(line, where, str(exc)) from None
         rel = Path(value).expanduser()
         candidates = [rel] if rel.is_absolute() else [self.base / rel, *(d / rel for d in self.shader_dirs)]
-        if not rel.is_absolute():
+        if not rel.is_absolute() and self.root is None:
             candidates.append(glsl_dir() / rel if shaders else _builtin_data_path(rel))
         for cand in candidates:
             if (cand.is_dir() if folder else cand.is_file()):
+                if self.root is not None and not is_inside(cand, self.root):
+                    raise self.fail(line, where, f"'{value}' is {cand.resolve()}, outside the folder {self.root}; a "
+                                                 "submission may read only its own files (and builtin: assets): copy "
+                                                 "the file into the folder and name it relative to the scene")
                 return cand.resolve()
         other = next((c for c in candidates if c.exists()), None)  # a folder where a file is wanted, or the reverse
         if other is not None and folder:
@@ -500,6 +517,10 @@ class _Parser:
                 continue
             if tex.error is not None:
                 raise self.fail(line, f"{label} shape", tex.error)
+            if self.root is not None and tex.file is not None and not is_inside(tex.file, self.root):
+                raise self.fail(line, f"{label} shape", f"the model '{file}' names the texture {tex.file}, outside the "
+                                                        f"folder {self.root}; a submission may read only its own files: "
+                                                        "copy the texture into the folder")
             name = f"{file}#{tex.sampler}"
             self.model_textures[name] = TextureSpec(name, "2d", file=tex.file, image=tex.image)
             node.textures[tex.sampler] = name

@@ -98,7 +98,8 @@ class ProgramSpec:
     ``defines`` are ``(NAME, VALUE)`` pairs inserted as ``#define NAME VALUE`` after ``#version``
     (values as GLSL text; booleans are 1 and 0). ``include_dirs`` are searched for ``#include``
     after the including file's folder and before the built-in library: for a scene file, its
-    folder and then every shader folder it was loaded with.
+    folder and then every shader folder it was loaded with. ``root``, where set, confines every
+    ``#include`` to that folder (and shaderlab's library): a scene loaded with ``root``.
     """
 
     name: str
@@ -107,6 +108,7 @@ class ProgramSpec:
     builtin: bool = False
     defines: tuple[tuple[str, str], ...] = ()
     include_dirs: tuple[Path, ...] = ()
+    root: Path | None = None
 
 
 @dataclass(frozen=True)

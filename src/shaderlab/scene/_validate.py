@@ -81,7 +81,8 @@ def _samples_normal_map(program: ProgramSpec) -> bool:
     if program.name == "normal_mapping":
         return True
     try:
-        text = load_source(program.fragment, "fragment", include_dirs=program.include_dirs).text
+        text = load_source(program.fragment, "fragment", include_dirs=program.include_dirs,
+                           root=program.root).text
     except ShaderError:  # a broken shader is the compiler's to report, not the scene's
         return False
     return "normals_texture" in text

@@ -5,6 +5,10 @@ folder in the order given (for a scene: the scene file's folder, then every ``--
 then shaderlab's built-in library (the package's ``glsl/`` folder, so
 ``#include "shaderlab/lighting.glsl"`` works anywhere). ``#include <name>`` skips the including
 file's folder, as in C. An absolute name is used as it is.
+
+Confined (``root`` given, as ``shaderlab grade`` reads a student's submission): an include must
+resolve to a file inside ``root`` or in shaderlab's own library; an absolute name, or one whose
+file (symbolic links followed) lies elsewhere, is an error naming the directive.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ __all__ = [
     "IncludeError",
     "IncludeResolver",
     "include_error",
+    "is_inside",
     "library_dir",
     "missing_message",
     "parse_include",
@@ -38,6 +43,15 @@ _REST_OK_RE = re.compile(r"^[ \t]*(?://.*|/\*.*)?$")
 def library_dir() -> Path:
     """The folder of shaderlab's built-in GLSL files; ``shaderlab/lighting.glsl`` is in it."""
     return Path(str(resources.files("shaderlab") / "glsl"))
+
+
+def is_inside(path: Path, root: Path) -> bool:
+    """Whether ``path`` (symbolic links followed) is ``root`` or lies under it."""
+    try:
+        path.resolve().relative_to(root.resolve())
+    except (ValueError, OSError, RuntimeError):
+        return False
+    return True
 
 
 class IncludeError(ShaderError):
@@ -94,8 +108,17 @@ class _Candidate:
 class IncludeResolver:
     """Finds include files: next to the including file, in ``include_dirs``, in the library."""
 
-    def __init__(self, include_dirs: Sequence[os.PathLike[str] | str] = ()) -> None:
+    def __init__(self, include_dirs: Sequence[os.PathLike[str] | str] = (),
+                 root: os.PathLike[str] | str | None = None) -> None:
         self.include_dirs = tuple(Path(d) for d in include_dirs)
+        self.root = Path(root) if root is not None else None
+
+    def leaves_root(self, name: str, path: Path) -> str | None:
+        """With a ``root``, why the include ``name`` found at ``path`` may not be read; else None."""
+        if self.root is None or is_inside(path, self.root) or is_inside(path, library_dir()):
+            return None
+        return (f"#include \"{name}\" reads {_display(path.resolve())}, outside the folder {_display(self.root)}; "
+                "a submission may read only its own files: copy the file into the folder and include it from there")
 
     def candidates(self, name: str, including: Path | None, angled: bool) -> list[_Candidate]:
         rel = Path(name)

@@ -129,6 +129,9 @@ class _Walker:
         if isinstance(found, list):
             raise self.fail(missing_message(directive.name, found), number, line, directive.column)
         path, display = found
+        leaves = self.resolver.leaves_root(directive.name, path)
+        if leaves is not None:
+            raise self.fail(leaves, number, line, directive.column)
         key = path.resolve()
         keys = [k for k, _ in self.stack]
         if key in keys:
@@ -164,6 +167,7 @@ def preprocess(
     *,
     include_dirs: Sequence[os.PathLike[str] | str] = (),
     defines: Defines | None = None,
+    root: os.PathLike[str] | str | None = None,
 ) -> ShaderSource:
     """Prepare one shader file's text for the driver.
 
@@ -174,7 +178,8 @@ def preprocess(
     ``#include`` is expanded (see the module docstring); relative includes start at ``path``'s
     folder, then ``include_dirs``, then the library. A byte-order mark is dropped and CR LF or CR
     line endings become LF. Raises :class:`~shaderlab.shaders.IncludeError` (a ShaderError) for an
-    include that is missing, unreadable or closes a cycle.
+    include that is missing, unreadable or closes a cycle, or, with ``root``, that leaves that
+    folder (shaderlab's own library excepted).
     """
     _check_stage(stage)
     text = normalize_text(text)
@@ -182,7 +187,7 @@ def preprocess(
     inject = [f"#define {name} {value}".rstrip() for name, value in injected]
     found = version_of(blank_comments(text))
     version = found[1] if found is not None and found[1] is not None else default_version
-    walker = _Walker(stage, version, IncludeResolver(include_dirs), injected)
+    walker = _Walker(stage, version, IncludeResolver(include_dirs, root), injected)
     main = Path(path)
     number = walker.add_file(path, text, main)
     walker.stack.append((main.resolve(), main.name))
@@ -211,6 +216,7 @@ def load_source(
     *,
     include_dirs: Sequence[os.PathLike[str] | str] = (),
     defines: Defines | None = None,
+    root: os.PathLike[str] | str | None = None,
 ) -> ShaderSource:
     """Read a shader file as UTF-8 and :func:`preprocess` it.
 
@@ -225,4 +231,4 @@ def load_source(
     if not blank_comments(text).strip():  # else the driver says "0:10: syntax error, unexpected end of file"
         raise ShaderError(f"{p}: the {stage} shader file is empty; write a #version line and a void main() in it "
                           f"(start from a built-in one: shaderlab init writes copies)")
-    return preprocess(text, str(p), stage, default_version, include_dirs=include_dirs, defines=defines)
+    return preprocess(text, str(p), stage, default_version, include_dirs=include_dirs, defines=defines, root=root)
