@@ -34,9 +34,11 @@ lint: setup
 	$(VENV)/bin/ruff check src tests bench tools
 	$(VENV)/bin/mypy
 
-# Renderer against plain moderngl, and the viewer's save-to-frame latency (Xvfb if no display).
+# Renderer against plain moderngl, scene loading against tomllib, and the viewer's save-to-frame
+# latency (Xvfb if no display).
 bench: setup
 	$(PY) bench/run.py
+	$(PY) bench/loading.py
 	$(PY) bench/reload_latency.py
 
 # Rewrite the reference PNGs in tests/references/ from the current renders (then look at them).

@@ -11,9 +11,8 @@ import pytest
 
 BENCH = Path(__file__).resolve().parent.parent / "bench"
 
-pytestmark = pytest.mark.gpu
 
-
+@pytest.mark.gpu
 def test_renderer_benchmark_runs_and_draws_what_the_baseline_draws(tmp_path):
     out = tmp_path / "bench.json"
     run = subprocess.run([sys.executable, str(BENCH / "run.py"), "--frames", "4", "--out", str(out)],
@@ -29,6 +28,7 @@ def test_renderer_benchmark_runs_and_draws_what_the_baseline_draws(tmp_path):
     assert result["sphere_1000x1000"]["vertices"] == 1002 * 1002
 
 
+@pytest.mark.gpu
 def test_reload_latency_benchmark_sees_its_reloads(display, tmp_path):
     out = tmp_path / "latency.json"
     run = subprocess.run([sys.executable, str(BENCH / "reload_latency.py"), "--saves", "2", "--out", str(out)],
@@ -36,3 +36,15 @@ def test_reload_latency_benchmark_sees_its_reloads(display, tmp_path):
     assert run.returncode == 0, run.stderr
     result = json.loads(out.read_text())
     assert result["saves"] == 2 and result["save_to_frame_ms"]["median"] > 0
+
+
+def test_loading_benchmark_loads_what_it_generates(tmp_path):
+    out = tmp_path / "loading.json"
+    run = subprocess.run([sys.executable, str(BENCH / "loading.py"), "--quick", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    result = json.loads(out.read_text())
+    for count in ("10", "100"):
+        case = result["scenes"]["cases"][count]
+        assert case["nodes"] == int(count) and case["lines"] > 6 * int(count)
+        assert case["load_scene_ms"]["best"] > 0 and case["tomllib_ms"]["best"] > 0

@@ -13,11 +13,12 @@ the same way. A path that leaves the folder is a SceneError naming the key and t
 
 from __future__ import annotations
 
+import functools
 import inspect
 import math
 import re
 import tomllib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -470,7 +471,7 @@ class _Parser:
             return self.model_shape(spec, where, line)
         if kind not in SHAPES:
             raise self.fail(line, f"{where} type", f"must be one of {', '.join([*SHAPES, _MODEL])}, got {_show(kind)}")
-        params = inspect.signature(SHAPES[kind]).parameters
+        params = _shape_parameters(kind)
         valid = ["type", *params]
         self.check_keys(spec, valid, f"{where} ({kind})", line)
         out: list[tuple[str, Any]] = []
@@ -536,6 +537,12 @@ class _Parser:
         if "shininess" in raw:
             m.shininess = self.number(raw["shininess"], f"{where} shininess", line, positive=True)
         return m
+
+
+@functools.cache
+def _shape_parameters(kind: str) -> Mapping[str, inspect.Parameter]:
+    """A shape builder's parameters, read once (``inspect.signature`` costs more than the node)."""
+    return inspect.signature(SHAPES[kind]).parameters
 
 
 def _model_material(model: ModelData) -> Material:

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
+import bisect
 import datetime
 import difflib
 import math
 import re
 import tomllib
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Any
 
 from shaderlab.errors import SceneError
@@ -49,33 +49,84 @@ def _uniform_value(value: Any) -> UniformValue | None:
     return None
 
 
-@dataclass
 class _Locator:
-    """Finds the line of a key in the scene text, for pointing the reader at it."""
+    """Finds the line of a key in the scene text, for pointing the reader at it.
 
-    lines: list[str]
+    Every lookup reads indexes built once per file (table headers, ``key =`` tokens and
+    ``name = "..."`` values, each mapped to the lines holding them), so a scene's load stays linear
+    in its size however many nodes ask. The answers are those of scanning the lines with the
+    patterns in each method's docstring; what the indexes cannot hold (a key with a space, a name
+    with a quote) falls back to that scan.
+    """
+
+    def __init__(self, lines: list[str]) -> None:
+        self.lines = lines
+        self._headers: list[int] = []  # 1-based lines whose text starts with "[" (after indentation)
+        self._header_names: dict[str, list[int]] = {}  # what a [header] line can be read as -> its lines
+        self._keys: dict[str, list[int]] = {}  # bare key -> lines with "key =" (comments cut)
+        self._names: dict[str, list[int]] = {}  # quote-free NAME -> lines with name = "NAME"
+        self._sections: dict[str, int | None] = {}
+        keys, names, headers, header_names = self._keys, self._names, self._headers, self._header_names
+        for number, line in enumerate(lines, 1):
+            if line.lstrip().startswith("["):
+                headers.append(number)
+                for header in _header_readings(line):
+                    _add(header_names, header, number)
+            if "=" not in line:
+                continue
+            for key in _KEY.findall(line.split("#", 1)[0]):
+                _add(keys, key, number)
+            if "name" in line:
+                for m in _NAME_VALUE.finditer(line):
+                    close = _QUOTE.search(line, m.end())
+                    if close is not None and close.start() > m.end():
+                        _add(names, line[m.end():close.start()], number)
 
     def table(self, header: str, nth: int = 0) -> int | None:
-        pattern = re.compile(r"^\s*\[+\s*" + re.escape(header) + r"\s*\]+\s*(#.*)?$")
-        hits = [i + 1 for i, line in enumerate(self.lines) if pattern.match(line)]
+        """The line of the ``nth`` ``[header]`` or ``[[header]]`` line (a comment may follow)."""
+        if not header or header[0].isspace() or header[0] == "[":  # not what the index reads
+            pattern = re.compile(r"^\s*\[+\s*" + re.escape(header) + r"\s*\]+\s*(#.*)?$")
+            hits = [i + 1 for i, line in enumerate(self.lines) if pattern.match(line)]
+        else:
+            hits = self._header_names.get(header, [])
         return hits[nth] if nth < len(hits) else None
 
     def section(self, name: str) -> int | None:
         """The line of a top-level key: its ``[name]`` header, a ``[name.sub]`` header or ``name =``."""
-        header = re.compile(r"^\s*\[+\s*" + re.escape(name) + r"\s*[.\]]")
-        assign = re.compile(r"^\s*" + re.escape(name) + r"\s*[.=]")
-        for i, line in enumerate(self.lines):
-            if header.match(line) or assign.match(line):
-                return i + 1
-        return None
+        if name not in self._sections:  # a handful of names per file: one scan each
+            header = re.compile(r"^\s*\[+\s*" + re.escape(name) + r"\s*[.\]]")
+            assign = re.compile(r"^\s*" + re.escape(name) + r"\s*[.=]")
+            self._sections[name] = next(
+                (i + 1 for i, line in enumerate(self.lines) if header.match(line) or assign.match(line)), None)
+        return self._sections[name]
 
     def name(self, name: str, start: int | None = None, nth: int = 0) -> int | None:
         """The line of the ``nth`` ``name = "NAME"`` at or after line ``start``."""
-        pattern = re.compile(r"(^|[{,\s])name\s*=\s*[\"']" + re.escape(name) + r"[\"']")
-        hits = [i + 1 for i in range((start or 1) - 1, len(self.lines)) if pattern.search(self.lines[i])]
-        return hits[nth] if nth < len(hits) else None
+        if not name or '"' in name or "'" in name:
+            pattern = re.compile(r"(^|[{,\s])name\s*=\s*[\"']" + re.escape(name) + r"[\"']")
+            hits = [i + 1 for i in range((start or 1) - 1, len(self.lines)) if pattern.search(self.lines[i])]
+            return hits[nth] if nth < len(hits) else None
+        lines = self._names.get(name, [])
+        i = bisect.bisect_left(lines, start or 1) + nth
+        return lines[i] if i < len(lines) else None
 
     def key(self, key: str, start: int | None = None) -> int | None:
+        """The first line from ``start`` with ``key =`` outside a comment, up to the next table header
+        (a header line itself still counts); ``start`` when there is none."""
+        if not key or _NOT_BARE.search(key):
+            return self._scan_key(key, start)
+        begin = start or 1
+        lines = self._keys.get(key, [])
+        i = bisect.bisect_left(lines, begin)
+        if i == len(lines):
+            return start
+        if start is not None:
+            h = bisect.bisect_right(self._headers, begin)
+            if h < len(self._headers) and lines[i] > self._headers[h]:
+                return start
+        return lines[i]
+
+    def _scan_key(self, key: str, start: int | None) -> int | None:
         pattern = re.compile(r"(^|[{,\s])" + re.escape(key) + r"\s*=")
         begin = (start or 1) - 1
         for i in range(begin, len(self.lines)):
@@ -84,6 +135,34 @@ class _Locator:
             if i > begin and start is not None and self.lines[i].lstrip().startswith("["):
                 break
         return start
+
+
+# A key: a run of characters after "{", "," or white space (or the line's start), up to an "=" (white
+# space between allowed). Keys holding one of those characters are looked up by a scan instead.
+_KEY = re.compile(r"(?<![^{,\s])[^{,\s=]+(?=\s*=)")
+_NOT_BARE = re.compile(r"[{,=\s]")
+_NAME_VALUE = re.compile(r"(?:^|(?<=[{,\s]))name\s*=\s*[\"']")
+_QUOTE = re.compile(r"[\"']")
+_HEADER_OPEN = re.compile(r"\s*\[+\s*")
+_HEADER_CLOSE = re.compile(r"\s*\]+\s*(#.*)?")
+
+
+def _header_readings(line: str) -> list[str]:
+    """Every ``header`` (not starting with a space or "[") that ``[header]`` or ``[[header]]`` reads
+    ``line`` as, a comment allowed after: the text after the opening brackets up to any closing run
+    of brackets that only a comment follows."""
+    opened = _HEADER_OPEN.match(line)
+    if opened is None:
+        return []
+    s = opened.end()
+    return [line[s:r] for r in range(s + 1, len(line))
+            if (line[r] == "]" or line[r].isspace()) and _HEADER_CLOSE.fullmatch(line, r)]
+
+
+def _add(index: dict[str, list[int]], word: str, line: int) -> None:
+    lines = index.setdefault(word, [])
+    if not lines or lines[-1] != line:
+        lines.append(line)
 
 
 def _did_you_mean(word: str, options: Sequence[str]) -> str:
