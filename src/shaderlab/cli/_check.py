@@ -321,6 +321,7 @@ def _plural(count: int, word: str) -> str:
 
 def _print(run: _Run, findings: Sequence[_Finding]) -> None:
     from shaderlab.shaders import format_diagnostic
+    from shaderlab.shaders._diagnostics import MAX_SHOWN
 
     if run.args.format == "json":
         rows = [{"file": f.diagnostic.file, "line": f.diagnostic.line, "column": f.diagnostic.column,
@@ -328,8 +329,10 @@ def _print(run: _Run, findings: Sequence[_Finding]) -> None:
                 for f in findings]
         print(json.dumps({"diagnostics": rows}, indent=2))
         return
-    for f in findings:
+    for f in findings[:MAX_SHOWN]:
         print(format_diagnostic(f.diagnostic, f.sources or _file_source(f.diagnostic)))
+    if len(findings) > MAX_SHOWN:
+        print(f"... and {len(findings) - MAX_SHOWN} more; the first {MAX_SHOWN} are shown (--format json lists all)")
     counts = {s: sum(f.diagnostic.severity == s for f in findings) for s in ("error", "warning", "info")}
     notes = f", {_plural(counts['info'], 'note')}" if counts["info"] else ""
     print(f"checked {_plural(run.programs, 'program')}: {_plural(counts['error'], 'error')}, "

@@ -12,6 +12,12 @@ to exist, their value is not), ``#if`` / ``#ifdef`` / ``#ifndef`` / ``#elif`` / 
 extension macro ``GL_ARB_...`` the driver may define, a function-like macro, ``__LINE__``, an
 identifier that is not a macro) is *unknown*, and an unknown branch counts as taken: the text is
 read, never silently dropped. The driver remains the judge of what really compiles.
+
+Budgets, so that no saved file can blow the stack or freeze the caller: an ``#if`` expression may
+nest unary operators and parentheses :data:`MAX_EXPRESSION_DEPTH` deep and expand, macros
+included, to at most :data:`MAX_EXPANDED_TOKENS` tokens (a macro that doubles at each level
+reaches that quickly); past either, :class:`DirectiveLimitError` says which. Nesting of the
+conditionals themselves costs constant time per directive, however deep.
 """
 
 from __future__ import annotations
@@ -23,7 +29,21 @@ from dataclasses import dataclass
 
 from shaderlab.errors import ShaderError
 
-__all__ = ["ConditionStack", "DefineValue", "define_text", "evaluate", "parse_define"]
+__all__ = [
+    "MAX_EXPANDED_TOKENS",
+    "MAX_EXPRESSION_DEPTH",
+    "ConditionStack",
+    "DefineValue",
+    "DirectiveLimitError",
+    "define_text",
+    "evaluate",
+    "parse_define",
+]
+
+#: How deep ``!``, ``-``, ``~``, ``+`` and parentheses may nest in one ``#if`` (C asks for 63).
+MAX_EXPRESSION_DEPTH = 256
+#: How many tokens one ``#if`` may expand to, macro replacements included.
+MAX_EXPANDED_TOKENS = 200_000
 
 DefineValue = str | int | float | bool
 
@@ -36,6 +56,10 @@ _BINARY: dict[str, int] = {
     "||": 1, "&&": 2, "|": 3, "^": 4, "&": 5, "==": 6, "!=": 6,
     "<": 7, ">": 7, "<=": 7, ">=": 7, "<<": 8, ">>": 8, "+": 9, "-": 9, "*": 10, "/": 10, "%": 10,
 }
+
+class DirectiveLimitError(ShaderError):
+    """A directive past one of the budgets above; the message says which and what to do."""
+
 
 # A macro's replacement text; None for a function-like macro (defined, but no value to use).
 Macros = dict[str, str | None]
@@ -87,6 +111,7 @@ class _Parser:
 
     tokens: list[str]
     pos: int = 0
+    depth: int = 0
 
     def peek(self) -> str | None:
         return self.tokens[self.pos] if self.pos < len(self.tokens) else None
@@ -98,15 +123,20 @@ class _Parser:
 
     def unary(self) -> int | None:
         token = self.take()
-        if token in ("!", "~", "-", "+"):
-            value = self.unary()
-            if value is None:
-                return None
-            return {"!": int(not value), "~": ~value, "-": -value, "+": value}[token]
-        if token == "(":
-            value = self.expression(0)
-            if self.take() != ")":
-                raise ValueError("missing )")
+        if token in ("!", "~", "-", "+", "("):
+            self.depth += 1
+            if self.depth > MAX_EXPRESSION_DEPTH:
+                raise DirectiveLimitError(
+                    f"this #if nests operators or parentheses more than {MAX_EXPRESSION_DEPTH} deep; "
+                    "write the condition more simply (or compute it into a macro)")
+            if token == "(":
+                value = self.expression(0)
+                if self.take() != ")":
+                    raise ValueError("missing )")
+            else:
+                inner = self.unary()
+                value = None if inner is None else {"!": int(not inner), "~": ~inner, "-": -inner, "+": inner}[token]
+            self.depth -= 1
             return value
         if token == "?":  # a name that is no macro, or one whose value is unknown
             return None
@@ -173,10 +203,18 @@ def _defined(name: str, macros: Macros) -> str:
     return "?" if name.startswith("GL_") else "0"
 
 
-def _expand(tokens: list[tuple[str, str]], macros: Macros, depth: int = 0) -> list[str] | None:
-    out: list[str] = []
+def _expand(tokens: list[tuple[str, str]], macros: Macros, depth: int = 0,
+            out: list[str] | None = None) -> list[str] | None:
+    """``tokens`` with ``defined`` decided and macros replaced (each in parentheses), appended to
+    ``out``; None when the expression cannot be read. Past :data:`MAX_EXPANDED_TOKENS` it raises."""
+    if out is None:
+        out = []
     i = 0
     while i < len(tokens):
+        if len(out) > MAX_EXPANDED_TOKENS:
+            raise DirectiveLimitError(
+                f"this #if expands to more than {MAX_EXPANDED_TOKENS} tokens (a macro that repeats "
+                "another one several times, at each level, grows so); simplify the macros it uses")
         kind, value = tokens[i]
         if kind == "id" and value == "defined":
             rest = [v for _, v in tokens[i + 1:i + 4]]
@@ -195,11 +233,14 @@ def _expand(tokens: list[tuple[str, str]], macros: Macros, depth: int = 0) -> li
                 out.append("?")
             else:
                 inner = _tokens(replacement)
-                expanded = _expand(inner, macros, depth + 1) if inner is not None else None
-                if not expanded:
+                mark = len(out)
+                out.append("(")
+                expanded = _expand(inner, macros, depth + 1, out) if inner else None
+                if expanded is None:
+                    del out[mark:]
                     out.append("?")
                 else:
-                    out.extend(["(", *expanded, ")"])
+                    out.append(")")
         else:
             out.append(value)
         i += 1
@@ -207,7 +248,10 @@ def _expand(tokens: list[tuple[str, str]], macros: Macros, depth: int = 0) -> li
 
 
 def evaluate(expression: str, macros: Macros) -> bool | None:
-    """The truth of an ``#if`` expression; None when it cannot be decided here."""
+    """The truth of an ``#if`` expression; None when it cannot be decided here.
+
+    Raises :class:`DirectiveLimitError` for an expression past the budgets (module docstring).
+    """
     tokens = _tokens(expression)
     expanded = _expand(tokens, macros) if tokens else None
     if not expanded:
@@ -226,7 +270,13 @@ def evaluate(expression: str, macros: Macros) -> bool | None:
 class _Frame:
     branch: bool | None  # the current branch: taken, skipped, or unknown
     seen: bool | None  # whether an earlier branch was taken (None: perhaps)
-    parent_off: bool
+    outer: bool | None  # whether the text around this conditional is compiled
+
+    @property
+    def active(self) -> bool | None:
+        if self.outer is False or self.branch is False:
+            return False
+        return None if self.outer is None or self.branch is None else True
 
 
 class ConditionStack:
@@ -249,19 +299,15 @@ class ConditionStack:
 
     @property
     def active(self) -> bool | None:
-        result: bool | None = True
-        for frame in self._frames:
-            if frame.branch is False or frame.parent_off:
-                return False
-            if frame.branch is None:
-                result = None
-        return result
+        # Each frame knows the state around it, so this is constant time at any depth.
+        return self._frames[-1].active if self._frames else True
 
     def directive(self, name: str, rest: str) -> None:
         """Apply directive ``#name rest`` (comments already blanked, continuation lines joined)."""
         rest = rest.strip()
         if name in ("if", "ifdef", "ifndef"):
-            off = self.active is False
+            outer = self.active
+            off = outer is False
             if off:
                 value: bool | None = False
             elif name == "if":
@@ -270,10 +316,15 @@ class ConditionStack:
                 word = rest.split()[0] if rest.split() else ""
                 known = _defined(word, self.macros)
                 value = None if known == "?" else (known == "1") == (name == "ifdef")
-            self._frames.append(_Frame(value, value, off))
+            self._frames.append(_Frame(value, value, outer))
         elif name in ("elif", "else") and self._frames:
             frame = self._frames[-1]
-            value = True if name == "else" else evaluate(rest, self.macros)
+            if name == "else":
+                value = True
+            elif frame.outer is False or frame.seen is True:
+                value = False  # as in C, the expression of a branch that cannot be taken is not read
+            else:
+                value = evaluate(rest, self.macros)
             if frame.seen is True or value is False:
                 branch: bool | None = False
             elif frame.seen is None or value is None:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from shaderlab.shaders._conditionals import ConditionStack
+from shaderlab.shaders._conditionals import ConditionStack, DirectiveLimitError
 from shaderlab.shaders._source import (
     ShaderSource,
     blank_comments,
@@ -141,7 +141,10 @@ def _code_lines(source: ShaderSource) -> list[str]:
             i += 1
             rest = rest.rstrip()[:-1] + " " + code[i]
             out.append("")
-        conditions.directive(match.group(1) or "", rest)
+        try:
+            conditions.directive(match.group(1) or "", rest)
+        except DirectiveLimitError:
+            pass  # the preprocessor reported it first; the branch counts as unknown here
         i += 1
     return out
 

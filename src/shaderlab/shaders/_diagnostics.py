@@ -42,7 +42,7 @@ from dataclasses import dataclass, replace
 
 from shaderlab.shaders._source import ShaderSource, blank_comments
 
-__all__ = ["Diagnostic", "format_diagnostic", "format_diagnostics", "parse_log"]
+__all__ = ["MAX_SHOWN", "Diagnostic", "format_diagnostic", "format_diagnostics", "parse_log"]
 
 
 @dataclass(frozen=True)
@@ -350,6 +350,25 @@ def _with_line(d: Diagnostic, source: ShaderSource | None) -> str:
     return f"{d.format()}\n{text}\n{_caret(text, d.column)}"
 
 
-def format_diagnostics(diagnostics: Iterable[Diagnostic], source: Sources = None) -> str:
-    """Every diagnostic formatted with :func:`format_diagnostic`, one after another."""
-    return "\n".join(format_diagnostic(d, source) for d in diagnostics)
+#: How many messages :func:`format_diagnostics` shows before it sums up the rest.
+MAX_SHOWN = 100
+
+
+def format_diagnostics(diagnostics: Iterable[Diagnostic], source: Sources = None, *,
+                       limit: int | None = MAX_SHOWN) -> str:
+    """The diagnostics formatted with :func:`format_diagnostic`, one after another.
+
+    Past ``limit`` of them (None: no limit) a last line says how many more there are, of which
+    severity: a shader with a hundred thousand errors is fixed from its first ones.
+    """
+    items = list(diagnostics)
+    shown = items if limit is None else items[:limit]
+    text = "\n".join(format_diagnostic(d, source) for d in shown)
+    rest = items[len(shown):]
+    if rest:
+        counts: dict[str, int] = {}
+        for d in rest:
+            counts[d.severity] = counts.get(d.severity, 0) + 1
+        kinds = ", ".join(f"{n} {sev}{'s' if n != 1 else ''}" for sev, n in counts.items())
+        text += f"\n... and {len(rest)} more ({kinds}); the first {len(shown)} are shown above"
+    return text

@@ -37,6 +37,7 @@ __all__ = [
 ]
 
 _INCLUDE_RE = re.compile(r'^[ \t]*#[ \t]*include[ \t]*(?:"(?P<quoted>[^"\n]*)"|<(?P<angled>[^>\n]*)>)(?P<rest>.*)$')
+_NAME_MAX = 255  # bytes in one path component on Linux, macOS and Windows file systems
 _REST_OK_RE = re.compile(r"^[ \t]*(?://.*|/\*.*)?$")
 
 
@@ -91,6 +92,10 @@ def parse_include(raw: str) -> IncludeDirective | str:
     column = match.start("angled" if angled else "quoted") + 1
     if not name.strip():
         return "the file name is empty"
+    longest = max((len(part.encode("utf-8", "surrogateescape")) for part in re.split(r"[/\\]", name)), default=0)
+    if longest > _NAME_MAX:
+        return (f"the file name holds a part {longest} bytes long, longer than file systems allow "
+                f"({_NAME_MAX} bytes per folder or file name); check the name")
     return IncludeDirective(name, angled, column)
 
 
@@ -135,8 +140,11 @@ class IncludeResolver:
         """The path and display path of the file, or the candidates tried when none exists."""
         tried = self.candidates(name, including, angled)
         for candidate in tried:
-            if candidate.path.is_file():
-                return candidate.path, _display(candidate.path)
+            try:
+                if candidate.path.is_file():
+                    return candidate.path, _display(candidate.path)
+            except (OSError, ValueError):  # a name the file system refuses (too long, a NUL): not there
+                continue
         return tried
 
 

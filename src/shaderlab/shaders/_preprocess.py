@@ -16,6 +16,10 @@ Each file is included once per stage: a second ``#include`` of it becomes an emp
 ``#pragma once`` (which is removed the same way). An include inside a branch that the
 preprocessor skips (``#ifdef USE_FOG`` with no ``USE_FOG``) is not read; one whose condition cannot
 be decided here is (see :mod:`shaderlab.shaders._conditionals`).
+
+Includes nest at most :data:`MAX_INCLUDE_DEPTH` deep; the error past it names the chain. Should
+any file have :data:`LINE_STRIDE` lines or more, the stride of that source grows by powers of ten
+(``ShaderSource.stride``), so a far line of the main file is never taken for an included one.
 """
 
 from __future__ import annotations
@@ -26,13 +30,14 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from shaderlab.errors import ShaderError
-from shaderlab.shaders._conditionals import ConditionStack, DefineValue, define_text
+from shaderlab.shaders._conditionals import ConditionStack, DefineValue, DirectiveLimitError, define_text
 from shaderlab.shaders._include import IncludeResolver, include_error, missing_message, parse_include
 from shaderlab.shaders._source import (
     LINE_STRIDE,
     STAGES,
     ShaderSource,
     blank_comments,
+    check_nul,
     line_after_directive_is_n,
     normalize_text,
     parse_version,
@@ -41,7 +46,10 @@ from shaderlab.shaders._source import (
     version_of,
 )
 
-__all__ = ["load_source", "preprocess"]
+__all__ = ["MAX_INCLUDE_DEPTH", "load_source", "preprocess"]
+
+#: How deep ``#include`` may nest (a file including one including one...); C compilers allow 200.
+MAX_INCLUDE_DEPTH = 100
 
 _DIRECTIVE_RE = re.compile(r"^[ \t]*#[ \t]*([A-Za-z_]\w*)?(.*)$")
 
@@ -56,7 +64,8 @@ def _check_stage(stage: str) -> None:
 class _Walker:
     """Writes one stage's text file by file, numbering each file and following its includes."""
 
-    def __init__(self, stage: str, version: str, resolver: IncludeResolver, defines: list[tuple[str, str]]) -> None:
+    def __init__(self, stage: str, version: str, resolver: IncludeResolver, defines: list[tuple[str, str]],
+                 stride: int = LINE_STRIDE) -> None:
         number, profile = parse_version(version)
         self.stage = stage
         self.new_rule = line_after_directive_is_n(version)
@@ -69,8 +78,12 @@ class _Walker:
         self.included: set[Path] = set()
         # The include chain being expanded: (resolved path, name as written), main file first.
         self.stack: list[tuple[Path, str]] = []
+        self.stride = stride
 
     def add_file(self, display: str, text: str, path: Path) -> int:
+        check_nul(text, display)
+        while text.count("\n") + 1 >= self.stride:
+            self.stride *= 10
         self.files.append(display)
         self.originals.append(text)
         self.paths.append(path)
@@ -78,7 +91,7 @@ class _Walker:
 
     def line_directive(self, number: int, next_line: int) -> str:
         """The ``#line`` after which the driver counts ``next_line`` of file ``number``."""
-        value = number * LINE_STRIDE + next_line - (0 if self.new_rule else 1)
+        value = number * self.stride + next_line - (0 if self.new_rule else 1)
         return f"#line {value} {number}"
 
     def fail(self, message: str, number: int, line: int, column: int | None) -> ShaderError:
@@ -113,7 +126,10 @@ class _Walker:
                         "an included file must not have #version: the main file's #version applies to "
                         "everything it includes; remove this line", number, first + 1, None)
                 else:
-                    self.conditions.directive(name, rest)
+                    try:
+                        self.conditions.directive(name, rest)
+                    except DirectiveLimitError as exc:
+                        raise self.fail(str(exc), number, first + 1, None) from None
                     self.out.extend(lines[first:i])
             if inject_after is not None and first < inject_after <= i:
                 self.out.extend(inject)
@@ -145,6 +161,13 @@ class _Walker:
         if key in self.included:
             self.out.append("")  # included once per stage, like #pragma once
             return
+        if len(self.stack) > MAX_INCLUDE_DEPTH:
+            names = [name for _, name in self.stack[1:]] + [directive.name]
+            shown = names if len(names) <= 8 else [*names[:3], f"... {len(names) - 6} more ...", *names[-3:]]
+            raise self.fail(
+                f"#include nested more than {MAX_INCLUDE_DEPTH} deep: {self.files[0]} -> {' -> '.join(shown)}; "
+                "include the files side by side from one file instead of each from the one before",
+                number, line, directive.column)
         try:
             text = read_shader_text(path, "include file")
         except ShaderError as exc:
@@ -187,25 +210,31 @@ def preprocess(
     inject = [f"#define {name} {value}".rstrip() for name, value in injected]
     found = version_of(blank_comments(text))
     version = found[1] if found is not None and found[1] is not None else default_version
-    walker = _Walker(stage, version, IncludeResolver(include_dirs, root), injected)
-    main = Path(path)
-    number = walker.add_file(path, text, main)
-    walker.stack.append((main.resolve(), main.name))
-    walker.included.add(main.resolve())
-    if found is None:
-        walker.out.append(f"#version {default_version.strip()}")
-        walker.out.extend(inject)
-        walker.out.append(walker.line_directive(number, 1))
-        walker.emit_file(number)
-    else:
-        after = [*inject, walker.line_directive(number, found[0] + 1)] if inject else []
-        walker.emit_file(number, found[0], after)
+    stride = LINE_STRIDE
+    while True:  # once, unless a file turns out to have LINE_STRIDE lines or more
+        walker = _Walker(stage, version, IncludeResolver(include_dirs, root), injected, stride)
+        main = Path(path)
+        number = walker.add_file(path, text, main)
+        walker.stack.append((main.resolve(), main.name))
+        walker.included.add(main.resolve())
+        if found is None:
+            walker.out.append(f"#version {default_version.strip()}")
+            walker.out.extend(inject)
+            walker.out.append(walker.line_directive(number, 1))
+            walker.emit_file(number)
+        else:
+            after = [*inject, walker.line_directive(number, found[0] + 1)] if inject else []
+            walker.emit_file(number, found[0], after)
+        if walker.stride == stride:
+            break
+        stride = walker.stride
     return ShaderSource(
         text="\n".join(walker.out),
         files=tuple(walker.files),
         originals=tuple(walker.originals),
         stage=stage,
         paths=tuple(walker.paths),
+        stride=walker.stride,
     )
 
 

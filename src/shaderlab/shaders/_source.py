@@ -21,6 +21,7 @@ from __future__ import annotations
 import os
 import re
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 from shaderlab.errors import ShaderError
@@ -30,6 +31,7 @@ __all__ = [
     "STAGES",
     "ShaderSource",
     "blank_comments",
+    "check_nul",
     "line_after_directive_is_n",
     "normalize_text",
     "parse_version",
@@ -85,6 +87,7 @@ class ShaderSource:
     originals: tuple[str, ...]
     stage: str
     paths: tuple[Path, ...] = ()
+    stride: int = LINE_STRIDE
 
     def __post_init__(self) -> None:
         if not self.files or len(self.files) != len(self.originals):
@@ -97,17 +100,22 @@ class ShaderSource:
         """Line ``line`` (1-based) of file ``number``, without its newline; None if there is none."""
         if not 0 <= number < len(self.originals) or line < 1:
             return None
-        lines = self.originals[number].split("\n")
+        lines = self._lines[number]
         return lines[line - 1] if line <= len(lines) else None
+
+    @cached_property
+    def _lines(self) -> tuple[list[str], ...]:
+        # Split once: a log of many messages looks up many lines (a dataclass field it is not).
+        return tuple(text.split("\n") for text in self.originals)
 
     def origin(self, number: int, line: int) -> tuple[int, int]:
         """The (file number, file line) that a driver's (source number, line) means.
 
-        A line of ``n * LINE_STRIDE + k`` is line ``k`` of included file ``n``, whatever source
+        A line of ``n * stride + k`` is line ``k`` of included file ``n``, whatever source
         number the driver wrote; any other pair is taken as the driver gave it.
         """
-        if line > LINE_STRIDE:
-            n, k = divmod(line, LINE_STRIDE)
+        if line > self.stride:
+            n, k = divmod(line, self.stride)
             if 0 < n < len(self.files) and k > 0:
                 return n, k
         return number, line
@@ -126,6 +134,21 @@ def normalize_text(text: str) -> str:
 def blank_comments(text: str) -> str:
     """``text`` with every comment character replaced by a space; new-lines and offsets are kept."""
     return _COMMENT_RE.sub(lambda m: re.sub(r"[^\n]", " ", m.group()), text)
+
+
+def check_nul(text: str, path: str, what: str = "shader file") -> None:
+    """Raise ShaderError at the line and column of the first NUL character in ``text``, if any.
+
+    A driver takes the text as a C string and would stop reading at the NUL, reporting errors at
+    lines that are not the file's.
+    """
+    at = text.find("\0")
+    if at < 0:
+        return
+    line = text.count("\n", 0, at) + 1
+    column = at - (text.rfind("\n", 0, at) + 1) + 1
+    raise ShaderError(f"{path}:{line}:{column}: the {what} holds a NUL byte (0x00), which GLSL does not allow; "
+                      "remove it (was the file saved by a tool that writes binary or UTF-16?)")
 
 
 def parse_version(version: str) -> tuple[int, str]:
