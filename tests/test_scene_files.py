@@ -167,7 +167,7 @@ def test_full_scene_parses_to_the_expected_values(tmp_path: Path) -> None:
     assert demo.material == Material(ambient=(0.1, 0.1, 0.1), diffuse=(0.7, 0.2, 0.4), specular=(1.0, 1.0, 1.0),
                                      emissive=(0.0, 0.1, 0.0), shininess=12.0)
     assert demo.uniforms == {"use_normal_mapping": True, "strength": 0.5, "count": 3, "tint": (1.0, 0.5, 0.25)}
-    assert demo.cull == "back" and demo.visible is False
+    assert demo.cull == "none" and demo.visible is False
 
 
 def test_missing_sections_take_the_documented_defaults(tmp_path: Path) -> None:
@@ -181,7 +181,9 @@ def test_missing_sections_take_the_documented_defaults(tmp_path: Path) -> None:
     assert scene.render.background == (0.1, 0.1, 0.1)
     assert scene.programs == {} and scene.textures == {}
     node = scene.nodes[0]
-    assert node.program == "phong" and node.cull == "back" and node.visible
+    # As in OpenGL and the course framework: no culling unless the scene asks for it.
+    assert node.program == "phong" and node.cull == "none" and node.visible
+    assert (node.instances, node.blend, node.depth_write) == (1, "none", True)
     assert (node.translate, node.rotate, node.scale) == ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1.0, 1.0, 1.0))
     assert node.material == Material()
     assert node.shape.kwargs() == {"radius": 1.0}
@@ -491,10 +493,11 @@ def test_unknown_light_and_render_keys(tmp_path: Path) -> None:
     message = scene_error(path)
     assert_at(message, path, "sizes")
     assert "[render]" in message and "did you mean 'size'" in message and "valid keys: size, background" in message
-    path = write_scene(tmp_path, "[light]\ncolour = [1.0, 1.0, 1.0]\n", "light.toml")
+    path = write_scene(tmp_path, "[light]\ncolor = [1.0, 1.0, 1.0]\n", "light.toml")
     message = scene_error(path)
-    assert_at(message, path, "colour")
-    assert "unknown key 'colour'" in message and "valid keys: position" in message
+    assert_at(message, path, "color")
+    assert "unknown key 'color'" in message and "did you mean 'colour'" in message
+    assert "valid keys: position, colour, ambient, diffuse, specular, direction, constant, linear, quadratic" in message
 
 
 def test_nodes_written_as_a_single_table(tmp_path: Path) -> None:
@@ -607,7 +610,7 @@ def test_bad_uniform_in_a_scene(tmp_path: Path) -> None:
     path = write_scene(tmp_path, SPHERE_NODE + 'uniforms = { strength = "high" }\n')
     message = scene_error(path)
     assert_at(message, path, "uniforms")
-    assert "uniforms.strength" in message and "'high'" in message and "number, a bool or a list" in message
+    assert "uniforms.strength" in message and "'high'" in message and "number, a bool, a list of numbers" in message
 
 
 # -- errors: shapes ------------------------------------------------------------------------------------
@@ -914,12 +917,21 @@ def test_parse_uniform_value_unreadable(text: str) -> None:
     assert repr(text) in message and "a number (0.5)" in message and "[1.0, 0.0, 0.0]" in message
 
 
-@pytest.mark.parametrize("text", ['"red"', "{ x = 1 }", "[]", "[1, true]", "[[1, 2]]", "inf", "[1.0, nan]",
-                                  "[" + ", ".join(["1"] * 17) + "]"])
+@pytest.mark.parametrize("text", ['"red"', "{ x = 1 }", "[]", "[1, true]", "[[1, 2], [3]]", "[[1, 2], 3]", "inf",
+                                  "[1.0, nan]", "[" + ", ".join(["1"] * 4097) + "]"])
 def test_parse_uniform_value_wrong_kind(text: str) -> None:
     with pytest.raises(SceneError) as info:
         parse_uniform_value(text)
-    assert repr(text) in str(info.value) and "up to 16 numbers" in str(info.value)
+    assert repr(text) in str(info.value) and "a list of equal lists of numbers" in str(info.value)
+
+
+@pytest.mark.parametrize("text, value", [
+    ("[[1, 0, 0], [0, 1.5, 0]]", ((1.0, 0.0, 0.0), (0.0, 1.5, 0.0))),  # an array of vectors: one type for all
+    ("[[1, 2], [3, 4]]", ((1, 2), (3, 4))),
+    ("[" + ", ".join(["1"] * 17) + "]", (1,) * 17),  # arrays longer than a mat4
+])
+def test_parse_uniform_value_arrays(text: str, value: object) -> None:
+    assert parse_uniform_value(text) == value
 
 
 # -- layering -----------------------------------------------------------------------------------------

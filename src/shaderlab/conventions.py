@@ -1,27 +1,211 @@
-"""The course framework's names, in one place: what the renderer sets and what shaders may use.
+"""The names shaderlab speaks, in one table: what the renderer sets and what shaders may use.
 
-Pure data. The renderer sets these; ``shaderlab check`` compares a shader's names against them
-(``light_pos`` -> did you mean ``light_position``?); the mesh binds attributes by them.
+Pure data. Every uniform name the renderer fills is a row: a name, the GLSL types it may be
+declared with, and a *semantic* (the model matrix, the camera position, the time...) that the
+renderer computes once per frame or per node. A program resolves its active uniforms against the
+table once, when it links; ``shaderlab check`` and ``render``'s warnings compare a shader's names
+against it (``light_pos`` -> did you mean ``light_position``?), and the README prints it. Adding a
+convention is adding rows here, never a branch in the renderer.
+
+Vertex inputs are matched the same way: an input whose name says what it is (``aPos``,
+``vertexNormal_modelspace``, ``a_texcoord``...) reads that mesh array whatever its location; one
+whose name says nothing reads the course's array at its ``layout(location = N)``.
 """
 
 from __future__ import annotations
 
+import re
+from dataclasses import dataclass
+
 __all__ = [
     "ATTRIBUTE_LOCATIONS",
     "ATTRIBUTE_NAMES",
+    "CONVENTION_FAMILIES",
     "DEFAULT_UNIFORMS",
-    "FRAME_UNIFORMS",
     "MATERIAL_UNIFORMS",
-    "NODE_UNIFORMS",
+    "SAMPLER_ALIASES",
     "SAMPLER_NAMES",
+    "SEMANTICS",
+    "UNIFORM_CONVENTIONS",
+    "Semantic",
+    "UniformConvention",
+    "attribute_array",
+    "conventions_table",
     "renderer_uniforms",
+    "uniform_convention",
 ]
 
-# Set once per program per frame.
-FRAME_UNIFORMS = ("vertex_world_to_clip", "camera_position", "light_position")
-# Set per draw from the node's world transform.
-NODE_UNIFORMS = ("vertex_model_to_world", "normal_model_to_world")
-# Material fields -> the uniform names shaders use for them (course names, then older names).
+
+@dataclass(frozen=True)
+class Semantic:
+    """What a value means. ``scope`` is ``"frame"`` (one value per frame: camera, light, clock,
+    screen) or ``"node"`` (per draw: matrices of the node, its material); ``glsl`` the type the
+    renderer computes it as (a ``mat4`` fits a ``mat3`` uniform as its upper-left block, a ``vec3``
+    fits a ``vec4`` with w = 1 and a ``vec2`` as its first two components)."""
+
+    name: str
+    scope: str
+    glsl: str
+    meaning: str
+
+
+SEMANTICS: dict[str, Semantic] = {s.name: s for s in (
+    Semantic("model", "node", "mat4", "model to world"),
+    Semantic("normal_world", "node", "mat4", "normals model to world: inverse transpose of the model matrix"),
+    Semantic("model_view", "node", "mat4", "model to view: view x model"),
+    Semantic("model_view_projection", "node", "mat4", "model to clip: projection x view x model"),
+    Semantic("normal_view", "node", "mat4", "normals model to view: inverse transpose of view x model"),
+    Semantic("view", "frame", "mat4", "world to view"),
+    Semantic("projection", "frame", "mat4", "view to clip"),
+    Semantic("view_projection", "frame", "mat4", "world to clip: projection x view"),
+    Semantic("camera_position", "frame", "vec3", "camera position, world space"),
+    Semantic("light_position", "frame", "vec3", "light position, world space"),
+    Semantic("light_direction", "frame", "vec3", "direction the light shines, world space ([light] direction)"),
+    Semantic("light_colour", "frame", "vec3", "light colour ([light] colour)"),
+    Semantic("light_ambient", "frame", "vec3", "light's ambient part ([light] ambient)"),
+    Semantic("light_diffuse", "frame", "vec3", "light's diffuse part ([light] diffuse)"),
+    Semantic("light_specular", "frame", "vec3", "light's specular part ([light] specular)"),
+    Semantic("light_constant", "frame", "float", "attenuation constant term ([light] constant)"),
+    Semantic("light_linear", "frame", "float", "attenuation linear term ([light] linear)"),
+    Semantic("light_quadratic", "frame", "float", "attenuation quadratic term ([light] quadratic)"),
+    Semantic("material_ambient", "node", "vec3", "node's material ambient colour"),
+    Semantic("material_diffuse", "node", "vec3", "node's material diffuse colour"),
+    Semantic("material_specular", "node", "vec3", "node's material specular colour"),
+    Semantic("material_emissive", "node", "vec3", "node's material emissive colour"),
+    Semantic("material_shininess", "node", "float", "node's material shininess"),
+    Semantic("time", "frame", "float", "seconds on the clock"),
+    Semantic("time_delta", "frame", "float", "seconds since the previous frame"),
+    Semantic("frame", "frame", "int", "frame number"),
+    Semantic("date", "frame", "vec4", "year, month (0-11), day, seconds since midnight"),
+    Semantic("resolution", "frame", "vec3", "framebuffer size in pixels (width, height, 1)"),
+    Semantic("mouse", "frame", "vec4", "mouse in pixels: xy position, zw click position"),
+)}
+
+_MATRIX = ("mat4", "mat3")
+_VEC3 = ("vec3", "vec4")
+
+
+@dataclass(frozen=True)
+class UniformConvention:
+    """One row: uniform ``name`` (``light.position`` for a struct member) declared as one of
+    ``types`` gets ``semantic``; ``family`` says whose convention it is."""
+
+    name: str
+    semantic: str
+    types: tuple[str, ...]
+    family: str
+
+
+CONVENTION_FAMILIES: dict[str, str] = {
+    "course": "the EDAF80 course framework (CG_Labs)",
+    "learnopengl": "LearnOpenGL",
+    "opengl-tutorial": "opengl-tutorial.org",
+    "gerdelan": "Anton Gerdelan's Anton's OpenGL 4 Tutorials",
+    "threejs": "three.js ShaderMaterial",
+    "glslviewer": "glslViewer and The Book of Shaders",
+    "shadertoy": "Shadertoy",
+    "common": "common spellings",
+}
+
+
+def _rows(family: str, semantic: str, types: tuple[str, ...], *names: str) -> list[UniformConvention]:
+    return [UniformConvention(name, semantic, types, family) for name in names]
+
+
+UNIFORM_CONVENTIONS: tuple[UniformConvention, ...] = (
+    # The course framework.
+    *_rows("course", "model", ("mat4",), "vertex_model_to_world"),
+    *_rows("course", "normal_world", ("mat4",), "normal_model_to_world"),
+    *_rows("course", "view_projection", ("mat4",), "vertex_world_to_clip"),
+    *_rows("course", "camera_position", ("vec3",), "camera_position"),
+    *_rows("course", "light_position", ("vec3",), "light_position"),
+    *_rows("course", "material_ambient", ("vec3",), "ambient_colour", "ambient"),
+    *_rows("course", "material_diffuse", ("vec3",), "diffuse_colour", "diffuse"),
+    *_rows("course", "material_specular", ("vec3",), "specular_colour", "specular"),
+    *_rows("course", "material_emissive", ("vec3",), "emissive_colour", "emissive"),
+    *_rows("course", "material_shininess", ("float",), "shininess_value", "shininess"),
+    *_rows("course", "time", ("float",), "elapsed_time", "elapsed_time_s"),
+    # LearnOpenGL.
+    *_rows("learnopengl", "model", _MATRIX, "model"),
+    *_rows("learnopengl", "view", _MATRIX, "view"),
+    *_rows("learnopengl", "projection", ("mat4",), "projection"),
+    *_rows("learnopengl", "camera_position", _VEC3, "viewPos"),
+    *_rows("learnopengl", "light_position", _VEC3, "lightPos"),
+    *_rows("learnopengl", "light_colour", _VEC3, "lightColor"),
+    *_rows("learnopengl", "material_diffuse", _VEC3, "objectColor"),
+    *_rows("learnopengl", "light_position", _VEC3, "light.position"),
+    *_rows("learnopengl", "light_direction", _VEC3, "light.direction"),
+    *_rows("learnopengl", "light_ambient", _VEC3, "light.ambient"),
+    *_rows("learnopengl", "light_diffuse", _VEC3, "light.diffuse"),
+    *_rows("learnopengl", "light_specular", _VEC3, "light.specular"),
+    *_rows("learnopengl", "light_constant", ("float",), "light.constant"),
+    *_rows("learnopengl", "light_linear", ("float",), "light.linear"),
+    *_rows("learnopengl", "light_quadratic", ("float",), "light.quadratic"),
+    *_rows("learnopengl", "material_ambient", _VEC3, "material.ambient"),
+    *_rows("learnopengl", "material_diffuse", _VEC3, "material.diffuse"),
+    *_rows("learnopengl", "material_specular", _VEC3, "material.specular"),
+    *_rows("learnopengl", "material_emissive", _VEC3, "material.emission", "material.emissive"),
+    *_rows("learnopengl", "material_shininess", ("float",), "material.shininess"),
+    *_rows("learnopengl", "time", ("float",), "time"),
+    # opengl-tutorial.org.
+    *_rows("opengl-tutorial", "model", _MATRIX, "M"),
+    *_rows("opengl-tutorial", "view", _MATRIX, "V"),
+    *_rows("opengl-tutorial", "projection", ("mat4",), "P"),
+    *_rows("opengl-tutorial", "model_view", _MATRIX, "MV", "MV3x3"),
+    *_rows("opengl-tutorial", "model_view_projection", ("mat4",), "MVP"),
+    *_rows("opengl-tutorial", "light_position", _VEC3, "LightPosition_worldspace"),
+    *_rows("opengl-tutorial", "light_colour", _VEC3, "LightColor"),
+    # Anton Gerdelan.
+    *_rows("gerdelan", "model", _MATRIX, "model_mat", "model_matrix"),
+    *_rows("gerdelan", "view", _MATRIX, "view_mat", "view_matrix"),
+    *_rows("gerdelan", "projection", ("mat4",), "proj_mat", "projection_mat", "proj_matrix", "projection_matrix"),
+    *_rows("gerdelan", "light_position", _VEC3, "light_position_world", "light_position_wor"),
+    # three.js.
+    *_rows("threejs", "model", _MATRIX, "modelMatrix"),
+    *_rows("threejs", "view", _MATRIX, "viewMatrix"),
+    *_rows("threejs", "projection", ("mat4",), "projectionMatrix"),
+    *_rows("threejs", "model_view", _MATRIX, "modelViewMatrix"),
+    *_rows("threejs", "normal_view", _MATRIX, "normalMatrix"),
+    *_rows("threejs", "camera_position", _VEC3, "cameraPosition"),
+    *_rows("threejs", "time", ("float",), "uTime"),
+    *_rows("threejs", "resolution", ("vec2", "vec3"), "uResolution"),
+    # glslViewer and The Book of Shaders.
+    *_rows("glslviewer", "model", _MATRIX, "u_modelMatrix"),
+    *_rows("glslviewer", "view", _MATRIX, "u_viewMatrix"),
+    *_rows("glslviewer", "projection", ("mat4",), "u_projectionMatrix"),
+    *_rows("glslviewer", "model_view_projection", ("mat4",), "u_modelViewProjectionMatrix"),
+    *_rows("glslviewer", "normal_world", _MATRIX, "u_normalMatrix"),
+    *_rows("glslviewer", "camera_position", _VEC3, "u_camera"),
+    *_rows("glslviewer", "light_position", _VEC3, "u_light"),
+    *_rows("glslviewer", "light_colour", _VEC3, "u_lightColor"),
+    *_rows("glslviewer", "time", ("float",), "u_time"),
+    *_rows("glslviewer", "time_delta", ("float",), "u_delta"),
+    *_rows("glslviewer", "frame", ("int", "float"), "u_frame"),
+    *_rows("glslviewer", "date", ("vec4",), "u_date"),
+    *_rows("glslviewer", "resolution", ("vec2", "vec3"), "u_resolution"),
+    *_rows("glslviewer", "mouse", ("vec2", "vec4"), "u_mouse"),
+    # Shadertoy.
+    *_rows("shadertoy", "time", ("float",), "iTime", "iGlobalTime"),
+    *_rows("shadertoy", "time_delta", ("float",), "iTimeDelta"),
+    *_rows("shadertoy", "frame", ("int", "float"), "iFrame"),
+    *_rows("shadertoy", "date", ("vec4",), "iDate"),
+    *_rows("shadertoy", "resolution", ("vec3", "vec2"), "iResolution"),
+    *_rows("shadertoy", "mouse", ("vec4", "vec2"), "iMouse"),
+    # Spellings common across tutorials.
+    *_rows("common", "camera_position", _VEC3, "cameraPos", "eye", "eyePos", "camPos"),
+    *_rows("common", "light_colour", _VEC3, "light_colour", "light_color", "lightColour"),
+    *_rows("common", "resolution", ("vec2", "vec3"), "resolution"),
+)
+
+_BY_NAME: dict[str, UniformConvention] = {}
+for _row in UNIFORM_CONVENTIONS:
+    if _row.name in _BY_NAME:  # a name means one thing: a duplicate row is a mistake in this table
+        raise RuntimeError(f"conventions: uniform '{_row.name}' is listed twice")
+    if _row.semantic not in SEMANTICS:
+        raise RuntimeError(f"conventions: uniform '{_row.name}' has unknown semantic '{_row.semantic}'")
+    _BY_NAME[_row.name] = _row
+
+# Material fields -> the course's uniform names for them (course names, then older names).
 MATERIAL_UNIFORMS: dict[str, tuple[str, str]] = {
     "ambient": ("ambient_colour", "ambient"),
     "diffuse": ("diffuse_colour", "diffuse"),
@@ -33,20 +217,73 @@ MATERIAL_UNIFORMS: dict[str, tuple[str, str]] = {
 DEFAULT_UNIFORMS: dict[str, int] = {"use_normal_mapping": 1}
 # Sampler names scenes commonly bind; each gets an int ``has_<name>``.
 SAMPLER_NAMES = ("diffuse_texture", "specular_texture", "normals_texture", "opacity_texture", "cube_map", "my_cube_map")
-
-# Vertex attribute location -> the mesh array bound there, and the course's name for it.
-ATTRIBUTE_LOCATIONS = ("positions", "normals", "texcoords", "tangents", "binormals")
-# Names an attribute declared without ``layout(location = N)`` is matched by.
-ATTRIBUTE_NAMES: dict[str, int] = {
-    "vertex": 0, "position": 0, "positions": 0, "in_position": 0, "in_vertex": 0,
-    "normal": 1, "normals": 1, "in_normal": 1,
-    "texcoord": 2, "texcoords": 2, "tex_coord": 2, "uv": 2, "in_texcoord": 2,
-    "tangent": 3, "tangents": 3, "in_tangent": 3,
-    "binormal": 4, "binormals": 4, "bitangent": 4, "bitangents": 4, "in_binormal": 4,
+# Samplers that take the node's texture of another name when the node binds nothing to them by
+# their own name: LearnOpenGL's material struct and model-loading names.
+SAMPLER_ALIASES: dict[str, str] = {
+    "material.diffuse": "diffuse_texture",
+    "material.specular": "specular_texture",
+    "material.normal": "normals_texture",
+    "material.emission": "emissive_texture",
+    "texture_diffuse1": "diffuse_texture",
+    "texture_specular1": "specular_texture",
+    "texture_normal1": "normals_texture",
 }
+
+
+def uniform_convention(name: str) -> UniformConvention | None:
+    """The row for uniform ``name`` (``light.position`` for a struct member), or None."""
+    return _BY_NAME.get(name)
 
 
 def renderer_uniforms() -> tuple[str, ...]:
     """Every uniform name the renderer itself may set (``has_<sampler>`` flags aside)."""
-    material = tuple(name for names in MATERIAL_UNIFORMS.values() for name in names)
-    return (*FRAME_UNIFORMS, *NODE_UNIFORMS, *material, *DEFAULT_UNIFORMS)
+    return (*_BY_NAME, *DEFAULT_UNIFORMS)
+
+
+# -- vertex inputs --------------------------------------------------------------------------------
+
+# Vertex attribute location -> the mesh array bound there (the course's locations).
+ATTRIBUTE_LOCATIONS = ("positions", "normals", "texcoords", "tangents", "binormals")
+# Words (an input's name with its prefixes and space suffixes taken off, lower case, joined) ->
+# the mesh array's location.
+ATTRIBUTE_NAMES: dict[str, int] = {
+    **dict.fromkeys(("vertex", "vertices", "position", "positions", "pos", "vp", "p", "point"), 0),
+    **dict.fromkeys(("normal", "normals", "norm", "vn", "n"), 1),
+    **dict.fromkeys(("texcoord", "texcoords", "texcoord0", "texcoords0", "texcoordinate", "texcoordinates",
+                     "uv", "uvs", "uv0", "uv1", "vt", "st", "tex", "texturecoord", "texturecoords",
+                     "texturecoordinate", "texturecoordinates", "multitexcoord0"), 2),
+    **dict.fromkeys(("tangent", "tangents", "tan", "vtan"), 3),
+    **dict.fromkeys(("binormal", "binormals", "bitangent", "bitangents", "bitan", "vbitan"), 4),
+}
+# Name parts that say where an input comes from or which space it is in, not what it is.
+_PREFIXES = frozenset({"a", "in", "attr", "attribute", "i", "vertex", "vert", "v"})
+_SUFFIXES = frozenset({"modelspace", "model", "ms", "os", "object", "objectspace", "local", "in", "attr", "attrib"})
+_PARTS = re.compile(r"[A-Z]+(?![a-z])\d*|[A-Z]?[a-z]+\d*|\d+")
+
+
+def attribute_array(name: str) -> int | None:
+    """The mesh array (its course location) an input called ``name`` reads, or None when the name
+    says nothing: ``aPos`` -> 0, ``vertexNormal_modelspace`` -> 1, ``a_texcoord`` -> 2, ``vertexUV``
+    -> 2, ``aBitangent`` -> 4, ``vertex`` (the course) -> 0, ``aColor`` -> None."""
+    whole = name.lower().replace("_", "")
+    if whole in ATTRIBUTE_NAMES:
+        return ATTRIBUTE_NAMES[whole]
+    parts = [p.lower() for chunk in name.split("_") for p in _PARTS.findall(chunk)]
+    while len(parts) > 1 and parts[0] in _PREFIXES:
+        parts = parts[1:]
+    while len(parts) > 1 and parts[-1] in _SUFFIXES:
+        parts = parts[:-1]
+    return ATTRIBUTE_NAMES.get("".join(parts))
+
+
+def conventions_table() -> str:
+    """The uniform table as Markdown, one row per semantic: the README's "Conventions shaderlab speaks"."""
+    lines = ["| meaning | GLSL type | names |", "|---|---|---|"]
+    for semantic in SEMANTICS.values():
+        rows = [r for r in UNIFORM_CONVENTIONS if r.semantic == semantic.name]
+        if not rows:
+            continue
+        types = sorted({t for r in rows for t in r.types}, key=lambda t: (t != semantic.glsl, t))
+        names = ", ".join(f"`{r.name}`" for r in rows)
+        lines.append(f"| {semantic.meaning} | {' or '.join(types)} | {names} |")
+    return "\n".join(lines)

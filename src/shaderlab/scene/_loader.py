@@ -38,7 +38,7 @@ from shaderlab.scene._model import (
     ShapeSpec,
     TextureSpec,
 )
-from shaderlab.scene._text import _did_you_mean, _Locator, _show, _toml_key, _uniform_value, _vec
+from shaderlab.scene._text import _did_you_mean, _Locator, _show, _toml_key, _vec, uniform_entries
 from shaderlab.scene._validate import validate_scene
 from shaderlab.shaders import define_text, stage_for_path
 from shaderlab.shaders._include import is_inside
@@ -56,12 +56,17 @@ _TOP_KEYS = ("name", "camera", "light", "render", "programs", "textures", "nodes
 _CAMERA_KEYS = ("position", "target", "up", "fov_y", "near", "far")
 _NODE_KEYS = (
     "name", "shape", "program", "textures", "material", "uniforms",
-    "translate", "rotate", "scale", "cull", "visible", "children",
+    "translate", "rotate", "scale", "cull", "instances", "blend", "depth_write", "visible", "children",
 )
 _MATERIAL_KEYS = ("ambient", "diffuse", "specular", "emissive", "shininess")
 # shape = { type = "model", file = "x.obj" }: a model file instead of a built-in shape.
 _MODEL = "model"
 _CULL_MODES = ("none", "back", "front")
+_BLEND_MODES = ("none", "alpha", "additive")
+_LIGHT_VECTORS = ("position", "colour", "ambient", "diffuse", "specular", "direction")
+_LIGHT_NUMBERS = ("constant", "linear", "quadratic")
+# The most instances one node draws: past this a typo (a million) would stall the frame.
+_MAX_INSTANCES = 1_000_000
 
 
 def resolve_scene_source(source: str | Path) -> Path:
@@ -210,9 +215,15 @@ class _Parser:
         if "light" in data:
             line = self.loc.section("light")
             light = self.table(data["light"], "[light]", line)
-            self.check_keys(light, ("position",), "[light]", line)
-            if "position" in light:
-                scene.light = Light(self.vec3(light["position"], "[light] position", self.loc.key("position", line)))
+            self.check_keys(light, (*_LIGHT_VECTORS, *_LIGHT_NUMBERS), "[light]", line)
+            values: dict[str, Any] = {}
+            for key in _LIGHT_VECTORS:
+                if key in light:
+                    values[key] = self.vec3(light[key], f"[light] {key}", self.loc.key(key, line))
+            for key in _LIGHT_NUMBERS:
+                if key in light:
+                    values[key] = self.number(light[key], f"[light] {key}", self.loc.key(key, line))
+            scene.light = Light(**values)
         if "render" in data:
             scene.render = self.render(data["render"])
         line = self.loc.section("programs")
@@ -433,12 +444,14 @@ class _Parser:
             self.bind_model_textures(node, model, raw["shape"]["file"], label, shape_line)
         if "uniforms" in raw:
             uline = self.loc.key("uniforms", anchor)
-            for uname, uval in self.table(raw["uniforms"], f"{label} uniforms", uline).items():
-                parsed = _uniform_value(uval)
-                if parsed is None:
-                    raise self.fail(uline, f"{label} uniforms.{uname}",
-                                    f"must be a number, a bool or a list of up to 16 numbers, got {_show(uval)}")
-                node.uniforms[uname] = parsed
+            for key, uval in self.table(raw["uniforms"], f"{label} uniforms", uline).items():
+                for uname, parsed, shown in uniform_entries(key, uval):
+                    if parsed is None:
+                        raise self.fail(uline, f"{label} uniforms.{uname}",
+                                        "must be a number, a bool, a list of numbers, a list of equal lists of numbers "
+                                        "(an array of vectors, a matrix by rows) or a table of such (a struct), "
+                                        f"got {_show(shown)}")
+                    node.uniforms[uname] = parsed
         for key in ("translate", "rotate", "scale"):
             if key in raw:
                 setattr(node, key, self.vec3(raw[key], f"{label} {key}", self.loc.key(key, anchor)))
@@ -447,6 +460,24 @@ class _Parser:
                 raise self.fail(self.loc.key("cull", anchor), f"{label} cull",
                                 f"must be one of {', '.join(_CULL_MODES)}, got {_show(raw['cull'])}")
             node.cull = raw["cull"]
+        if "instances" in raw:
+            count = raw["instances"]
+            if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= _MAX_INSTANCES:
+                raise self.fail(self.loc.key("instances", anchor), f"{label} instances",
+                                f"must be a whole number from 1 to {_MAX_INSTANCES} (how many times to draw the mesh, "
+                                f"gl_InstanceID 0 to N-1), got {_show(count)}")
+            node.instances = count
+        if "blend" in raw:
+            if raw["blend"] not in _BLEND_MODES:
+                raise self.fail(self.loc.key("blend", anchor), f"{label} blend",
+                                f"must be one of {', '.join(_BLEND_MODES)} (\"alpha\": colour x alpha over what is "
+                                f"behind), got {_show(raw['blend'])}")
+            node.blend = raw["blend"]
+        if "depth_write" in raw:
+            if not isinstance(raw["depth_write"], bool):
+                raise self.fail(self.loc.key("depth_write", anchor), f"{label} depth_write",
+                                f"must be true or false, got {_show(raw['depth_write'])}")
+            node.depth_write = raw["depth_write"]
         if "visible" in raw:
             if not isinstance(raw["visible"], bool):
                 raise self.fail(self.loc.key("visible", anchor), f"{label} visible", f"must be true or false, got {_show(raw['visible'])}")

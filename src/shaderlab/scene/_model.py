@@ -18,6 +18,7 @@ from shaderlab.math import look_at, perspective
 
 __all__ = [
     "Camera",
+    "BlendMode",
     "CullMode",
     "Light",
     "Material",
@@ -32,7 +33,10 @@ __all__ = [
 
 Vec3 = tuple[float, float, float]
 CullMode = Literal["none", "back", "front"]
-UniformValue = bool | int | float | tuple[float, ...] | tuple[int, ...]
+BlendMode = Literal["none", "alpha", "additive"]
+# A number, a vector or array by its values, or nested tuples: an array of vectors, a matrix by
+# rows, an array of matrices.
+UniformValue = bool | int | float | tuple[float, ...] | tuple[int, ...] | tuple[Any, ...]
 
 
 @dataclass
@@ -61,9 +65,41 @@ class Camera:
 
 @dataclass
 class Light:
-    """A point light; shaders get ``light_position`` in world space."""
+    """A point light; shaders get ``light_position`` in world space, and the tutorials' names.
+
+    ``colour`` is linear RGB. ``ambient``, ``diffuse`` and ``specular`` (LearnOpenGL's light
+    struct) default to 0.2, 0.5 and 1.0 times the colour; ``direction`` (for directional and spot
+    lights: the way the light shines) defaults to from the light towards the origin. ``constant``,
+    ``linear`` and ``quadratic`` are attenuation terms, 1, 0, 0 by default (no fall-off).
+    """
 
     position: Vec3 = (-2.0, 4.0, 2.0)
+    colour: Vec3 = (1.0, 1.0, 1.0)
+    ambient: Vec3 | None = None
+    diffuse: Vec3 | None = None
+    specular: Vec3 | None = None
+    direction: Vec3 | None = None
+    constant: float = 1.0
+    linear: float = 0.0
+    quadratic: float = 0.0
+
+    def part(self, name: str) -> Vec3:
+        """``ambient``, ``diffuse`` or ``specular``: as given, else its share of the colour."""
+        given = getattr(self, name)
+        if given is not None:
+            return tuple(given)  # type: ignore[return-value]
+        share = {"ambient": 0.2, "diffuse": 0.5, "specular": 1.0}[name]
+        r, g, b = self.colour
+        return (r * share, g * share, b * share)
+
+    def shine_direction(self) -> Vec3:
+        """``direction`` as given (normalized), else from the position towards the origin."""
+        d = np.asarray(self.direction if self.direction is not None else tuple(-c for c in self.position), dtype=np.float64)
+        length = float(np.linalg.norm(d))
+        if length == 0.0:
+            return (0.0, -1.0, 0.0)
+        x, y, z = (d / length).tolist()
+        return (x, y, z)
 
 
 @dataclass
@@ -132,7 +168,10 @@ class Node:
 
     ``textures`` maps a sampler name in the shader (``diffuse_texture``, ``cube_map``...) to a
     texture name of the scene. ``rotate`` is degrees about x, then y, then z. Children are drawn
-    with this node's transform composed before their own.
+    with this node's transform composed before their own. ``cull`` is ``"none"`` by default, as in
+    OpenGL. ``instances`` > 1 draws the mesh that many times in one call (``gl_InstanceID``);
+    ``blend = "alpha"`` (or ``"additive"``) and ``depth_write = False`` are for transparent
+    things: such nodes are drawn after the opaque ones, farthest first.
     """
 
     name: str
@@ -144,7 +183,10 @@ class Node:
     translate: Vec3 = (0.0, 0.0, 0.0)
     rotate: Vec3 = (0.0, 0.0, 0.0)
     scale: Vec3 = (1.0, 1.0, 1.0)
-    cull: CullMode = "back"
+    cull: CullMode = "none"
+    instances: int = 1
+    blend: BlendMode = "none"
+    depth_write: bool = True
     visible: bool = True
     children: list[Node] = field(default_factory=list)
 

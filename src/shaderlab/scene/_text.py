@@ -14,11 +14,12 @@ from typing import Any
 from shaderlab.errors import SceneError
 from shaderlab.scene._model import UniformValue
 
-__all__ = ["_Locator", "_did_you_mean", "_show", "_toml_key", "_uniform_value", "_vec", "parse_uniform_value"]
+__all__ = ["_Locator", "_did_you_mean", "_show", "_toml_key", "_uniform_value", "_vec", "parse_uniform_value", "uniform_entries"]
 
 
 def parse_uniform_value(text: str) -> UniformValue:
-    """A uniform value written as on the command line: ``0.5``, ``true``, ``[1, 0, 0]``."""
+    """A uniform value written as on the command line: ``0.5``, ``true``, ``[1, 0, 0]``,
+    ``[[1, 0, 0], [0, 1, 0]]`` (an array of vectors, or a matrix by rows)."""
     try:
         data = tomllib.loads(f"v = {text}")
         if list(data) != ["v"]:  # a new-line in the text went on to set other keys: not one value
@@ -26,27 +27,78 @@ def parse_uniform_value(text: str) -> UniformValue:
         value = data["v"]
     except tomllib.TOMLDecodeError:
         raise SceneError(
-            f"cannot read uniform value {text!r}; write a number (0.5), a bool (true) "
-            "or a list of numbers ([1.0, 0.0, 0.0])"
+            f"cannot read uniform value {text!r}; write a number (0.5), a bool (true), a list of numbers "
+            "([1.0, 0.0, 0.0]) or a list of such lists ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])"
         ) from None
     result = _uniform_value(value)
     if result is None:
-        raise SceneError(f"uniform value {text!r} is not a number, a bool or a list of up to 16 numbers")
+        raise SceneError(f"uniform value {text!r} is not a number, a bool, a list of numbers or a list of equal "
+                         "lists of numbers")
     return result
 
 
+# The most values one uniform takes: a mat4 array of 256 elements, far past what drivers allow.
+_MAX_VALUES = 4096
+
+
+def _number(v: Any) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v))
+
+
 def _uniform_value(value: Any) -> UniformValue | None:
+    """A number, a bool, a list of numbers, or a list of equal lists of numbers (one level deeper
+    for arrays of matrices); None when ``value`` is none of these."""
     if isinstance(value, bool | int):
         return value
     if isinstance(value, float):
         return value if math.isfinite(value) else None
-    if isinstance(value, list) and 1 <= len(value) <= 16 and all(
-        isinstance(v, int | float) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v)) for v in value
-    ):
+    if not isinstance(value, list) or not value:
+        return None
+    if all(_number(v) for v in value):
+        if len(value) > _MAX_VALUES:
+            return None
         if all(isinstance(v, int) for v in value):
             return tuple(int(v) for v in value)
         return tuple(float(v) for v in value)
-    return None
+    rows = [_uniform_value(v) if isinstance(v, list) else None for v in value]
+    if any(not isinstance(r, tuple) for r in rows):
+        return None
+    shapes = {_shape(r) for r in rows}
+    if len(shapes) != 1 or len(value) * _count(rows[0]) > _MAX_VALUES:
+        return None
+    if any(isinstance(x, float) for r in rows for x in _leaves(r)):  # one type for all: ints become floats
+        rows = [_as_float(r) for r in rows]
+    return tuple(rows)  # type: ignore[return-value]
+
+
+def _shape(value: Any) -> tuple[int, ...]:
+    return (len(value), *_shape(value[0])) if isinstance(value, tuple) else ()
+
+
+def _count(value: Any) -> int:
+    return len(value) * _count(value[0]) if isinstance(value, tuple) else 1
+
+
+def _leaves(value: Any) -> list[Any]:
+    return [x for v in value for x in _leaves(v)] if isinstance(value, tuple) else [value]
+
+
+def _as_float(value: Any) -> Any:
+    return tuple(_as_float(v) for v in value) if isinstance(value, tuple) else float(value)
+
+
+def uniform_entries(name: str, value: Any) -> list[tuple[str, UniformValue | None, Any]]:
+    """``(uniform name, parsed value or None, raw value)`` for one entry of a ``uniforms`` table.
+
+    A table is a struct: ``material = { shininess = 32.0 }`` sets ``material.shininess``; a list of
+    tables an array of structs: ``lights = [{ position = [0, 1, 0] }]`` sets ``lights[0].position``.
+    A quoted dotted key (``"material.shininess" = 32.0``) means the same member.
+    """
+    if isinstance(value, dict):
+        return [entry for key, member in value.items() for entry in uniform_entries(f"{name}.{key}", member)]
+    if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+        return [entry for i, member in enumerate(value) for entry in uniform_entries(f"{name}[{i}]", member)]
+    return [(name, _uniform_value(value), value)]
 
 
 class _Locator:

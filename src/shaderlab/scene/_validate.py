@@ -123,7 +123,12 @@ def apply_overrides(
         node.program = prog
     for text in uniforms:
         target, sep, value = text.partition("=")
-        name, dot, uniform = target.strip().rpartition(".")
+        target = target.strip()
+        # NODE.UNIFORM, where UNIFORM may be a struct member (demo.material.shininess): the node
+        # is the longest prefix that names one, else the text before the last dot.
+        splits = [i for i, c in enumerate(target) if c == "."]
+        at = next((i for i in reversed(splits) if target[:i].strip() in names), splits[-1] if splits else -1)
+        name, dot, uniform = (target[:at], ".", target[at + 1:]) if at >= 0 else ("", "", target)
         name, uniform = name.strip(), uniform.strip()
         if not sep or not dot or not name or not uniform or not value.strip():
             raise SceneError(f"--set {text}: write NODE.UNIFORM=VALUE, e.g. --set demo.use_normal_mapping=false")

@@ -19,7 +19,14 @@ import difflib
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
-from shaderlab.conventions import SAMPLER_NAMES, renderer_uniforms
+from shaderlab.conventions import (
+    SAMPLER_ALIASES,
+    SAMPLER_NAMES,
+    SEMANTICS,
+    UNIFORM_CONVENTIONS,
+    renderer_uniforms,
+    uniform_convention,
+)
 from shaderlab.shaders._declarations import Declaration, declarations
 from shaderlab.shaders._diagnostics import Diagnostic
 from shaderlab.shaders._source import ShaderSource
@@ -47,9 +54,17 @@ class UniformSetters:
         return dict(self.textures or {})
 
 
-def _close(word: str, options: Iterable[str]) -> str | None:
-    found = difflib.get_close_matches(word, sorted(set(options)), n=1, cutoff=0.6)
-    return found[0] if found else None
+def _close(word: str, options: Iterable[str], first: Iterable[str] = ()) -> str | None:
+    """The closest of ``first`` (the course's names and the scene's), else of ``options``."""
+    for group in (first, options):
+        found = difflib.get_close_matches(word, sorted(set(group)), n=1, cutoff=0.6)
+        if found:
+            return found[0]
+    return None
+
+
+def _course_names() -> list[str]:
+    return [row.name for row in UNIFORM_CONVENTIONS if row.family == "course"]
 
 
 def _base(name: str) -> str:
@@ -61,8 +76,10 @@ def _is_sampler(type_name: str) -> bool:
 
 
 class _Check:
-    def __init__(self, sources: Sequence[ShaderSource], setters: UniformSetters) -> None:
+    def __init__(self, sources: Sequence[ShaderSource], setters: UniformSetters,
+                 active: Mapping[str, str] | None = None) -> None:
         self.setters = setters
+        self.active = dict(active or {})
         self.declared: dict[str, Declaration] = {}
         self.stages: dict[str, str] = {}
         self.rank = {source.stage: i for i, source in enumerate(sources)}
@@ -102,6 +119,14 @@ class _Check:
 
     def value(self, name: str, samplers: set[str]) -> None:
         s = self.setters
+        row = uniform_convention(name)
+        declared_type = self.active.get(name, "")
+        if row is not None and declared_type and declared_type not in row.types and name not in s.uniforms:
+            meaning = SEMANTICS[row.semantic]
+            self.add(name, f"uniform '{name}' is declared {declared_type}, but shaderlab sets '{name}' to the "
+                           f"{meaning.meaning} as {' or '.join(row.types)}, so it is not set and stays 0: declare it "
+                           f"{row.types[0]}, or rename it if it means something else")
+            return
         framework = set(renderer_uniforms())
         if name in framework or name in s.uniforms or _base(name) in s.uniforms:
             return
@@ -119,7 +144,7 @@ class _Check:
                            f"node binds a texture to sampler '{sampler}', and this program has no such sampler "
                            f"({self.where()})")
             return
-        close = _close(name, (*framework, *s.uniforms))
+        close = _close(name, (*framework, *s.uniforms), (*_course_names(), *s.uniforms))
         hint = f" (did you mean '{close}'?)" if close else ""
         setters = "the renderer does not set it" if s.scene is None else "neither the renderer nor a node's uniforms set it"
         self.add(name, f"uniform '{name}' is never set{hint}: {setters}, so it stays 0 ({self.where()}); rename it, "
@@ -129,6 +154,8 @@ class _Check:
         s = self.setters
         bound = s.bound
         kind = bound.get(name)
+        if kind is None and name in SAMPLER_ALIASES:  # material.diffuse takes the node's diffuse_texture
+            kind = bound.get(SAMPLER_ALIASES[name])
         if kind is not None:
             cube = "Cube" in type_name
             if (kind == "cube") != cube:
@@ -137,7 +164,7 @@ class _Check:
                 self.add(name, f"sampler '{name}' is a {type_name}, but {texture} is bound to it "
                                f"({self.where()}); bind {wanted}, or declare the sampler {other}")
             return
-        if s.scene is None and name in SAMPLER_NAMES:
+        if s.scene is None and (name in SAMPLER_NAMES or name in SAMPLER_ALIASES):
             return
         options = (*bound, *SAMPLER_NAMES) if s.scene is not None else SAMPLER_NAMES
         close = _close(name, [o for o in options if o != name])
@@ -161,7 +188,7 @@ def check_uniforms(
     program's active uniforms, name -> GLSL type (``"vec3"``, ``"sampler2D"``), as the driver lists
     them (arrays without ``[0]``).
     """
-    check = _Check(sources, setters)
+    check = _Check(sources, setters, active)
     samplers = {n for n, t in active.items() if _is_sampler(t) or _is_sampler(check.declared_type(n))}
     flags = {n for n in active if n.startswith("has_")}
     for name in sorted(active, key=check.order):
