@@ -45,6 +45,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     check.add_argument("--compare", type=Path, metavar="REF.png",
                        help="compare the render with this image (rendered at its size unless --size is given)")
     add_tolerance_flags(check)
+    render.add_argument("--werror", action="store_true",
+                        help="exit 1 when the render warns (a uniform nothing sets, an input nothing feeds, a node "
+                             "that drew nothing, a blank picture): for CI")
     frames = render.add_argument_group("frame sequences (turntables, animations)")
     frames.add_argument("--orbit", action="store_true",
                         help="orbit the camera once around its target, about its up axis, over the frames")
@@ -94,15 +97,27 @@ def cmd_render(args: argparse.Namespace) -> int:
         scene.render.size = (reference.shape[1], reference.shape[0])
     out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.png"
     check_png(out)
-    pixels = render_image(scene)
+    warnings: list[str] = []
+
+    def warn(message: str) -> None:
+        warnings.append(message)
+        print(message if ": warning: " in message or message.startswith("warning: ") else f"warning: {message}",
+              file=sys.stderr)
+
+    pixels = render_image(scene, report=warn)
     try:
         path = save_png(pixels, out)
     except (OSError, ValueError) as exc:
         raise cannot_write(out, exc) from None
     print(path)
+    status = 0
     if reference is not None:
-        return report_comparison(pixels, reference, args, names=(str(path), str(args.compare)))
-    return 0
+        status = report_comparison(pixels, reference, args, names=(str(path), str(args.compare)))
+    if warnings and args.werror and status == 0:
+        print(f"shaderlab: error: {len(warnings)} warning{'s' if len(warnings) != 1 else ''} and --werror",
+              file=sys.stderr)
+        return 1
+    return status
 
 
 def _render_sequence(args: argparse.Namespace) -> int:

@@ -21,6 +21,11 @@ class GpuMesh:
         self.ctx = ctx
         self.vertex_count = mesh.vertex_count
         self.triangle_count = mesh.triangle_count
+        # Model-space bounding box (min, max), for saying why a node drew nothing.
+        self.bounds: tuple[tuple[float, ...], tuple[float, ...]] | None = (
+            (tuple(mesh.positions.min(axis=0).tolist()), tuple(mesh.positions.max(axis=0).tolist()))
+            if mesh.vertex_count else None
+        )
         self.buffers = [ctx.buffer(getattr(mesh, slot).tobytes()) for slot in ATTRIBUTE_SLOTS]
         self.index_buffer = ctx.buffer(mesh.indices.tobytes())
         self._vaos: dict[int, tuple[int, moderngl.VertexArray]] = {}

@@ -12,7 +12,7 @@ from typing import Any
 
 import moderngl
 
-from shaderlab.conventions import ATTRIBUTE_LOCATIONS, ATTRIBUTE_NAMES
+from shaderlab.conventions import ATTRIBUTE_LOCATIONS, attribute_array
 from shaderlab.errors import ShaderError
 from shaderlab.gl._infolog import build_logs
 from shaderlab.gl._uniforms import UniformInfo
@@ -83,6 +83,8 @@ class Program:
         self.uniforms: dict[str, UniformInfo] = {}
         self.samplers: dict[str, tuple[UniformInfo, int]] = {}
         self.attribute_slots: dict[str, int] = {}
+        # Active vertex inputs that no mesh array feeds (they read the GL default, 0, 0, 0, 1).
+        self.unfed_inputs: list[str] = []
         self.warnings: list[Diagnostic] = []
         self.sources: tuple[ShaderSource, ShaderSource] | None = None
         self._warning_sources: tuple[ShaderSource, ...] = ()
@@ -267,16 +269,19 @@ class Program:
             self.samplers[name] = (info, unit)
         explicit = {m.group(2): int(m.group(1)) for m in _LAYOUT_IN.finditer(vs.text)}
         self.attribute_slots = {}
+        self.unfed_inputs = []
         for name in glprog:
             member = glprog[name]
             if not isinstance(member, moderngl.Attribute) or name.startswith("gl_"):
                 continue
-            slot = explicit.get(name, ATTRIBUTE_NAMES.get(name))
+            # A name that says what it is wins over its location: tutorials number their inputs
+            # their own way (LearnOpenGL's aTexCoords is location 2 in one chapter, 1 in another).
+            slot = attribute_array(name)
+            if slot is None:
+                slot = explicit.get(name)
             if slot is None or not 0 <= slot < len(ATTRIBUTE_SLOTS):
-                log.warning(
-                    "program '%s': vertex attribute '%s' matches no mesh array (locations 0-4: %s); it stays unbound",
-                    self.name, name, ", ".join(f"{i} {a}" for i, a in enumerate(("vertex", "normal", "texcoord", "tangent", "binormal"))),
-                )
+                self.unfed_inputs.append(name)
+                log.debug("program '%s': vertex input '%s' matches no mesh array", self.name, name)
                 continue
             self.attribute_slots[name] = slot
 

@@ -4,5 +4,6 @@ from __future__ import annotations
 
 from shaderlab.render._headless import Offscreen, read_pixels, render_image, render_to_png, save_png
 from shaderlab.render._renderer import FrameStats, Renderer
+from shaderlab.render._semantics import FrameInputs
 
-__all__ = ["FrameStats", "Offscreen", "Renderer", "read_pixels", "render_image", "render_to_png", "save_png"]
+__all__ = ["FrameInputs", "FrameStats", "Offscreen", "Renderer", "read_pixels", "render_image", "render_to_png", "save_png"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from numbers import Integral
 from pathlib import Path
 
@@ -11,7 +12,9 @@ from PIL import Image
 
 from shaderlab.errors import ShaderlabError
 from shaderlab.gl import create_headless_context
+from shaderlab.render._diagnose import blank_frame_message
 from shaderlab.render._renderer import Renderer
+from shaderlab.render._semantics import FrameInputs
 from shaderlab.scene import Camera, Scene
 
 __all__ = ["Offscreen", "read_pixels", "render_image", "render_to_png", "save_png"]
@@ -69,23 +72,33 @@ def render_image(
     size: tuple[int, int] | None = None,
     camera: Camera | None = None,
     ctx: moderngl.Context | None = None,
+    inputs: FrameInputs | None = None,
+    report: Callable[[str], None] | None = None,
 ) -> np.ndarray:
     """Render ``scene`` once into an (H, W, 3) uint8 array, top row first.
 
-    ``size`` defaults to the scene's ``[render] size``. Without ``ctx`` a headless EGL context is
-    made for this call and released after it.
+    ``size`` defaults to the scene's ``[render] size``; ``inputs`` are the clock and mouse (time
+    0). Without ``ctx`` a headless EGL context is made for this call and released after it.
+    With ``report``, everything that may make the picture silently wrong (uniforms nothing sets,
+    vertex inputs nothing feeds, nodes that drew no pixels, a frame of only background) is passed
+    to it, one message per cause.
     """
     own = ctx is None
     context = create_headless_context() if ctx is None else ctx
     try:
-        renderer = Renderer(context, scene)
+        renderer = Renderer(context, scene, report=report)
         target = Offscreen(context, size or scene.render.size)
         try:
-            renderer.draw(target.framebuffer, camera)
-            return target.read()
+            renderer.draw(target.framebuffer, camera, inputs=inputs, diagnose=report is not None)
+            pixels = target.read()
         finally:
             target.release()
             renderer.release()
+        if report is not None:
+            blank = blank_frame_message(scene, pixels)
+            if blank is not None:
+                report(blank)
+        return pixels
     finally:
         if own:
             context.release()

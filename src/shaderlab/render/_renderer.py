@@ -1,8 +1,15 @@
 """Drawing a scene into a framebuffer: the one draw loop the viewer and headless renders share.
 
-Per frame the renderer sets the camera and light uniforms once per program, then per node only
-writes bytes it packed earlier: the node's matrices, material, texture flags and extra uniforms are
-packed when they change (compared by value), not every frame.
+Each program is resolved against the conventions table once per compile
+(:mod:`shaderlab.render._bindings`). Per frame the renderer computes the frame semantics (camera,
+light, clock, screen) once and writes them once per program; per node it writes bytes packed
+earlier: the node's matrices, material, texture flags and extra uniforms are packed when they
+change (compared by value), not every frame. Only matrices that depend on the camera
+(``modelViewMatrix``, ``MVP``...) and uniform blocks are computed per draw.
+
+Draw state follows OpenGL's defaults and the course: no culling unless a node asks, depth test
+``LEQUAL`` (so a skybox at ``gl_Position = pos.xyww`` is drawn behind everything). Blended nodes
+are drawn after the opaque ones, farthest first.
 """
 
 from __future__ import annotations
@@ -17,10 +24,18 @@ import moderngl
 import numpy as np
 
 from shaderlab.assets import load_cube_faces, load_image, load_model
-from shaderlab.conventions import DEFAULT_UNIFORMS, FRAME_UNIFORMS, MATERIAL_UNIFORMS, NODE_UNIFORMS
+from shaderlab.conventions import DEFAULT_UNIFORMS
 from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError, UniformError
 from shaderlab.gl import GpuMesh, Program, UniformInfo, cube_map, pack_uniform, texture_2d, upload
-from shaderlab.math import compose, normal_matrix
+from shaderlab.math import compose
+from shaderlab.render._bindings import (
+    BlockBinding,
+    ProgramBindings,
+    bind_program,
+    block_member_bytes,
+    uniform_bytes,
+)
+from shaderlab.render._semantics import VIEW_DEPENDENT, FrameInputs, fit, frame_values, material_values, node_values
 from shaderlab.scene import SHAPES, Camera, Node, ProgramSpec, Scene, ShapeSpec, builtin_programs
 
 __all__ = ["FrameStats", "Renderer"]
@@ -44,12 +59,17 @@ class _NodeState:
     parent_version: int = -1
     version: int = 0
     world: np.ndarray = field(default_factory=lambda: np.eye(4))
-    matrix_bytes: tuple[bytes, bytes] = (b"", b"")
     draw_key: Any = None
     writes: list[tuple[moderngl.Uniform, bytes]] = field(default_factory=list)
     textures: list[tuple[Any, int]] = field(default_factory=list)
     vao: moderngl.VertexArray | None = None
     triangles: int = 0
+    # Camera-dependent node uniforms, computed per draw.
+    view_writes: list[tuple[UniformInfo, str]] = field(default_factory=list)
+    # Frame uniforms this node's ``uniforms`` override (the next node of the program restores them).
+    frame_overrides: frozenset[str] = frozenset()
+    # Per uniform block: its node-scope bytes, then the members the node's uniforms set.
+    blocks: dict[str, tuple[bytes, list[tuple[int, bytes]], frozenset[int]]] = field(default_factory=dict)
 
 
 class Renderer:
@@ -82,6 +102,8 @@ class Renderer:
         self.textures: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
         self.meshes: dict[ShapeSpec, GpuMesh] = {}
         self._states: dict[int, _NodeState] = {}
+        self._bindings: dict[int, ProgramBindings] = {}
+        self._query: moderngl.Query | None = None
         for node in scene.all_nodes():
             self._prepare(node)
 
@@ -154,6 +176,15 @@ class Renderer:
         for tex in node.textures.values():
             self.texture(tex)
 
+    def bindings(self, prog: Program) -> ProgramBindings:
+        """``prog`` resolved against the conventions table, for its current compile."""
+        found = self._bindings.get(id(prog))
+        if found is None or found.generation != prog.generation:
+            if found is not None:
+                found.release()
+            found = self._bindings[id(prog)] = bind_program(self.ctx, prog)
+        return found
+
     def report_once(self, message: str) -> None:
         """Pass ``message`` to ``report`` unless it was already reported."""
         if message not in self._reported:
@@ -180,6 +211,9 @@ class Renderer:
             tex.release()
         for prog in self.programs.values():
             prog.release()
+        for bindings in self._bindings.values():
+            bindings.release()
+        self._bindings.clear()
         self.meshes.clear()
         self.textures.clear()
         self.programs.clear()
@@ -188,13 +222,22 @@ class Renderer:
     # -- drawing ------------------------------------------------------------------------------
 
     def draw(
-        self, framebuffer: moderngl.Framebuffer, camera: Camera | None = None, *, mode: int = moderngl.TRIANGLES
+        self,
+        framebuffer: moderngl.Framebuffer,
+        camera: Camera | None = None,
+        *,
+        mode: int = moderngl.TRIANGLES,
+        inputs: FrameInputs | None = None,
+        diagnose: bool = False,
     ) -> FrameStats:
         """Clear ``framebuffer`` to the scene's background and draw every visible node into it.
 
         ``camera`` overrides the scene's camera (the viewer's free camera); ``mode`` POINTS draws
-        each mesh's vertices (the viewer's point mode). Raises UniformError when a node's extra
-        uniform does not fit the program's type for it (strict mode).
+        each mesh's vertices (the viewer's point mode); ``inputs`` are the clock and mouse
+        (time 0 by default). ``diagnose`` reports (through ``report``, once each) what would make
+        the picture silently wrong: uniforms nothing sets, vertex inputs nothing feeds, nodes that
+        drew no pixels. Raises UniformError when a node's extra uniform does not fit the
+        program's type for it (strict mode).
         """
         ctx = self.ctx
         scene = self.scene
@@ -208,30 +251,42 @@ class Renderer:
         if width == 0 or height == 0:
             return stats
         ctx.enable(moderngl.DEPTH_TEST)
+        ctx.depth_func = "<="
 
-        clip = cam.world_to_clip(width / height).T.astype(np.float32).tobytes()
-        eye = np.asarray(cam.position, dtype=np.float32).tobytes()
-        light = np.asarray(scene.light.position, dtype=np.float32).tobytes()
-        frame = (clip, eye, light)
-        prepared: set[int] = set()
+        frame = frame_values(cam, scene.light, (width, height), inputs or FrameInputs())
+        restore: dict[int, dict[str, tuple[moderngl.Uniform, bytes]]] = {}  # program -> its frame writes
+        overridden: dict[int, frozenset[str]] = {}
+        silent: list[tuple[Node, str]] = []  # (node, program) that drew no samples
 
         cull: str | None = None
+        blend = "none"
+        depth_write = True
         bound: dict[int, Any] = {}  # texture unit -> what this frame bound there
-        for node, state in self._visible(scene.nodes):
+        for node, state in self._ordered(cam):
             prog = self.programs.get(node.program) or self.program(node.program)
             if not prog.ok:  # never compiled (non-strict only): show the silhouette meanwhile
                 prog = self.program("fallback")
-            if id(prog) not in prepared:
-                for name, data in zip(FRAME_UNIFORMS, frame):
-                    info = prog.uniforms.get(name)
-                    if info is not None:
-                        info.member.write(data)
-                prepared.add(id(prog))
+            b = self.bindings(prog)
+            key = id(prog)
+            writes = restore.get(key)
+            if writes is None:
+                writes = restore[key] = self._frame_writes(b, frame)
+                for member, data in writes.values():
+                    member.write(data)
+                overridden[key] = frozenset()
+                if diagnose:
+                    self._diagnose_program(prog, b)
             draw_key = (prog.generation, prog.name, node.shape, _material_key(node),
                         tuple(node.uniforms.items()), tuple(node.textures.items()), state.version)
             if draw_key != state.draw_key:
-                self._pack(node, state, prog)
+                self._pack(node, state, prog, b)
                 state.draw_key = draw_key
+            # Frame uniforms an earlier node of this program set from its own uniforms come back.
+            if overridden[key] or state.frame_overrides:
+                for name in overridden[key] - state.frame_overrides:
+                    member, data = writes[name]
+                    member.write(data)
+                overridden[key] = state.frame_overrides
             if node.cull != cull:
                 if node.cull == "none":
                     ctx.disable(moderngl.CULL_FACE)
@@ -239,18 +294,89 @@ class Renderer:
                     ctx.enable(moderngl.CULL_FACE)
                     ctx.cull_face = "back" if node.cull == "back" else "front"
                 cull = node.cull
+            if node.blend != blend:
+                if node.blend == "none":
+                    ctx.disable(moderngl.BLEND)
+                else:
+                    ctx.enable(moderngl.BLEND)
+                    ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA) if node.blend == "alpha" \
+                        else (moderngl.SRC_ALPHA, moderngl.ONE)
+                blend = node.blend
+            if node.depth_write != depth_write:
+                framebuffer.depth_mask = node.depth_write
+                depth_write = node.depth_write
             for tex, unit in state.textures:
                 if bound.get(unit) is not tex:  # nodes sharing textures skip the rebind
                     tex.use(unit)
                     bound[unit] = tex
             for member, data in state.writes:
                 member.write(data)
+            if state.view_writes:
+                values = node_values(state.world, frame, frozenset(s for _, s in state.view_writes))
+                for info, semantic in state.view_writes:
+                    view_data = uniform_bytes(values[semantic], info)
+                    if view_data is not None:
+                        info.member.write(view_data)
+            for block in b.blocks:
+                self._write_block(block, state, frame)
             assert state.vao is not None
-            state.vao.render(mode)
+            if diagnose:
+                # One query, read after each draw: a one-off frame, so the wait costs nothing that matters.
+                if self._query is None:
+                    self._query = ctx.query(samples=True)
+                with self._query:
+                    state.vao.render(mode, instances=node.instances)
+                if self._query.samples == 0:
+                    silent.append((node, prog.name))
+            else:
+                state.vao.render(mode, instances=node.instances)
             stats.draw_calls += 1
-            stats.triangles += state.triangles
+            stats.triangles += state.triangles * node.instances
         ctx.disable(moderngl.CULL_FACE)
+        ctx.disable(moderngl.BLEND)
+        framebuffer.depth_mask = True
+        for node, prog_name in silent:
+            self.report_once(self._no_pixels(node, prog_name, cam, width / height))
         return stats
+
+    def _ordered(self, camera: Camera) -> list[tuple[Node, _NodeState]]:
+        """Visible nodes, opaque ones first in scene order, then blended ones farthest first."""
+        visible = list(self._visible(self.scene.nodes))
+        if all(node.blend == "none" for node, _ in visible):
+            return visible
+        eye = np.asarray(camera.position, dtype=np.float64)
+        opaque = [(n, s) for n, s in visible if n.blend == "none"]
+        blended = [(n, s) for n, s in visible if n.blend != "none"]
+        blended.sort(key=lambda item: -float(np.linalg.norm(item[1].world[:3, 3] - eye)))
+        return opaque + blended
+
+    def _frame_writes(self, b: ProgramBindings, frame: dict[str, np.ndarray]) -> dict[str, tuple[moderngl.Uniform, bytes]]:
+        out: dict[str, tuple[moderngl.Uniform, bytes]] = {}
+        for info, semantic in b.frame:
+            data = uniform_bytes(frame[semantic], info)
+            if data is not None:
+                out[info.name] = (info.member, data)
+        return out
+
+    def _write_block(self, block: BlockBinding, state: _NodeState, frame: dict[str, np.ndarray]) -> None:
+        if block.buffer is None:
+            return
+        base, parts, taken = state.blocks.get(block.name, (b"", [], frozenset()))
+        data = bytearray(base.ljust(block.buffer.size, b"\0"))
+        view = frozenset(s for _, s in block.semantics if s in VIEW_DEPENDENT)
+        values = {**frame, **node_values(state.world, frame, view)} if view else frame
+        for member, semantic in block.semantics:
+            value = values.get(semantic)
+            if value is None or member.offset in taken:
+                continue
+            fitted = fit(value, member.type)
+            packed = block_member_bytes(member, fitted) if fitted is not None else None
+            if packed is not None:
+                data[member.offset:member.offset + len(packed)] = packed
+        for offset, packed in parts:
+            data[offset:offset + len(packed)] = packed
+        block.buffer.write(bytes(data))
+        block.buffer.bind_to_uniform_block(block.binding)
 
     def _visible(self, nodes: Iterable[Node], parent: _NodeState | None = None) -> Iterable[tuple[Node, _NodeState]]:
         """Visible nodes with their states, world matrices brought up to date, parents first."""
@@ -265,10 +391,6 @@ class Renderer:
             if key != state.transform_key or parent_version != state.parent_version:
                 local = compose(node.translate, node.rotate, node.scale)
                 state.world = parent.world @ local if parent is not None else local
-                state.matrix_bytes = (
-                    state.world.T.astype(np.float32).tobytes(),
-                    normal_matrix(state.world).T.astype(np.float32).tobytes(),
-                )
                 state.transform_key = key
                 state.parent_version = parent_version
                 state.version += 1
@@ -276,20 +398,21 @@ class Renderer:
             if node.children:
                 yield from self._visible(node.children, state)
 
-    def _pack(self, node: Node, state: _NodeState, prog: Program) -> None:
+    def _pack(self, node: Node, state: _NodeState, prog: Program, b: ProgramBindings) -> None:
         """Pack everything this node writes per draw, for the current program generation."""
         for tex_name in node.textures.values():
             self.texture(tex_name)
         mesh = self.mesh(node.shape, node.name)
         writes: dict[str, bytes] = {}
         uniforms = prog.uniforms
+        where = self.scene.path or self.scene.name
 
         def put(name: str, value: Any) -> None:
             info = uniforms.get(name)
             if info is None or info.is_sampler:
                 return
             try:
-                data = _packed(info, value, node, prog, self.scene.path or self.scene.name)
+                data = _packed(info, value, node, prog, where)
                 # A uniform array given fewer elements than it has (pack_uniform allows that):
                 # moderngl writes whole arrays only, so the rest are zeros. (element_size is
                 # missing from moderngl's type stubs.)
@@ -300,28 +423,53 @@ class Renderer:
                     raise
                 self.report_once(f"{exc}; the value is not sent")
 
-        for name, data in zip(NODE_UNIFORMS, state.matrix_bytes):
-            if name in uniforms:
-                writes[name] = data
-        m = node.material
-        for field_name, names in MATERIAL_UNIFORMS.items():
-            for name in names:
-                put(name, getattr(m, field_name))
+        wanted = b.node_semantics
+        values = {**material_values(node.material), **node_values(state.world, None, wanted - VIEW_DEPENDENT)}
+        view_writes: list[tuple[UniformInfo, str]] = []
+        for info, semantic in b.node:
+            if info.name in node.uniforms:
+                continue
+            if semantic in VIEW_DEPENDENT:
+                view_writes.append((info, semantic))
+                continue
+            data = uniform_bytes(values[semantic], info)
+            if data is not None:
+                writes[info.name] = data
+        textures = self._node_textures(node, prog, b)
+        bound_samplers = {sampler for sampler, _ in textures}
         for name in uniforms:
             if name.startswith("has_"):
-                put(name, 1 if name[4:] in node.textures else 0)
+                put(name, 1 if name[4:] in bound_samplers or name[4:] in node.textures else 0)
         for name, default in DEFAULT_UNIFORMS.items():
             put(name, default)
         for name, value in node.uniforms.items():
             put(name, value)
 
-        textures: list[tuple[Any, int]] = []
-        for sampler, tex_name in node.textures.items():
-            bound = prog.samplers.get(sampler)
-            if bound is None:
-                continue  # the program does not sample it (or the driver stripped it)
-            info, unit = bound
-            texture = self.textures[tex_name]
+        state.blocks = {}
+        for block in b.blocks:
+            state.blocks[block.name] = self._pack_block(block, node, values, prog)
+        state.writes = [(uniforms[name].member, data) for name, data in writes.items()]
+        state.view_writes = view_writes
+        frame_names = {info.name for info, _ in b.frame}
+        state.frame_overrides = frozenset(name for name in node.uniforms if name in frame_names)
+        state.textures = [(texture, unit) for _, (texture, unit) in textures]
+        state.vao = mesh.vertex_array(prog)
+        state.triangles = mesh.triangle_count
+
+    def _node_textures(self, node: Node, prog: Program, b: ProgramBindings) -> list[tuple[str, tuple[Any, int]]]:
+        """(sampler, (texture, unit)) for every sampler of ``prog``: the node's texture of that
+        name (or of the name it aliases), else black, so a picture never depends on draw order."""
+        out: list[tuple[str, tuple[Any, int]]] = []
+        blanks: list[tuple[str, tuple[Any, int]]] = []
+        for sampler, (info, unit) in prog.samplers.items():
+            tex_name = node.textures.get(sampler)
+            if tex_name is None and sampler in b.aliases:
+                tex_name = node.textures.get(b.aliases[sampler])
+            if tex_name is None:
+                if info.is_2d_sampler or info.is_cube_sampler:
+                    blanks.append(("", (self._blank_texture(info.is_cube_sampler), unit)))
+                continue
+            texture = self.texture(tex_name)
             is_cube = isinstance(texture, moderngl.TextureCube)
             if (is_cube and not info.is_cube_sampler) or (not is_cube and not info.is_2d_sampler):
                 kind = "a cube map" if is_cube else "a 2D texture"
@@ -334,18 +482,58 @@ class Renderer:
                 if self.strict:
                     raise SceneError(problem)
                 self.report_once(problem + " (left unbound)")
+                if info.is_2d_sampler or info.is_cube_sampler:
+                    blanks.append(("", (self._blank_texture(info.is_cube_sampler), unit)))
                 continue
-            textures.append((texture, unit))
-        # Samplers the node binds nothing to read black, whatever an earlier node or frame left on
-        # their unit: the same picture in any draw order, in the viewer as headless.
-        taken = {unit for _, unit in textures}
-        for info, unit in prog.samplers.values():
-            if unit not in taken and (info.is_2d_sampler or info.is_cube_sampler):
-                textures.append((self._blank_texture(info.is_cube_sampler), unit))
-        state.writes = [(uniforms[name].member, data) for name, data in writes.items()]
-        state.textures = textures
-        state.vao = mesh.vertex_array(prog)
-        state.triangles = mesh.triangle_count
+            out.append((sampler, (texture, unit)))
+        return out + blanks
+
+    def _pack_block(self, block: BlockBinding, node: Node, values: dict[str, np.ndarray],
+                    prog: Program) -> tuple[bytes, list[tuple[int, bytes]], frozenset[int]]:
+        """A block's node-scope bytes and the members the node's uniforms set."""
+        if block.buffer is None or not block.layout.members:
+            return b"", [], frozenset()
+        data = bytearray(block.layout.size)
+        for member, semantic in block.semantics:
+            value = values.get(semantic)
+            if value is None or semantic in VIEW_DEPENDENT:
+                continue
+            fitted = fit(value, member.type)
+            packed = block_member_bytes(member, fitted) if fitted is not None else None
+            if packed is not None:
+                data[member.offset:member.offset + len(packed)] = packed
+        parts: list[tuple[int, bytes]] = []
+        for name, given in node.uniforms.items():
+            found = block.names.get(name)
+            if found is None:
+                continue
+            packed = block_member_bytes(found, np.asarray(given, dtype=np.float64))
+            if packed is None:
+                problem = (f"{self.scene.path or self.scene.name}: node '{node.name}', program '{prog.name}': uniform "
+                           f"block '{block.name}' member '{name}' is {found.type}"
+                           f"{f'[{found.count}]' if found.count > 1 else ''}: {given!r} does not fit it")
+                if self.strict:
+                    raise UniformError(problem)
+                self.report_once(problem + "; the value is not sent")
+                continue
+            parts.append((found.offset, packed))
+        return bytes(data), parts, frozenset(offset for offset, _ in parts)
+
+    # -- diagnosis ----------------------------------------------------------------------------
+
+    def _diagnose_program(self, prog: Program, b: ProgramBindings) -> None:
+        from shaderlab.render._diagnose import program_warnings
+
+        for message in program_warnings(self.scene, prog, b):
+            self.report_once(message)
+
+    def _no_pixels(self, node: Node, prog_name: str, camera: Camera, aspect: float) -> str:
+        from shaderlab.render._diagnose import no_pixels_message
+
+        state = self._states[id(node)]
+        mesh = self.meshes.get(node.shape)
+        return no_pixels_message(self.scene, node, prog_name, camera, aspect, state.world,
+                                 mesh.bounds if mesh is not None else None)
 
 
 def _material_key(node: Node) -> tuple[Any, ...]:

@@ -39,9 +39,12 @@ from shaderlab.shaders._include import IncludeError, library_dir
 from shaderlab.shaders._interface import check_interface
 from shaderlab.shaders._preprocess import load_source, preprocess
 from shaderlab.shaders._source import LINE_STRIDE, STAGES, ShaderSource, stage_for_path
+from shaderlab.shaders._std140 import BlockLayout, BlockMember, std140_layout
 from shaderlab.shaders._uniform_check import UniformSetters, check_uniforms
 
 __all__ = [
+    "BlockLayout",
+    "BlockMember",
     "GLSLANG_HINT",
     "LINE_STRIDE",
     "STAGES",
@@ -67,4 +70,5 @@ __all__ = [
     "preprocess",
     "run_glslang",
     "stage_for_path",
+    "std140_layout",
 ]

@@ -1,0 +1,154 @@
+"""A linked program resolved against the conventions table, once per compile.
+
+For each program generation: which active uniforms get which semantic (frame or node scope),
+which are declared with a type the convention does not allow, which samplers take a node's
+texture under another name (``material.diffuse`` <- ``diffuse_texture``), and the std140 layout of
+every active uniform block with the semantic of each member. The draw loop then only computes
+values and writes bytes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import moderngl
+import numpy as np
+
+from shaderlab.conventions import SAMPLER_ALIASES, SEMANTICS, UniformConvention, uniform_convention
+from shaderlab.gl import Program, UniformInfo
+from shaderlab.render._semantics import fit
+from shaderlab.shaders import BlockLayout, BlockMember, InterfaceBlock, declarations, std140_layout
+
+__all__ = ["BlockBinding", "ProgramBindings", "block_member_bytes", "bind_program", "uniform_bytes"]
+
+
+@dataclass
+class BlockBinding:
+    """An active uniform block: its binding point, buffer, layout and member semantics."""
+
+    name: str
+    binding: int
+    layout: BlockLayout
+    buffer: moderngl.Buffer | None
+    semantics: list[tuple[BlockMember, str]] = field(default_factory=list)
+    # Names a node's ``uniforms`` may set a member by: "member", "instance.member", "Block.member".
+    names: dict[str, BlockMember] = field(default_factory=dict)
+
+
+@dataclass
+class ProgramBindings:
+    generation: int
+    frame: list[tuple[UniformInfo, str]] = field(default_factory=list)
+    node: list[tuple[UniformInfo, str]] = field(default_factory=list)
+    wrong_type: list[tuple[UniformInfo, UniformConvention]] = field(default_factory=list)
+    aliases: dict[str, str] = field(default_factory=dict)  # sampler -> the texture role it also takes
+    blocks: list[BlockBinding] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)  # blocks that could not be laid out
+
+    @property
+    def node_semantics(self) -> frozenset[str]:
+        return frozenset(s for _, s in self.node) | frozenset(s for b in self.blocks for _, s in b.semantics
+                                                              if SEMANTICS[s].scope == "node")
+
+    def release(self) -> None:
+        for block in self.blocks:
+            if block.buffer is not None:
+                block.buffer.release()
+        self.blocks.clear()
+
+
+def bind_program(ctx: moderngl.Context, prog: Program) -> ProgramBindings:
+    """Resolve ``prog`` (compiled) against the table; makes one buffer per active block."""
+    out = ProgramBindings(prog.generation)
+    for name, info in prog.uniforms.items():
+        if info.is_sampler:
+            if name in SAMPLER_ALIASES:
+                out.aliases[name] = SAMPLER_ALIASES[name]
+            continue
+        row = uniform_convention(name)
+        if row is None or info.array_length > 1:
+            continue
+        if info.type_name not in row.types:
+            out.wrong_type.append((info, row))
+            continue
+        scope = SEMANTICS[row.semantic].scope
+        (out.frame if scope == "frame" else out.node).append((info, row.semantic))
+    _bind_blocks(ctx, prog, out)
+    return out
+
+
+def _bind_blocks(ctx: moderngl.Context, prog: Program, out: ProgramBindings) -> None:
+    active = {name: prog.gl[name] for name in prog.gl if isinstance(prog.gl[name], moderngl.UniformBlock)}
+    if not active or prog.sources is None:
+        return
+    declared: dict[str, InterfaceBlock] = {}
+    for source in prog.sources:
+        for block in declarations(source).blocks_of("uniform"):
+            declared.setdefault(block.name, block)
+    for binding, (name, gl_block) in enumerate(sorted(active.items())):
+        gl_block.binding = binding  # type: ignore[union-attr]
+        found = declared.get(name)
+        if found is None:
+            out.problems.append(f"uniform block '{name}': shaderlab did not find its declaration, so it stays zero")
+            continue
+        layout = std140_layout(found)
+        size = int(gl_block.size)  # type: ignore[union-attr]
+        if layout.problem is None and layout.size != size:
+            layout = BlockLayout(layout.name, layout.instance, 0, (),
+                                 f"the driver lays it out in {size} bytes, std140 in {layout.size}: declare it "
+                                 "layout(std140)")
+        if layout.problem is not None:
+            out.problems.append(f"uniform block '{name}' stays zero: {layout.problem}")
+            out.blocks.append(BlockBinding(name, binding, layout, ctx.buffer(reserve=max(size, 16))))
+            continue
+        bound = BlockBinding(name, binding, layout, ctx.buffer(reserve=max(size, 16)))
+        for member in layout.members:
+            qualified = f"{layout.instance}.{member.name}" if layout.instance else member.name
+            bound.names[qualified] = member
+            bound.names[f"{name}.{member.name}"] = member
+            row = uniform_convention(qualified)
+            if row is not None and member.count == 1 and member.type in row.types:
+                bound.semantics.append((member, row.semantic))
+        out.blocks.append(bound)
+
+
+_DTYPES = {"f": np.float32, "i": np.int32, "I": np.uint32}
+
+
+def uniform_bytes(value: np.ndarray, info: UniformInfo) -> bytes | None:
+    """A semantic's value as the bytes of uniform ``info`` (None when it cannot fit)."""
+    fitted = fit(value, info.type_name)
+    if fitted is None:
+        return None
+    if fitted.ndim == 2:
+        fitted = fitted.T  # column-major
+    return np.ascontiguousarray(fitted, dtype=info.dtype).tobytes()
+
+
+def block_member_bytes(member: BlockMember, value: np.ndarray) -> bytes | None:
+    """``value`` laid out as ``member`` in std140 (columns or array elements padded), or None
+    when the value does not fit the member's type."""
+    dtype = _DTYPES[member.kind]
+    if member.columns > 1:  # matrices: one padded column after another
+        arr = np.asarray(value, dtype=np.float64)
+        if arr.shape[-2:] != (member.rows, member.columns):
+            fitted = fit(arr, member.type) if arr.ndim == 2 else None
+            if fitted is None or fitted.shape != (member.rows, member.columns):
+                return None
+            arr = fitted
+        arr = arr.reshape(-1, member.rows, member.columns)
+        if arr.shape[0] > member.count:
+            return None
+        columns = np.swapaxes(arr, -1, -2)  # (elements, columns, rows)
+        padded = np.zeros((arr.shape[0], member.columns, member.column_stride // 4), dtype=dtype)
+        padded[:, :, : member.rows] = columns
+        return padded.tobytes()
+    flat = np.asarray(value, dtype=np.float64).reshape(-1)
+    if flat.size == 0 or flat.size % member.rows or flat.size // member.rows > member.count:
+        return None
+    elements = flat.reshape(-1, member.rows)
+    if member.count == 1 and member.rows == 1 and elements.shape[0] == 1:
+        return elements.astype(dtype).tobytes()
+    padded = np.zeros((elements.shape[0], member.stride // 4), dtype=dtype)
+    padded[:, : member.rows] = elements
+    return padded.tobytes()

@@ -1,0 +1,88 @@
+"""Why a picture may be silently wrong: the warnings ``render`` and the viewer give.
+
+A shader written for another framework compiles, links and draws the background: a uniform
+nothing sets stays 0, an input nothing feeds reads (0, 0, 0, 1), a node is culled or off screen.
+Each cause is one message naming the node, the program, the place and the fix. The checks of
+uniforms are :func:`shaderlab.shaders.check_uniforms`, the same as ``shaderlab check``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+
+from shaderlab.gl import Program
+from shaderlab.render._bindings import ProgramBindings
+from shaderlab.scene import Camera, Node, Scene
+from shaderlab.shaders import UniformSetters, check_uniforms, declarations
+
+__all__ = ["blank_frame_message", "no_pixels_message", "program_warnings"]
+
+_SLOTS = "0 vertex, 1 normal, 2 texcoord, 3 tangent, 4 binormal"
+
+
+def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterator[str]:
+    """Uniforms nothing sets, uniforms of a convention's name with another type, vertex inputs
+    nothing feeds, and uniform blocks that cannot be filled, for ``prog`` as ``scene`` uses it."""
+    if prog.sources is None:
+        return
+    nodes = [n for n in scene.all_nodes() if n.program == prog.name and n.visible]
+    names = ", ".join(f"'{n.name}'" for n in nodes) or "none"
+    textures: dict[str, str] = {}
+    set_names: set[str] = set()
+    for node in nodes:
+        set_names.update(node.uniforms)
+        for sampler, tex in node.textures.items():
+            spec = scene.textures.get(tex)
+            textures[sampler] = "cube" if spec is not None and spec.kind == "cube" else "2d"
+    active = {name: info.type_name.split("[", 1)[0] for name, info in prog.uniforms.items()}
+    setters = UniformSetters(prog.name, scene.name, tuple(n.name for n in nodes), frozenset(set_names), textures)
+    for d in check_uniforms(prog.sources, active, setters):
+        yield f"{d.format()} [program '{prog.name}', nodes {names}]"
+    if prog.unfed_inputs:
+        declared = {d.name: d for d in declarations(prog.sources[0]).named("in")}
+        for name in prog.unfed_inputs:
+            at = declared.get(name)
+            place = f"{at.file}:{at.line}: " if at is not None else ""
+            yield (f"{place}warning: vertex input '{name}' of program '{prog.name}' is fed by nothing, so it reads "
+                   f"(0, 0, 0, 1): its name names no mesh array and it has no layout(location = N) with N in 0-4 "
+                   f"({_SLOTS}); rename it (aPos, aNormal, aTexCoords, aTangent, aBitangent) or give it a location "
+                   f"[nodes {names}]")
+    for problem in b.problems:
+        yield f"{prog.vertex_path}: warning: program '{prog.name}': {problem} [nodes {names}]"
+
+
+def no_pixels_message(scene: Scene, node: Node, prog_name: str, camera: Camera, aspect: float,
+                      world: np.ndarray, bounds: tuple[tuple[float, ...], tuple[float, ...]] | None) -> str:
+    """Why a visible node may have drawn no samples, as far as its bounding box tells."""
+    where = scene.path or scene.name
+    reason = (f"culled: cull = \"{node.cull}\" hides its faces from this side; try cull = \"none\""
+              if node.cull != "none" else None)
+    if bounds is not None:
+        lo, hi = bounds
+        corners = np.array([[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+        clip = corners @ (camera.world_to_clip(aspect) @ world).T
+        x, y, z, w = clip.T
+        if np.all(w <= 0):
+            reason = "it is behind the camera; move the camera ([camera] position, target) or the node"
+        elif any(np.all(c > w) or np.all(c < -w) for c in (x, y, z)):
+            reason = ("it is outside the view (its box is beyond the frustum's sides, near or far plane); check "
+                      "[camera] and the node's translate and scale")
+    if reason is None:
+        reason = ("it may be hidden behind nearer nodes (failed depth test), or its vertex shader places it "
+                  "off screen or its fragment shader discards every pixel")
+    return (f"{where}: warning: node '{node.name}' (program '{prog_name}') drew no pixels: {reason}; or set "
+            "visible = false if that is meant")
+
+
+def blank_frame_message(scene: Scene, pixels: np.ndarray) -> str | None:
+    """A message when every pixel of ``pixels`` (H, W, 3|4 uint8) is the background colour."""
+    if pixels.size == 0 or not scene.nodes:
+        return None
+    bg = np.round(np.clip(np.asarray(scene.render.background, dtype=np.float64), 0.0, 1.0) * 255.0)
+    if np.any(np.abs(pixels[..., :3].astype(np.int16) - bg.astype(np.int16)) > 1):
+        return None
+    where = scene.path or scene.name
+    return (f"{where}: warning: the whole picture is the background colour: no node drew anything visible; "
+            "see the warnings above, or check that the shaders write a colour other than the background")
