@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT := shaderlab-out
 
-.PHONY: setup run render test lint bench references assets readme-image clean
+.PHONY: setup run render test stress lint bench references assets readme-image clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,11 @@ render: run
 
 test: setup
 	$(PY) -m pytest -q
+
+# The window tests, RUNS times in a row, while one CPU hog per core keeps the machine busy.
+RUNS ?= 5
+stress: setup
+	$(PY) tools/stress.py --runs $(RUNS)
 
 # Style and types (ruff, mypy; settings in pyproject.toml).
 lint: setup

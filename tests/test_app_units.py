@@ -150,7 +150,7 @@ def test_line_severity_colours_message_lines_only():
 # -- file watcher ----------------------------------------------------------------------------
 
 
-def _wait(watcher, timeout: float = 5.0) -> set[Path]:
+def _wait(watcher, timeout: float = 30.0) -> set[Path]:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         got = watcher.poll()
@@ -165,7 +165,8 @@ def test_watcher_sees_writes_renames_and_recreation(tmp_path):
 
     a, other = tmp_path / "a.frag", tmp_path / "other.txt"
     a.write_text("1")
-    watcher = FileWatcher(debounce=0.05)
+    # A debounce long enough that a burst of ten writes stays one burst on a busy machine.
+    watcher = FileWatcher(debounce=0.3)
     try:
         watcher.watch([a])
         other.write_text("not watched")
@@ -185,7 +186,7 @@ def test_watcher_sees_writes_renames_and_recreation(tmp_path):
         for i in range(10):
             a.write_text(str(i))
         assert _wait(watcher) == {a.resolve()}
-        time.sleep(0.2)
+        time.sleep(0.6)  # two debounce periods: a second report of the burst would be out by now
         assert watcher.poll() == set()
     finally:
         watcher.stop()

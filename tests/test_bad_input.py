@@ -366,6 +366,7 @@ def test_check_names_the_file_of_link_errors(tmp_path: Path, capsys: pytest.Capt
     assert "not valid UTF-8" in text and "garbage" not in text  # the bytes are not printed as a line
 
 
+@pytest.mark.gpu
 def test_report_into_a_missing_references_folder_says_how_to_start(tmp_path, capsys):
     from shaderlab.cli import main
 

@@ -72,6 +72,7 @@ void main()
 # -- render --------------------------------------------------------------------------------------
 
 
+@pytest.mark.gpu
 def test_render_default_writes_shaderlab_out_and_prints_the_path(tmp_path: Path) -> None:
     result = run_cli(tmp_path, "render")
     assert result.returncode == 0, result.stderr
@@ -84,6 +85,7 @@ def test_render_default_writes_shaderlab_out_and_prints_the_path(tmp_path: Path)
         assert img.format == "PNG" and img.size == (1280, 720)
 
 
+@pytest.mark.gpu
 def test_render_output_and_size(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "nested" / "pic.png"
     assert main(["render", "sphere", "-o", str(out), "--size", "64x48"]) == 0
@@ -96,6 +98,7 @@ def test_render_output_and_size(tmp_path: Path, capsys: pytest.CaptureFixture[st
     assert np.abs(pixels[12:36, 20:44] - background).max() > 50, "no sphere in the middle of the picture"
 
 
+@pytest.mark.gpu
 def test_program_and_set_overrides_change_the_picture(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     base, normal, flat = tmp_path / "base.png", tmp_path / "normal.png", tmp_path / "flat.png"
     size = ["--size", "64x48"]
@@ -111,6 +114,7 @@ def test_program_and_set_overrides_change_the_picture(tmp_path: Path, capsys: py
     assert np.array_equal(a[:4], b[:4]) and np.array_equal(a[:4], c[:4])
 
 
+@pytest.mark.gpu
 def test_shader_dir_finds_a_program(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     write(tmp_path / "glsl" / "flat.vert", VERTEX)
     write(tmp_path / "glsl" / "flat.frag", """
@@ -148,6 +152,7 @@ def test_list_prints_programs_scenes_and_assets(capsys: pytest.CaptureFixture[st
     assert "builtin:cubemaps/sky" in out and "builtin:textures/brick_diffuse.png" in out
 
 
+@pytest.mark.gpu
 def test_bench_prints_json_last(tmp_path: Path) -> None:
     result = run_cli(tmp_path, "bench", "--frames", "3", "--size", "32x32")
     assert result.returncode == 0, result.stderr
@@ -161,6 +166,7 @@ def test_bench_prints_json_last(tmp_path: Path) -> None:
     assert not (tmp_path / "shaderlab-out").exists()  # bench reads nothing back and writes nothing
 
 
+@pytest.mark.gpu
 def test_bench_counts_the_draw_calls_of_another_scene(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["bench", "shapes", "--frames", "1", "--size", "16x16"]) == 0
     data = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
@@ -215,6 +221,7 @@ def test_dangling_program(tmp_path: Path) -> None:
                       "known programs: ", "phong")
 
 
+@pytest.mark.gpu
 def test_shader_compile_error_shows_file_line_and_error(tmp_path: Path) -> None:
     write(tmp_path / "shaders" / "mine.vert", VERTEX)
     frag = write(tmp_path / "shaders" / "mine.frag", """
@@ -251,6 +258,7 @@ def test_missing_texture_file(tmp_path: Path) -> None:
                       str(tmp_path / "textures" / "leather.png"), "not found")
 
 
+@pytest.mark.gpu
 def test_cube_faces_of_different_sizes_name_the_sizes(tmp_path: Path) -> None:
     for i, face in enumerate(FACES):
         size = (16, 16) if face == "negy" else (8, 8)
@@ -271,6 +279,7 @@ def test_cube_faces_of_different_sizes_name_the_sizes(tmp_path: Path) -> None:
                       str(tmp_path / "sky"), "negy.png is 16x16", "posx.png is 8x8", "same size")
 
 
+@pytest.mark.gpu
 def test_non_square_cube_faces(tmp_path: Path) -> None:
     for face in FACES:
         path = tmp_path / "sky" / f"{face}.png"

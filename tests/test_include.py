@@ -8,7 +8,6 @@ import textwrap
 from pathlib import Path
 
 import pytest
-from xvfb import display as _display_fixture  # noqa: F401  (the `display` fixture)
 
 from shaderlab.errors import ShaderError
 from shaderlab.shaders import (
@@ -352,9 +351,14 @@ def test_warnings_of_a_successful_compile(ctx, tmp_path: Path) -> None:
 
 GLX_SCRIPT = """
 import imgui_bundle  # before glfw, as the viewer does
-import glfw, moderngl, sys
+import glfw, moderngl, sys, time
 from shaderlab.gl import Program
-assert glfw.init()
+for pause in (0.0, 0.1, 0.3, 0.6, 1.0):  # glfw.init() can fail for a moment on a busy X server
+    time.sleep(pause)
+    if glfw.init():
+        break
+else:
+    sys.exit("glfw.init() failed 5 times on " + str(__import__("os").environ.get("DISPLAY")))
 for hint, value in ((glfw.CONTEXT_VERSION_MAJOR, 4), (glfw.CONTEXT_VERSION_MINOR, 1),
                     (glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE), (glfw.OPENGL_FORWARD_COMPAT, True)):
     glfw.window_hint(hint, value)
@@ -377,7 +381,7 @@ def test_warnings_through_glx_in_a_window(display, tmp_path: Path) -> None:
     write(tmp_path, {"p.vert": VERT, "p.frag": "#version 410\n#extension GL_NOT_REAL : warn\nout vec4 c;\n"
                                                 "void main() { c = vec4(1.0); }\n"})
     result = subprocess.run([sys.executable, "-c", GLX_SCRIPT, str(tmp_path / "p.vert"), str(tmp_path / "p.frag")],
-                            env=display.env, capture_output=True, text=True, timeout=60)
+                            env=display.env, capture_output=True, text=True, timeout=240)
     assert result.returncode == 0, result.stderr
     assert f"{tmp_path / 'p.frag'}:2:12: warning: extension `GL_NOT_REAL' unsupported" in result.stdout
 

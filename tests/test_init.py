@@ -89,6 +89,7 @@ def test_the_starter_folder_renders_as_the_builtin_programs_draw(tmp_path: Path,
     assert np.array_equal(ours, theirs)
 
 
+@pytest.mark.gpu
 def test_the_starter_folder_checks_clean(tmp_path: Path, capsys):
     commands = build_parser()._subparsers._group_actions[0].choices  # type: ignore[union-attr]
     if "check" not in commands:

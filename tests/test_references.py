@@ -11,11 +11,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import assert_close
 from PIL import Image
 
 from shaderlab.render import render_image, save_png
 from shaderlab.scene import apply_overrides, builtin_programs, load_scene
+
+from helpers.images import assert_close
 
 pytestmark = pytest.mark.gpu
 

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import assert_close
-from gpu import camera_rays, one_node_scene, ray_sphere, sphere_shape, to_u8
 
 from shaderlab.render import render_image
 from shaderlab.scene import Camera, Light, Material, Node
+
+from helpers.images import assert_close
+from helpers.scenes import camera_rays, one_node_scene, ray_sphere, sphere_shape, to_u8
 
 pytestmark = pytest.mark.gpu
 

@@ -5,12 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import assert_close
-from gpu import one_node_scene, sphere_shape
 
 from shaderlab.errors import SceneError, UniformError
 from shaderlab.render import Offscreen, Renderer, render_image
 from shaderlab.scene import Camera, Material, Node, ProgramSpec, TextureSpec
+
+from helpers.images import assert_close
+from helpers.scenes import one_node_scene, sphere_shape
 
 pytestmark = pytest.mark.gpu
 
@@ -156,9 +157,9 @@ def test_scene_program_files_are_used(ctx, tmp_path):
 
 
 def test_failed_image_comparison_saves_actual_expected_and_diff(tmp_path, monkeypatch):
-    import conftest
+    from helpers import images
 
-    monkeypatch.setattr(conftest, "OUTPUT", tmp_path)
+    monkeypatch.setattr(images, "OUTPUT", tmp_path)
     a = np.zeros((4, 4, 3), np.uint8)
     b = a.copy()
     b[1, 2] = 9

@@ -6,12 +6,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import assert_close, save_failure
-from gpu import one_node_scene, sphere_shape
 from PIL import Image
 
 from shaderlab.render import render_image
 from shaderlab.scene import Camera, Light, Material, Node, ProgramSpec, ShapeSpec, TextureSpec
+
+from helpers.images import assert_close, save_failure
+from helpers.scenes import one_node_scene, sphere_shape
 
 pytestmark = pytest.mark.gpu
 
@@ -105,7 +106,7 @@ VIEWS = {  # look along each axis; up vectors chosen arbitrarily (the expectatio
 
 @pytest.mark.parametrize("face", list(VIEWS))
 def test_cube_map_faces_follow_the_specification(ctx, tmp_path, face):
-    from gpu import camera_rays
+    from helpers.scenes import camera_rays
 
     _write_marked_faces(tmp_path / "cube")
     forward, up = VIEWS[face]

@@ -16,6 +16,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from helpers.xvfb import WindowGone
+
 pytestmark = pytest.mark.gpu
 
 VERT = """#version 410
@@ -70,16 +72,20 @@ class Session:
         self.proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "view", scene], cwd=folder,
                                      env=display.env, stdout=subprocess.DEVNULL, stderr=self.err)
         try:
-            self.window = display.find_window("shaderlab - viewertest")
+            # This process's window, mapped: never a window of an earlier test that is still closing.
+            self.window = display.find_window("shaderlab - viewertest", pid=self.proc.pid,
+                                              alive=lambda: self.proc.poll() is None)
         except TimeoutError as exc:
             self.proc.kill()
-            raise AssertionError(f"{exc}; the viewer's stderr:\n{self.stderr()}") from None
+            self.proc.wait(timeout=30)
+            self.err.close()
+            raise AssertionError(f"{exc} (viewer exit {self.proc.returncode}); its stderr:\n{self.stderr()}") from None
         self.shots = folder / "shaderlab-out"
 
     def stderr(self) -> str:
         return self.err_path.read_text()
 
-    def wait_stderr(self, pattern: str, timeout: float = 20.0, after: int = 0) -> re.Match:
+    def wait_stderr(self, pattern: str, timeout: float = 60.0, after: int = 0) -> re.Match:
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             m = re.search(pattern, self.stderr()[after:], re.MULTILINE)
@@ -88,12 +94,14 @@ class Session:
             if self.proc.poll() is not None:
                 break
             time.sleep(0.05)
-        raise AssertionError(f"stderr never matched {pattern!r}; it holds:\n{self.stderr()}")
+        state = "running" if self.proc.poll() is None else f"exited {self.proc.returncode}"
+        raise AssertionError(f"the viewer ({state}) never wrote {pattern!r} to stderr in {timeout:.0f} s; "
+                             f"it wrote:\n{self.stderr()}")
 
     def key(self, *keys: str) -> None:
         self.display.key(self.window, *keys)
 
-    def screenshot(self, timeout: float = 30.0) -> np.ndarray:
+    def screenshot(self, timeout: float = 60.0) -> np.ndarray:
         before = set(self.shots.glob("*.png")) if self.shots.exists() else set()
         deadline = time.monotonic() + timeout
         pressed = 0.0
@@ -106,10 +114,13 @@ class Session:
                 path = min(new, key=lambda p: p.stat().st_mtime_ns)  # the first one saved
                 self.wait_stderr(re.escape(f"screenshot saved: {path.resolve()}"))
                 return np.asarray(Image.open(path).convert("RGB"))
+            if self.proc.poll() is not None:
+                break
             time.sleep(0.05)
-        raise AssertionError(f"F12 saved no screenshot; stderr:\n{self.stderr()}")
+        raise AssertionError(f"F12 saved no screenshot in {timeout:.0f} s (viewer exit {self.proc.poll()}); "
+                             f"stderr:\n{self.stderr()}")
 
-    def screenshot_until(self, differs_from: np.ndarray, timeout: float = 20.0) -> np.ndarray:
+    def screenshot_until(self, differs_from: np.ndarray, timeout: float = 60.0) -> np.ndarray:
         """Screenshots until one differs from ``differs_from`` (a reload shows on a later frame)."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
@@ -117,13 +128,16 @@ class Session:
             if shot.shape != differs_from.shape or (shot != differs_from).any():
                 return shot
             time.sleep(0.1)
-        raise AssertionError("the picture never changed")
+        raise AssertionError(f"the picture never changed in {timeout:.0f} s; stderr:\n{self.stderr()}")
 
     def close(self) -> int:
         if self.proc.poll() is None:
-            self.key("Escape")
+            try:
+                self.key("Escape")
+            except WindowGone:
+                pass  # Escape closed it before xdotool sent the key-up: what Escape is for
         try:
-            return self.proc.wait(timeout=20)
+            return self.proc.wait(timeout=60)
         finally:
             if self.proc.poll() is None:
                 self.proc.kill()
@@ -132,8 +146,9 @@ class Session:
 
 def _headless(folder: Path, size: str = "320x240") -> np.ndarray:
     out = folder / "headless.png"
-    subprocess.run([sys.executable, "-m", "shaderlab", "render", "scene.toml", "--size", size, "-o", str(out)],
-                   cwd=folder, check=True, capture_output=True)
+    done = subprocess.run([sys.executable, "-m", "shaderlab", "render", "scene.toml", "--size", size, "-o", str(out)],
+                          cwd=folder, capture_output=True, text=True, timeout=240)
+    assert done.returncode == 0, f"shaderlab render failed (exit {done.returncode}):\n{done.stderr}"
     return np.asarray(Image.open(out).convert("RGB"))
 
 
@@ -184,8 +199,8 @@ def test_viewer_live_session(display, folder):
         s.wait_stderr(r"program 'mine' reloaded", after=mark)
 
         # A resize keeps rendering, at the new size, still what headless renders at that size.
-        s.display.xdotool("windowsize", "--sync", s.window, "400", "300", check=False)
-        deadline = time.monotonic() + 20
+        s.display.xdotool("windowsize", s.window, "400", "300", retry_for=20.0)
+        deadline = time.monotonic() + 60
         while True:
             shot = s.screenshot()
             if shot.shape[:2] == (300, 400) or time.monotonic() > deadline:
@@ -241,7 +256,7 @@ def test_editor_style_saves_are_seen(display, folder):
 def test_view_without_display_is_a_clear_error(folder):
     env = {k: v for k, v in __import__("os").environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     out = subprocess.run([sys.executable, "-m", "shaderlab", "view", "scene.toml"], cwd=folder, env=env,
-                         capture_output=True, text=True, timeout=60)
+                         capture_output=True, text=True, timeout=120)
     assert out.returncode == 1
     assert "no display" in out.stderr and "shaderlab render" in out.stderr and "Traceback" not in out.stderr
 
@@ -288,7 +303,7 @@ print(drawn)
 def test_a_minimized_window_draws_nothing_and_comes_back(display, folder):
     # In its own process: an EGL context (the other tests') before a GLX window aborts a process.
     out = subprocess.run([sys.executable, "-c", MINIMIZED, str(folder / "scene.toml")], env=display.env,
-                         capture_output=True, text=True, timeout=120)
+                         capture_output=True, text=True, timeout=240)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[False, False, False, False, False, True]"
 
@@ -325,6 +340,6 @@ def test_view_with_a_dead_display_names_it(folder):
     env = {**os.environ, "DISPLAY": f":{number}"}
     env.pop("WAYLAND_DISPLAY", None)
     out = subprocess.run([sys.executable, "-m", "shaderlab", "view", "scene.toml"], cwd=folder, env=env,
-                         capture_output=True, text=True, timeout=60)
+                         capture_output=True, text=True, timeout=120)
     assert out.returncode == 1 and "Traceback" not in out.stderr
     assert f"cannot open the display ':{number}'" in out.stderr and "shaderlab render" in out.stderr

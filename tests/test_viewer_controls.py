@@ -139,7 +139,7 @@ uniforms = { strength = [1.0, 2.0], direction = 2.0, cells = [1.5, 2.0], count =
 """
 
 
-def _run(display, script: str, *args: str, cwd: Path, timeout: float = 120) -> dict:
+def _run(display, script: str, *args: str, cwd: Path, timeout: float = 240) -> dict:
     out = subprocess.run([sys.executable, "-c", PRELUDE + script, *args], env=display.env, cwd=cwd,
                          capture_output=True, text=True, timeout=timeout)
     assert out.returncode == 0, f"the script failed (exit {out.returncode}):\n{out.stderr[-6000:]}"

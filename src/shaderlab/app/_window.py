@@ -9,6 +9,7 @@ from __future__ import annotations
 import ctypes
 import logging
 import os
+import time
 from dataclasses import dataclass, field
 
 from imgui_bundle import imgui  # noqa: F401  (before glfw: see the module docstring)
@@ -20,6 +21,19 @@ from shaderlab.errors import ShaderlabError
 __all__ = ["Window", "WindowEvents"]
 
 log = logging.getLogger(__name__)
+
+
+# glfw.init() can fail for a moment on a display that is starting or busy (seen under Xvfb on a
+# loaded machine); a display that is really not there fails every try, costing about a second.
+_INIT_TRIES = (0.0, 0.1, 0.3, 0.6)
+
+
+def _init_glfw() -> bool:
+    for pause in _INIT_TRIES:
+        time.sleep(pause)
+        if glfw.init():
+            return True
+    return False
 
 
 @dataclass
@@ -43,11 +57,19 @@ class Window:
                 "no display: DISPLAY is not set, so no window can open. Run shaderlab view on a desktop, "
                 "under Xvfb (xvfb-run shaderlab view ...), or render headless with shaderlab render"
             )
-        glfw.set_error_callback(lambda code, text: log.debug("glfw error %s: %s", code, text))
-        if not glfw.init():
+        errors: list[str] = []
+
+        def on_error(code: int, text: bytes | str) -> None:
+            message = text.decode(errors="replace") if isinstance(text, bytes) else str(text)
+            errors.append(message)
+            log.debug("glfw error %s: %s", code, message)
+
+        glfw.set_error_callback(on_error)
+        if not _init_glfw():
             where = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+            said = f" (glfw: {errors[-1]})" if errors else ""
             raise ShaderlabError(
-                f"cannot open the display {where!r}: no X server answers there. Check DISPLAY (is the "
+                f"cannot open the display {where!r}: no X server answers there{said}. Check DISPLAY (is the "
                 "desktop or Xvfb running?), or render headless with shaderlab render"
             )
         glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 4)
