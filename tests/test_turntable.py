@@ -1,5 +1,5 @@
 """Turntables and frame sequences: the orbit's geometry, frame counts and numbering, motion between
-frames, frame 0 equal to a plain render, the time uniform, GIF/MP4/folder output and the progress
+frames, frame 0 equal to a plain render, the clock, GIF/MP4/folder output and the progress
 bar."""
 
 from __future__ import annotations
@@ -103,7 +103,7 @@ def test_orbit_frames_move_and_frame_zero_is_the_plain_render(ctx):
 
 
 @gpu
-def test_time_frames_advance_a_time_uniform_and_restore_the_nodes(ctx, tmp_path: Path):
+def test_time_frames_run_the_clock_and_leave_the_nodes_alone(ctx, tmp_path: Path):
     shaders = tmp_path / "shaders"
     shaders.mkdir()
     (shaders / "pulse.vert").write_text(textwrap.dedent("""
@@ -132,7 +132,7 @@ def test_time_frames_advance_a_time_uniform_and_restore_the_nodes(ctx, tmp_path:
         program = "pulse"
     """))
     scene = load_scene(path)
-    frames = list(render_frames(scene, 4, orbit=False, time=True, time_step=0.25, size=SIZE, ctx=ctx))
+    frames = list(render_frames(scene, 4, orbit=False, time=True, fps=4.0, size=SIZE, ctx=ctx))
     reds = [int(f[SIZE[1] // 2, SIZE[0] // 2, 0]) for f in frames]
     assert reds == [0, 64, 128, 191]  # fract(i * 0.25) * 255, rounded by the driver
     assert "time" not in scene.find_node("ball").uniforms

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import statistics
 import sys
 import time
@@ -48,11 +49,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     render.add_argument("--werror", action="store_true",
                         help="exit 1 when the render warns (a uniform nothing sets, an input nothing feeds, a node "
                              "that drew nothing, a blank picture): for CI")
+    render.add_argument("--at", type=_seconds, default=0.0, metavar="SECONDS",
+                        help="render the frame at this time of the clock (time, u_time, iTime, iFrame... ; "
+                             "default: 0); with --time, where the sequence starts")
     frames = render.add_argument_group("frame sequences (turntables, animations)")
     frames.add_argument("--orbit", action="store_true",
                         help="orbit the camera once around its target, about its up axis, over the frames")
     frames.add_argument("--time", action="store_true",
-                        help="set a float uniform `time` on every node: frame i gets i / FPS seconds")
+                        help="run the clock: frame i is drawn at i / FPS seconds (every time uniform: time, u_time, "
+                             "iTime, iFrame...), the same picture as --at i/FPS")
     frames.add_argument("--frames", type=positive_int, metavar="N",
                         help=f"frames to render (default with --orbit or --time: {DEFAULT_FRAMES})")
     frames.add_argument("--fps", type=_fps, default=30.0, metavar="FPS",
@@ -73,6 +78,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def cmd_render(args: argparse.Namespace) -> int:
     if args.orbit or args.time or args.frames is not None:
         return _render_sequence(args)
+    from shaderlab.clock import inputs_at
     from shaderlab.render import render_image, save_png
 
     if args.output is not None:  # checked first: a typo should not cost a render
@@ -104,7 +110,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         print(message if ": warning: " in message or message.startswith("warning: ") else f"warning: {message}",
               file=sys.stderr)
 
-    pixels = render_image(scene, report=warn)
+    pixels = render_image(scene, report=warn, inputs=inputs_at(args.at, args.fps))
     try:
         path = save_png(pixels, out)
     except (OSError, ValueError) as exc:
@@ -127,14 +133,15 @@ def _render_sequence(args: argparse.Namespace) -> int:
         raise ShaderlabError("--compare checks one picture; leave out --orbit, --time and --frames to use it")
     if not (args.orbit or args.time):
         raise ShaderlabError(f"--frames {args.frames}: say what changes between frames: add --orbit (the camera "
-                             "turns around its target) or --time (a `time` uniform advances), or both")
+                             "turns around its target) or --time (the clock runs), or both")
     if args.output is not None:
         frame_format(args.output)  # a bad extension should not cost a render
     scene = load_scene_from_args(args)
     out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.gif"
     frame_format(out)
     count = args.frames or DEFAULT_FRAMES
-    frames = render_frames(scene, count, orbit=args.orbit, time=args.time, time_step=1.0 / args.fps)
+    frames = render_frames(scene, count, orbit=args.orbit, time=args.time, fps=args.fps,
+                           start=args.at)
     written = write_frames(_with_progress(frames, count, f"rendering {scene.name}"), out, count=count, fps=args.fps)
     print(out if len(written) == 1 else f"{out}{'' if str(out).endswith('/') else '/'} ({len(written)} frames: "
           f"{written[0].name} .. {written[-1].name})")
@@ -164,6 +171,16 @@ def _fps(text: str) -> float:
         raise argparse.ArgumentTypeError(f"must be a number of frames per second, like 30, got {text!r}") from None
     if not 0.0 < value <= 1000.0:
         raise argparse.ArgumentTypeError(f"must be between 0 and 1000 frames per second, got {text!r}")
+    return value
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds, like 1.5, got {text!r}") from None
+    if not math.isfinite(value) or value < 0.0:
+        raise argparse.ArgumentTypeError(f"must be a time of 0 seconds or more, got {text!r}")
     return value
 
 

@@ -9,10 +9,9 @@ with w = 1, a ``vec2`` the first two components, an ``int`` a whole number.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from shaderlab.clock import FrameInputs
 from shaderlab.math import normal_matrix
 from shaderlab.scene import Camera, Light, Material
 
@@ -20,19 +19,6 @@ __all__ = ["FrameInputs", "fit", "frame_values", "material_values", "node_values
 
 # Node semantics that change with the camera: computed per draw, not packed with the node.
 VIEW_DEPENDENT = frozenset({"model_view", "model_view_projection", "normal_view"})
-
-
-@dataclass(frozen=True)
-class FrameInputs:
-    """What one frame's clock and pointer say: ``time`` and ``time_delta`` in seconds, ``frame``
-    the frame number, ``date`` (year, month 0-11, day, seconds since midnight) and ``mouse`` in
-    pixels (x, y, click x, click y), origin at the bottom left as in ``gl_FragCoord``."""
-
-    time: float = 0.0
-    time_delta: float = 0.0
-    frame: int = 0
-    date: tuple[float, float, float, float] = (2000.0, 0.0, 1.0, 0.0)
-    mouse: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
 
 
 def frame_values(camera: Camera, light: Light, size: tuple[int, int], inputs: FrameInputs) -> dict[str, np.ndarray]:

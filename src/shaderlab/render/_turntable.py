@@ -4,10 +4,12 @@
   about its ``up`` axis through its ``target`` (right-handed: counter-clockwise seen from above),
   one full turn over the sequence, so a looping GIF has no seam. The light stays where the scene
   puts it.
-- Time: every node gets a float uniform ``time`` = ``i * time_step`` seconds (default
-  :data:`DEFAULT_TIME_STEP` = 1/30 s, one frame of a 30 fps video), for shaders that animate.
+- Time: frame ``i`` is drawn at ``start + i / fps`` seconds of the one clock
+  (:func:`shaderlab.clock.inputs_at`; ``i / fps`` with 30 fps by default, one frame of a 30 fps
+  video: :data:`DEFAULT_TIME_STEP`), so every time uniform of the conventions table (``time``, ``u_time``,
+  ``iTime``, ``iFrame``...) animates, and frame ``i`` equals ``render --at i/FPS``.
 
-Both can run together. Frame 0 is the scene as a plain render shows it (angle 0, time 0). Frames
+Both can run together. Frame 0 is the scene as a plain render at ``start`` shows it (angle 0). Frames
 are written as a GIF or MP4 (through imageio; MP4 needs the ``video`` extra, imageio-ffmpeg) or as
 ``frame_0000.png``... in a folder.
 """
@@ -25,16 +27,16 @@ from typing import Literal
 import moderngl
 import numpy as np
 
+from shaderlab.clock import inputs_at
 from shaderlab.errors import ShaderlabError, cannot_write
 from shaderlab.gl import create_headless_context
 from shaderlab.render._headless import Offscreen, save_png
 from shaderlab.render._renderer import Renderer
-from shaderlab.scene import Camera, Scene, UniformValue
+from shaderlab.scene import Camera, Scene
 
 __all__ = [
     "DEFAULT_TIME_STEP",
     "FrameFormat",
-    "TIME_UNIFORM",
     "frame_format",
     "frame_name",
     "orbit_camera",
@@ -44,10 +46,8 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-#: Seconds the ``time`` uniform advances per frame unless told otherwise: one frame at 30 fps.
+#: Seconds the clock advances per frame unless told otherwise: one frame at 30 fps.
 DEFAULT_TIME_STEP = 1.0 / 30.0
-#: The uniform a time sequence sets on every node (float seconds).
-TIME_UNIFORM = "time"
 
 FrameFormat = Literal["gif", "mp4", "folder"]
 
@@ -77,27 +77,25 @@ def render_frames(
     *,
     orbit: bool = True,
     time: bool = False,
-    time_step: float = DEFAULT_TIME_STEP,
+    fps: float = 1.0 / DEFAULT_TIME_STEP,
+    start: float = 0.0,
     size: tuple[int, int] | None = None,
     ctx: moderngl.Context | None = None,
 ) -> Iterator[np.ndarray]:
     """Render ``frames`` pictures of ``scene``, each (H, W, 3) uint8 top row first, one at a time.
 
-    ``orbit`` turns the camera once around over the sequence; ``time`` sets the ``time`` uniform
-    (seconds) on every node, ``time_step`` apart. ``size`` defaults to the scene's. Without ``ctx``
-    a headless context is made for the sequence. Node uniforms are restored when it ends.
+    ``orbit`` turns the camera once around over the sequence; with ``time`` frame ``i`` is at
+    ``start + i / fps`` seconds (without it every frame is at ``start``). ``size``
+    defaults to the scene's. Without ``ctx`` a headless context is made for the sequence.
     """
     if frames < 1:
         raise ShaderlabError(f"a frame sequence needs at least 1 frame, got {frames}")
-    if not (time_step > 0.0 and math.isfinite(time_step)):
-        raise ShaderlabError(f"the time step must be a positive number of seconds, got {time_step}")
+    if not (fps > 0.0 and math.isfinite(fps)):
+        raise ShaderlabError(f"frames per second must be a positive number, got {fps}")
+    if not math.isfinite(start):
+        raise ShaderlabError(f"the start time must be a finite number of seconds, got {start}")
     own = ctx is None
     context = create_headless_context() if ctx is None else ctx
-    nodes = scene.all_nodes()
-    # Each node's own time value (None: it had none), to put back afterwards.
-    saved: list[tuple[dict[str, UniformValue], UniformValue | None]] = [
-        (n.uniforms, n.uniforms.get(TIME_UNIFORM)) for n in nodes
-    ]
     renderer: Renderer | None = None
     target: Offscreen | None = None
     try:
@@ -105,17 +103,11 @@ def render_frames(
         target = Offscreen(context, size or scene.render.size)
         for i in range(frames):
             camera = orbit_camera(scene.camera, 360.0 * i / frames) if orbit else scene.camera
-            if time:
-                for node in nodes:
-                    node.uniforms[TIME_UNIFORM] = i * time_step
-            renderer.draw(target.framebuffer, camera)
+            # start + i / fps, not a running sum: frame i is exactly the frame ``--at`` that time.
+            inputs = inputs_at(start + i / fps if time else start, fps)
+            renderer.draw(target.framebuffer, camera, inputs=inputs)
             yield target.read()
     finally:
-        for uniforms, value in saved:
-            if value is not None:
-                uniforms[TIME_UNIFORM] = value
-            else:
-                uniforms.pop(TIME_UNIFORM, None)
         if target is not None:
             target.release()
         if renderer is not None:
