@@ -69,8 +69,10 @@ class Session:
         self.folder = folder
         self.err_path = folder / "stderr.txt"
         self.err = self.err_path.open("w")
+        # The viewer keeps its panel layout in the user's config folder: a fresh one per test.
+        env = {**display.env, "XDG_CONFIG_HOME": str(folder / "user-config")}
         self.proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "view", scene], cwd=folder,
-                                     env=display.env, stdout=subprocess.DEVNULL, stderr=self.err)
+                                     env=env, stdout=subprocess.DEVNULL, stderr=self.err)
         try:
             # This process's window, mapped: never a window of an earlier test that is still closing.
             self.window = display.find_window("shaderlab - viewertest", pid=self.proc.pid,
@@ -144,7 +146,10 @@ class Session:
             self.err.close()
 
 
-def _headless(folder: Path, size: str = "320x240") -> np.ndarray:
+def _headless(folder: Path, size: str | np.ndarray = "320x240") -> np.ndarray:
+    """A headless render at ``size`` ("WxH", or the size of a screenshot given instead)."""
+    if isinstance(size, np.ndarray):
+        size = f"{size.shape[1]}x{size.shape[0]}"
     out = folder / "headless.png"
     done = subprocess.run([sys.executable, "-m", "shaderlab", "render", "scene.toml", "--size", size, "-o", str(out)],
                           cwd=folder, capture_output=True, text=True, timeout=240)
@@ -169,7 +174,9 @@ def test_viewer_live_session(display, folder):
     try:
         # It opens and renders what `shaderlab render` renders.
         first = s.screenshot()
-        assert _close(first, _headless(folder)), "F12 screenshot differs from shaderlab render"
+        # The window leaves the scene's render size to the 3D view beside the panels.
+        assert first.shape[:2] == (240, 320), f"the 3D view is {first.shape[1]} x {first.shape[0]}"
+        assert _close(first, _headless(folder, first)), "F12 screenshot differs from shaderlab render"
         assert (first != first[0, 0]).any(), "the screenshot is one flat colour"
 
         # A typo is reported on stderr at its file and line; the last good picture stays.
@@ -190,7 +197,7 @@ def test_viewer_live_session(display, folder):
         centre = blue[120, 160].astype(int)
         assert centre[2] > centre[0], f"expected the ball blue after the fix, centre pixel {centre}"
         (folder / "mine.frag").write_text(_frag("vec3(0.2, 0.3, 0.9)"))  # same content again
-        assert _close(blue, _headless(folder))
+        assert _close(blue, _headless(folder, blue))
 
         # R recompiles every program.
         mark = len(s.stderr())
@@ -198,16 +205,17 @@ def test_viewer_live_session(display, folder):
         s.wait_stderr(r"reloading every program \(R\)", after=mark)
         s.wait_stderr(r"program 'mine' reloaded", after=mark)
 
-        # A resize keeps rendering, at the new size, still what headless renders at that size.
-        s.display.xdotool("windowsize", s.window, "400", "300", retry_for=20.0)
+        # A resize keeps rendering, the view growing with the window (the panels keep their
+        # sizes), still what headless renders at the view's new size.
+        s.display.xdotool("windowsize", s.window, "760", "540", retry_for=20.0)
         deadline = time.monotonic() + 60
         while True:
             shot = s.screenshot()
-            if shot.shape[:2] == (300, 400) or time.monotonic() > deadline:
+            if shot.shape[:2] == (340, 420) or time.monotonic() > deadline:
                 break
             time.sleep(0.2)
-        assert shot.shape[:2] == (300, 400), f"screenshot after resize is {shot.shape}"
-        assert _close(shot, _headless(folder, "400x300"))
+        assert shot.shape[:2] == (340, 420), f"screenshot after resize is {shot.shape}"
+        assert _close(shot, _headless(folder, shot))
     finally:
         code = s.close()
     assert code == 0, f"Esc should exit 0, got {code}; stderr:\n{s.stderr()}"
@@ -225,7 +233,7 @@ def test_viewer_starts_with_a_broken_shader_and_recovers(display, folder):
         frag.write_text(_frag("vec3(0.9, 0.3, 0.2)"))
         s.wait_stderr(r"program 'mine' reloaded", after=mark)
         fixed = s.screenshot_until(fallback)
-        assert _close(fixed, _headless(folder))
+        assert _close(fixed, _headless(folder, fixed))
     finally:
         code = s.close()
     assert code == 0
@@ -302,7 +310,8 @@ print(drawn)
 
 def test_a_minimized_window_draws_nothing_and_comes_back(display, folder):
     # In its own process: an EGL context (the other tests') before a GLX window aborts a process.
-    out = subprocess.run([sys.executable, "-c", MINIMIZED, str(folder / "scene.toml")], env=display.env,
+    env = {**display.env, "XDG_CONFIG_HOME": str(folder / "user-config")}
+    out = subprocess.run([sys.executable, "-c", MINIMIZED, str(folder / "scene.toml")], env=env,
                          capture_output=True, text=True, timeout=240)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[False, False, False, False, False, True]"

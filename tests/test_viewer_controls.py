@@ -44,7 +44,7 @@ def log_of(viewer, severity=None):
     return [e.text for e in viewer.log.entries if severity is None or e.severity == severity]
 
 
-def open_viewer(path, size=(320, 240)):
+def open_viewer(path, size=None):  # None: room for the panels around a 3D view of the scene's size
     return Viewer(load_scene(path), stream=io.StringIO(), size=size, load_scene=lambda: load_scene(path))
 
 
@@ -140,7 +140,8 @@ uniforms = { strength = [1.0, 2.0], direction = 2.0, cells = [1.5, 2.0], count =
 
 
 def _run(display, script: str, *args: str, cwd: Path, timeout: float = 240) -> dict:
-    out = subprocess.run([sys.executable, "-c", PRELUDE + script, *args], env=display.env, cwd=cwd,
+    env = {**display.env, "XDG_CONFIG_HOME": str(cwd / "user-config")}  # the layout file goes there
+    out = subprocess.run([sys.executable, "-c", PRELUDE + script, *args], env=env, cwd=cwd,
                          capture_output=True, text=True, timeout=timeout)
     assert out.returncode == 0, f"the script failed (exit {out.returncode}):\n{out.stderr[-6000:]}"
     line = next((ln for ln in out.stdout.splitlines() if ln.startswith("RESULT ")), None)
@@ -371,7 +372,7 @@ def resize(w, h):
         viewer.window.poll()
         time.sleep(0.01)
     frames(viewer, 3)
-    return list(viewer._target.size)
+    return [list(viewer._target.size), [viewer.view.width, viewer.view.height]]
 
 before = positions()
 sizes = [resize(1, 1), resize(640, 400)]
@@ -385,7 +386,11 @@ done(viewer, {"sizes": sizes, "before": before, "after": after, "errors": log_of
 
 def test_a_window_resized_to_one_pixel_and_back_keeps_its_panels(display, tmp_path):
     r = _run(display, RESIZE, cwd=tmp_path)
-    assert r["sizes"] == [[1, 1], [640, 400]]
+    # At one pixel the view takes the window (no room for panels); back at 640 x 400 the view is
+    # what the panels leave, and the renderer draws at that size.
+    assert r["sizes"][0] == [[1, 1], [1, 1]]
+    target, view = r["sizes"][1]
+    assert target == view and 0 < view[0] < 640 and 0 < view[1] < 400
     assert r["after"] == r["before"], "the panels should come back where they were"
     assert r["errors"] == []
 

@@ -19,7 +19,7 @@ from shaderlab.scene import Node
 if TYPE_CHECKING:
     from shaderlab.app._viewer import Viewer
 
-__all__ = ["HELP", "MIN_GUI_SIZE", "draw"]
+__all__ = ["HELP", "draw"]
 
 HELP = (
     ("drag (left mouse)", "look around (fly) or orbit the target (orbit mode)"),
@@ -30,10 +30,10 @@ HELP = (
     ("Home", "back to the scene's camera"),
     ("R", "reload every program"),
     ("F1", "this help"),
-    ("F2", "hide or show the GUI"),
+    ("F2", "hide or show the panels (the 3D view takes the window)"),
     ("F3", "hide or show the Log"),
     ("F11", "fullscreen"),
-    ("F12", "save the 3D view as a PNG under shaderlab-out/"),
+    ("F12", "save the 3D view (just the view) as a PNG under shaderlab-out/"),
     ("Esc", "quit"),
 )
 _COLOURS = {
@@ -44,20 +44,15 @@ _COLOURS = {
 }
 _CULLS = ("back", "none", "front")
 _FIRST = imgui.Cond_.first_use_ever
-# Below this window size (in ImGui's units) the panels are not drawn: ImGui keeps every window it
-# draws inside the display, and in a window a few pixels wide that would pile them all up in the
-# corner, partly off-screen, for good. Skipped, they come back where they were.
-MIN_GUI_SIZE = (200.0, 150.0)
+_FLOATS = imgui.ColorEditFlags_.float  # colours as 0..1, as the scene file writes them
 
 
 def draw(viewer: Viewer) -> None:
     _banner(viewer)
-    vp = imgui.get_main_viewport()
-    if vp.work_size.x < MIN_GUI_SIZE[0] or vp.work_size.y < MIN_GUI_SIZE[1]:
-        return
+    _hint(viewer)
     if viewer.state.show_help:
         _help(viewer)
-    if not viewer.state.show_gui:
+    if not viewer.state.show_gui or not viewer.layout.gui_fits():
         return
     _scene_panel(viewer)
     _uniforms_panel(viewer)
@@ -67,30 +62,47 @@ def draw(viewer: Viewer) -> None:
 
 
 def _banner(viewer: Viewer) -> None:
+    """The red banner across the top of the 3D view; a long message wraps inside the view."""
     text = viewer.banner()
     if text is None:
         return
-    vp = imgui.get_main_viewport()
-    imgui.set_next_window_pos(ImVec2(vp.work_pos.x + vp.work_size.x * 0.5, vp.work_pos.y + 8), 0, ImVec2(0.5, 0.0))
+    pos, size = viewer.layout.view
+    width = max(80.0, size.x - 16.0)
+    imgui.set_next_window_pos(ImVec2(pos.x + 8, pos.y + 8))
+    imgui.set_next_window_size_constraints(ImVec2(0, 0), ImVec2(width, max(40.0, size.y - 16.0)))
     imgui.push_style_color(imgui.Col_.window_bg, ImVec4(0.7, 0.05, 0.05, 0.92))
     flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
              | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move
-             | imgui.WindowFlags_.no_inputs)  # clicks reach the panel under it
+             | imgui.WindowFlags_.no_docking | imgui.WindowFlags_.no_inputs)
     imgui.begin("##error banner", None, flags)
-    imgui.push_text_wrap_pos(max(100.0, vp.work_size.x - 40))  # a long message wraps inside the window
+    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width - 2 * imgui.get_style().window_padding.x)
     if viewer.state.scene_error is not None:
-        imgui.text_wrapped(f"scene file not loaded, last good scene still showing - {text}")
+        imgui.text_unformatted(f"scene file not loaded, last good scene still showing - {text}")
     else:
-        imgui.text_wrapped(f"compile failed, last good program still drawing - {text}")
+        imgui.text_unformatted(f"compile failed, last good program still drawing - {text}")
     imgui.pop_text_wrap_pos()
     imgui.end()
     imgui.pop_style_color()
 
 
+def _hint(viewer: Viewer) -> None:
+    """``F1: keys`` in the 3D view's bottom right corner (drawn over the view, never saved by F12)."""
+    pos, size = viewer.layout.view
+    text = "F1: keys"
+    extent = imgui.calc_text_size(text)
+    at = ImVec2(pos.x + size.x - extent.x - 8, pos.y + size.y - extent.y - 6)
+    draw_list = imgui.get_background_draw_list()
+    draw_list.add_rect_filled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + extent.x + 4, at.y + extent.y + 2),
+                              imgui.get_color_u32(ImVec4(0.0, 0.0, 0.0, 0.55)), 3.0)
+    draw_list.add_text(at, imgui.get_color_u32(ImVec4(0.9, 0.9, 0.9, 1.0)), text)
+    viewer.state.widget_rects["F1 hint"] = (at.x - 4, at.y - 2, at.x + extent.x + 4, at.y + extent.y + 2)
+
+
 def _help(viewer: Viewer) -> None:
-    vp = imgui.get_main_viewport()  # centred across the window the first time it opens
-    imgui.set_next_window_pos(ImVec2(vp.work_pos.x + vp.work_size.x * 0.5, vp.work_pos.y + 60), _FIRST, ImVec2(0.5, 0.0))
-    opened, keep = imgui.begin("Keys (F1)", True, imgui.WindowFlags_.always_auto_resize)
+    pos, size = viewer.layout.view  # centred over the 3D view the first time it opens
+    imgui.set_next_window_pos(ImVec2(pos.x + size.x * 0.5, pos.y + 40), _FIRST, ImVec2(0.5, 0.0))
+    flags = imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_docking
+    opened, keep = imgui.begin("Keys (F1)", True, flags)
     if opened:
         for key, what in HELP:
             imgui.text_colored(_COLOURS["info"], f"{key:<22}")
@@ -101,49 +113,21 @@ def _help(viewer: Viewer) -> None:
         viewer.state.show_help = False
 
 
-def _layout() -> dict[str, tuple[ImVec2, ImVec2]]:
-    """Where each panel starts (position, size), fitted to the window: Scene over Uniforms on the
-    left, below the banner's place; the Log along the bottom to their right. Used on first use
-    only, so a panel the user moves or resizes stays so."""
-    vp = imgui.get_main_viewport()
-    x0, y0 = vp.work_pos.x, vp.work_pos.y
-    width, height = vp.work_size.x, vp.work_size.y
-    top = 40.0  # below the error banner's place
-    column = min(340.0, max(220.0, width * 0.45))
-    room = max(120.0, height - top - 20.0)  # for both left panels and the gap between them
-    scene_h = min(440.0, room * 0.66)
-    uniforms_h = min(400.0, room - scene_h)
-    log_x = column + 20.0
-    log_h = min(220.0, max(100.0, height * 0.35))
-    return {
-        "Scene": (ImVec2(x0 + 10, y0 + top), ImVec2(column, scene_h)),
-        "Uniforms": (ImVec2(x0 + 10, y0 + top + scene_h + 10), ImVec2(column, uniforms_h)),
-        "Log": (ImVec2(x0 + log_x, y0 + height - log_h - 10), ImVec2(max(200.0, width - log_x - 10), log_h)),
-    }
-
-
-def _place(name: str) -> None:
-    pos, size = _layout()[name]
-    imgui.set_next_window_pos(pos, _FIRST)
-    imgui.set_next_window_size(size, _FIRST)
-
-
 def _scene_panel(viewer: Viewer) -> None:
     scene, state = viewer.scene, viewer.state
-    _place("Scene")
     if imgui.begin("Scene")[0]:
         nodes = scene.all_nodes()
         names = [n.name for n in nodes]
         if names:
             current = names.index(state.selected) if state.selected in names else 0
-            changed, current = imgui.combo("node", current, names)
+            changed, current = imgui.combo("node", current, names, min(len(names), 30))
             state.selected = names[current]
             _node_controls(viewer, nodes[current])
         imgui.separator()
         changed, light = imgui.drag_float3("light", list(scene.light.position), 0.05)
         if changed:
             scene.light.position = (light[0], light[1], light[2])
-        changed, bg = imgui.color_edit3("background", list(scene.render.background))
+        changed, bg = imgui.color_edit3("background", list(scene.render.background), _FLOATS)
         if changed:
             scene.render.background = (bg[0], bg[1], bg[2])
         mode = POLYGON_MODES.index(state.polygon_mode)
@@ -163,7 +147,8 @@ def _scene_panel(viewer: Viewer) -> None:
 def _node_controls(viewer: Viewer, node: Node) -> None:
     programs = sorted(viewer.renderer.program_specs())
     current = programs.index(node.program) if node.program in programs else 0
-    changed, current = imgui.combo("program", current, programs)
+    changed, current = imgui.combo("program", current, programs, len(programs))  # every one, no scrolling
+    _mark(viewer, "program")
     if changed and programs[current] != node.program:
         viewer.switch_program(node, programs[current])
     _, node.visible = imgui.checkbox("visible", node.visible)
@@ -172,7 +157,7 @@ def _node_controls(viewer: Viewer, node: Node) -> None:
     node.cull = _CULLS[cull]  # type: ignore[assignment]
     m = node.material
     for field in ("ambient", "diffuse", "specular", "emissive"):
-        changed, colour = imgui.color_edit3(field, list(getattr(m, field)))
+        changed, colour = imgui.color_edit3(field, list(getattr(m, field)), _FLOATS)
         if changed:
             setattr(m, field, (colour[0], colour[1], colour[2]))
     changed, shininess = imgui.slider_float("shininess", float(m.shininess), 1.0, 1000.0, "%.1f",
@@ -190,7 +175,6 @@ def _node_controls(viewer: Viewer, node: Node) -> None:
 
 
 def _uniforms_panel(viewer: Viewer) -> None:
-    _place("Uniforms")
     if imgui.begin("Uniforms")[0]:
         node = viewer.scene.find_node(viewer.state.selected or "")
         prog = viewer.renderer.programs.get(node.program) if node is not None else None
@@ -256,7 +240,7 @@ def _uniform_widget(viewer: Viewer, node: Node, prog: Any, name: str, spec: Any)
         changed, value = imgui.checkbox(name, bool(current))
     elif spec.kind == "colour":
         edit = imgui.color_edit3 if spec.components == 3 else imgui.color_edit4
-        changed, value = edit(name, [float(v) for v in current])
+        changed, value = edit(name, [float(v) for v in current], _FLOATS)
     elif spec.kind == "drag_float":
         drag = {2: imgui.drag_float2, 3: imgui.drag_float3, 4: imgui.drag_float4}[spec.components]
         changed, value = drag(name, [float(v) for v in current], 0.01)
@@ -269,6 +253,12 @@ def _uniform_widget(viewer: Viewer, node: Node, prog: Any, name: str, spec: Any)
         # From the scene file, --set or the shader's previous version: the renderer does not send
         # it (and says so in the Log); editing the widget replaces it.
         _wrapped(_COLOURS["warning"], f"{describe_value(stored)} does not fit {spec.type_name}; edit to replace it")
+
+
+def _mark(viewer: Viewer, name: str) -> None:
+    """Remember where the last widget was drawn (window coordinates), for tests that click it."""
+    lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
+    viewer.state.widget_rects[name] = (lo.x, lo.y, hi.x, hi.y)
 
 
 def _wrapped(colour: ImVec4, text: str) -> None:
@@ -291,26 +281,16 @@ def _matrix_rows(value: Any, type_name: str) -> list[list[float]]:
 
 
 def _stats_panel(viewer: Viewer) -> None:
-    vp = imgui.get_main_viewport()
-    # Pinned to the top right corner every frame: it grows leftwards as its numbers widen, and
-    # follows the corner when the window is resized.
-    imgui.set_next_window_pos(ImVec2(vp.work_pos.x + vp.work_size.x - 10, vp.work_pos.y + 40),
-                              imgui.Cond_.always, ImVec2(1.0, 0.0))
-    flags = (imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_focus_on_appearing
-             | imgui.WindowFlags_.no_move)
-    if imgui.begin("Stats", None, flags)[0]:
+    if imgui.begin("Stats")[0]:
         ms = viewer.state.frame_ms
         imgui.text(f"frame: {ms:.2f} ms ({1000.0 / ms if ms else 0.0:.0f} FPS)")
-        imgui.text(f"draw calls: {viewer.state.stats.draw_calls}")
-        imgui.text(f"triangles: {viewer.state.stats.triangles}")
-        size = viewer.window.framebuffer_size
-        imgui.text(f"framebuffer: {size[0]} x {size[1]}")
+        imgui.text(f"draw calls: {viewer.state.stats.draw_calls}, triangles: {viewer.state.stats.triangles}")
+        imgui.text(f"3D view: {viewer.view.width} x {viewer.view.height}")
     imgui.end()
 
 
 def _log_panel(viewer: Viewer) -> None:
     state = viewer.state
-    _place("Log")
     opened, keep = imgui.begin("Log", True)
     if opened:
         # One row when the panel is wide enough; in a narrow one the filter gets a row of its own.

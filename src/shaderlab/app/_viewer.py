@@ -20,8 +20,10 @@ from imgui_bundle import imgui
 
 import glfw  # isort: skip  (after imgui_bundle, see _window)
 import moderngl
+import numpy as np
 
 from shaderlab.app._camera import CameraController, MoveInput
+from shaderlab.app._layout import Layout, ViewRect, initial_window_size
 from shaderlab.app._log import LogBuffer
 from shaderlab.app._uniform_widgets import UniformWidgets
 from shaderlab.app._watcher import FileWatcher
@@ -55,6 +57,8 @@ class ViewerState:
     log_filter: str = ""
     log_severities: dict[str, bool] = field(default_factory=lambda: {"error": True, "warning": True, "info": True})
     log_seen: int = 0
+    # Where named widgets were last drawn (x0, y0, x1, y1 in window coordinates), for tests.
+    widget_rects: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
 
 
 class Viewer:
@@ -77,7 +81,8 @@ class Viewer:
         nodes = scene.all_nodes()
         subject = next((n for n in nodes if n.program != "skybox"), nodes[0] if nodes else None)
         self.state = ViewerState(selected=subject.name if subject else None)
-        self.window = Window(f"shaderlab - {scene.name}", size or scene.render.size)
+        # Given no size, the window leaves the scene's render size to the 3D view beside the panels.
+        self.window = Window(f"shaderlab - {scene.name}", size or initial_window_size(scene.render.size))
         try:
             self.ctx = moderngl.create_context(require=410)
             self.log.add("info", f"OpenGL: {describe_context(self.ctx)}")
@@ -95,6 +100,9 @@ class Viewer:
         self._screenshot_requested = False
         self._last_frame: float | None = None
         self._imgui_ready = False
+        self.view = ViewRect(0, 0, 1, 1)  # where the 3D view is this frame (framebuffer pixels)
+        self.capture_window = False  # set: the next frame keeps the whole window in window_image
+        self.window_image: np.ndarray | None = None
         self._draw_error: str | None = None  # the last failure of the 3D view or a panel, logged once
         self._panel_error: str | None = None
         self._setup_imgui()
@@ -113,7 +121,7 @@ class Viewer:
     def _setup_imgui(self) -> None:
         imgui.create_context()
         io = imgui.get_io()
-        io.set_ini_filename(None)  # never write imgui.ini into the user's folder
+        self.layout = Layout()  # docking, and the layout file in the user's config folder (never here)
         io.config_error_recovery_enable_tooltip = False  # a panel's failure goes to the Log instead
         # No keyboard navigation: with it, a focused panel captures every key and R would stop
         # reloading; without it ImGui claims the keyboard only while a widget is being edited.
@@ -123,6 +131,14 @@ class Viewer:
         imgui.backends.glfw_init_for_opengl(self.window.address, True)
         imgui.backends.opengl3_init("#version 410")
         self._imgui_ready = True
+        # One frame of the panels, not shown: ImGui lays a dock space read from the layout file
+        # out only on its second frame, and the 3D view's first frame must already have its size.
+        imgui.backends.opengl3_new_frame()
+        imgui.backends.glfw_new_frame()
+        imgui.new_frame()
+        self.view = self.layout.frame(self.state.show_gui)
+        self._draw_panels()
+        imgui.end_frame()
 
     def _watch_program_files(self) -> None:
         files: set[Path] = set()
@@ -249,7 +265,11 @@ class Viewer:
         for key, _mods in keys:
             typing = io.want_text_input
             if key == glfw.KEY_ESCAPE and not typing:
-                self.window.close()
+                # First an open popup (a combo's list, a colour picker) closes; only then Esc quits.
+                if imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
+                    imgui.internal.close_popups_except_modals()
+                else:
+                    self.request_quit()
             elif key == glfw.KEY_F1:
                 self.state.show_help = not self.state.show_help
             elif key == glfw.KEY_F2:
@@ -271,6 +291,10 @@ class Viewer:
                 self.camera.orbit = not self.camera.orbit
                 self.log.add("info", f"camera: {'orbit' if self.camera.orbit else 'fly'} mode")
 
+    def request_quit(self) -> None:
+        """Esc: quit."""
+        self.window.close()
+
     def _move_input(self, scroll: float) -> MoveInput:
         io = imgui.get_io()
         win = self.window
@@ -278,14 +302,16 @@ class Viewer:
         if win.mouse_down(0):
             pos = win.cursor()
             if self._drag_from is None:
-                # A drag that starts over a panel belongs to ImGui for its whole length.
-                self._drag_from = pos if not io.want_capture_mouse else (float("nan"), 0.0)
+                # A drag that starts over a panel (or a splitter) belongs to ImGui for its whole length.
+                in_view = self.layout.in_view(*pos) and not io.want_capture_mouse
+                self._drag_from = pos if in_view else (float("nan"), 0.0)
             elif self._drag_from[0] == self._drag_from[0]:  # not NaN
                 look = (pos[0] - self._drag_from[0], pos[1] - self._drag_from[1])
                 self._drag_from = pos
         else:
             self._drag_from = None
-        move = MoveInput(look=look, wheel=0.0 if io.want_capture_mouse else scroll)
+        wheel = scroll if self.layout.in_view(*win.cursor()) and not io.want_capture_mouse else 0.0
+        move = MoveInput(look=look, wheel=wheel)
         if not io.want_capture_keyboard:
             def axis(plus: int, minus: int) -> float:
                 return float(win.key_down(plus)) - float(win.key_down(minus))
@@ -351,8 +377,15 @@ class Viewer:
         else:
             self._panel_error = None
 
+    def _read_window(self, size: tuple[int, int]) -> np.ndarray:
+        """The whole window as drawn this frame (panels too), (height, width, 3) uint8, top row first."""
+        ctx = self.ctx
+        data = ctx.screen.read(viewport=(0, 0, size[0], size[1]), components=3, alignment=1)
+        _ = ctx.error  # screen.read leaves a GL error pending on some drivers (see DESIGN.md)
+        return np.frombuffer(data, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1].copy()
+
     def save_screenshot(self) -> Path | None:
-        """F12: the 3D view at framebuffer size as a new PNG under shaderlab-out/ (never overwriting)."""
+        """F12: the 3D view (the region beside the panels) as a new PNG under shaderlab-out/ (never overwriting)."""
         if self._target is None:
             return None
         stamp = time.strftime("%Y%m%d-%H%M%S")
@@ -385,15 +418,20 @@ class Viewer:
         # (a long compile, a dragged window) does not fling the camera.
         dt = min(start - self._last_frame, 0.1) if self._last_frame is not None else 1.0 / 60.0
         self._last_frame = start
+        self.view = self.layout.frame(self.state.show_gui)
         self.camera.update(dt, self._move_input(events.scroll))
-        target = self.draw_scene(size)
+        target = self.draw_scene(self.view.size)
         if self._screenshot_requested:
             self._screenshot_requested = False
             self.save_screenshot()
         self._draw_panels()
         imgui.render()
-        self.presenter.present(target.color, size)  # type: ignore[arg-type]
+        self.presenter.present(target.color, size, (self.view.x, self.view.y),  # type: ignore[arg-type]
+                               self.scene.render.background)
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
+        if self.capture_window:
+            self.capture_window = False
+            self.window_image = self._read_window(size)
         self.window.swap()
         elapsed = (time.perf_counter() - start) * 1000.0
         self.state.frame_ms = elapsed if not self.state.frame_ms else 0.9 * self.state.frame_ms + 0.1 * elapsed

@@ -72,6 +72,11 @@ class Window:
                 f"cannot open the display {where!r}: no X server answers there{said}. Check DISPLAY (is the "
                 "desktop or Xvfb running?), or render headless with shaderlab render"
             )
+        monitor = glfw.get_primary_monitor()
+        if monitor:  # no bigger than the screen's work area (an HD scene plus panels on a laptop)
+            _x, _y, work_w, work_h = glfw.get_monitor_workarea(monitor)
+            if work_w > 0 and work_h > 0:
+                size = (min(size[0], work_w), min(size[1], work_h))
         glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 4)
         glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 1)
         glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)

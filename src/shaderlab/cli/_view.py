@@ -32,4 +32,4 @@ def cmd_view(args: argparse.Namespace) -> int:
 
 
 # Modules of the 'view' extra (imgui_bundle brings its own libglfw for the glfw package).
-_VIEW_EXTRA = ("glfw", "imgui_bundle", "watchdog")
+_VIEW_EXTRA = ("glfw", "imgui_bundle", "watchdog", "platformdirs")

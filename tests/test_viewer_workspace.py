@@ -1,0 +1,320 @@
+"""The viewer as a workspace (issue 10): the docked layout and the 3D view beside it, F2, the
+layout file, real clicks and drags at widget positions.
+
+Each test runs a script in a fresh Python process under Xvfb (an EGL context made earlier in the
+same process, by the other GPU tests, aborts a GLX window). The script drives the real window:
+xdotool moves and clicks the mouse at the positions where the panels drew their widgets, and the
+script pumps frames until what it waits for has happened (never a fixed sleep). It prints one
+``RESULT {json}`` line; the assertions are made here.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+pytestmark = pytest.mark.gpu
+
+PRELUDE = r"""
+import io, json, os, subprocess, sys, time
+from pathlib import Path
+
+import glfw
+import numpy as np
+from imgui_bundle import imgui
+from PIL import Image
+
+from shaderlab.app import Viewer
+from shaderlab.scene import builtin_scene_path, load_scene
+
+
+def frames(viewer, n=2):
+    drawn = [viewer.frame() for _ in range(n)]
+    assert all(drawn), drawn
+
+
+def until(viewer, condition, what, timeout=30.0):
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out waiting for {what}")
+        viewer.window.poll()
+        viewer.frame()
+
+
+def press(viewer, *keys, mods=0):
+    for key in keys:
+        viewer.window.events.keys_pressed.append((key, mods))  # what glfw's key callback appends
+    frames(viewer, 1)
+
+
+def xdo(viewer, *args):
+    window = str(glfw.get_x11_window(viewer.window.handle))
+    args = [window if a == "WIN" else str(a) for a in args]
+    subprocess.run(["xdotool", *args], check=True, timeout=30)
+
+
+def move(viewer, x, y):
+    xdo(viewer, "mousemove", "--window", "WIN", int(x), int(y))
+    until(viewer, lambda: tuple(round(v) for v in viewer.window.cursor()) == (int(x), int(y)), "the pointer")
+    frames(viewer, 2)
+
+
+def click(viewer, x, y):
+    move(viewer, x, y)
+    xdo(viewer, "mousedown", 1)
+    until(viewer, lambda: viewer.window.mouse_down(0), "the button down")
+    frames(viewer, 1)
+    xdo(viewer, "mouseup", 1)
+    until(viewer, lambda: not viewer.window.mouse_down(0), "the button up")
+    frames(viewer, 2)
+
+
+def drag(viewer, start, end, steps=5):
+    move(viewer, *start)
+    xdo(viewer, "mousedown", 1)
+    until(viewer, lambda: viewer.window.mouse_down(0), "the button down")
+    frames(viewer, 1)
+    for i in range(1, steps + 1):
+        x = start[0] + (end[0] - start[0]) * i / steps
+        y = start[1] + (end[1] - start[1]) * i / steps
+        move(viewer, x, y)
+    xdo(viewer, "mouseup", 1)
+    until(viewer, lambda: not viewer.window.mouse_down(0), "the button up")
+    frames(viewer, 1)
+
+
+def centre(rect):
+    return ((rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2)
+
+
+def panel_rects():
+    out = {}
+    for name in ("Scene", "Uniforms", "Stats", "Log"):
+        w = imgui.internal.find_window_by_name(name)
+        if w is not None and w.active:
+            out[name] = [w.pos.x, w.pos.y, w.pos.x + w.size.x, w.pos.y + w.size.y]
+    return out
+
+
+def view_of(viewer):
+    v = viewer.view
+    return [v.x, v.y, v.width, v.height]
+
+
+def open_viewer(path, size=None):
+    return Viewer(load_scene(path), stream=io.StringIO(), size=size, load_scene=lambda: load_scene(path))
+
+
+def done(viewer, result):
+    viewer.window.close()
+    viewer.close()
+    print("RESULT " + json.dumps(result))
+"""
+
+SCENE = """# A test scene: comments and order must survive a save.
+name = "workspace"
+
+[render]
+size = [320, 240]
+background = [0.2, 0.3, 0.4]
+
+[camera]
+position = [0.0, 0.5, 6.0]  # a little above
+
+[[nodes]]
+name = "ball"
+shape = { type = "sphere", radius = 1.5, longitude_splits = 32, latitude_splits = 16 }
+program = "phong"
+"""
+
+
+def _run(display, script: str, *args: str, cwd: Path, config: Path, timeout: float = 180) -> dict:
+    env = {**display.env, "XDG_CONFIG_HOME": str(config)}
+    out = subprocess.run([sys.executable, "-c", PRELUDE + script, *args], env=env, cwd=cwd,
+                         capture_output=True, text=True, timeout=timeout)
+    assert out.returncode == 0, f"the script failed (exit {out.returncode}):\n{out.stderr[-6000:]}"
+    line = next((ln for ln in out.stdout.splitlines() if ln.startswith("RESULT ")), None)
+    assert line is not None, f"no result; stdout:\n{out.stdout[-3000:]}\nstderr:\n{out.stderr[-3000:]}"
+    return json.loads(line.removeprefix("RESULT "))
+
+
+def _headless(folder: Path, size: tuple[int, int], name: str = "headless.png") -> np.ndarray:
+    out = folder / name
+    subprocess.run([sys.executable, "-m", "shaderlab", "render", "scene.toml", "--size", f"{size[0]}x{size[1]}",
+                    "-o", str(out)], cwd=folder, check=True, capture_output=True)
+    return np.asarray(Image.open(out).convert("RGB"))
+
+
+def _overlaps(a: list[float], b: list[float]) -> bool:
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+@pytest.fixture
+def folder(tmp_path: Path) -> Path:
+    work = tmp_path / "project"
+    work.mkdir()
+    (work / "scene.toml").write_text(SCENE)
+    return work
+
+
+@pytest.fixture
+def config(tmp_path: Path) -> Path:
+    return tmp_path / "config"
+
+
+LAYOUT = r"""
+viewer = open_viewer("scene.toml")
+frames(viewer, 3)
+result = {"window": list(viewer.window.framebuffer_size), "view": view_of(viewer), "panels": panel_rects(),
+          "target": list(viewer._target.size)}
+viewer.capture_window = True
+frames(viewer, 1)
+Image.fromarray(viewer.window_image).save("window.png")
+shot = viewer.save_screenshot()
+result["shot"] = str(shot)
+result["hint"] = viewer.state.widget_rects["F1 hint"]
+Image.fromarray(viewer._target.read()).save("target.png")
+# F2: the whole window for the view; F2 again: the panels back where they were.
+press(viewer, glfw.KEY_F2)
+frames(viewer, 2)
+result["f2_view"] = view_of(viewer)
+result["f2_shot"] = str(viewer.save_screenshot())
+press(viewer, glfw.KEY_F2)
+frames(viewer, 2)
+result["back_view"] = view_of(viewer)
+# A resize: the view follows, the panels stay inside the window and off the view.
+glfw.set_window_size(viewer.window.handle, 900, 600)
+until(viewer, lambda: viewer.window.framebuffer_size == (900, 600), "the resize")
+frames(viewer, 3)
+result["resized"] = {"view": view_of(viewer), "panels": panel_rects(), "target": list(viewer._target.size)}
+result["resized_shot"] = str(viewer.save_screenshot())
+# The program combo opens on a real click and lists every program without scrolling.
+rect = viewer.state.widget_rects["program"]
+click(viewer, rect[0] + 20, centre(rect)[1])  # the frame; the label on its right is no button
+until(viewer, lambda: imgui.internal.find_window_by_name("##Combo_00") is not None
+      and imgui.internal.find_window_by_name("##Combo_00").active, "the program combo's list")
+popup = imgui.internal.find_window_by_name("##Combo_00")
+result["combo"] = {"scroll_max": popup.scroll_max.y, "programs": len(viewer.renderer.program_specs()),
+                   "height": popup.size.y}
+press(viewer, glfw.KEY_ESCAPE)  # closes the list, not the viewer
+result["after_esc"] = not viewer.window.should_close()
+done(viewer, {**result, "ini": str(viewer.layout.ini_path)})
+"""
+
+
+def test_the_view_is_beside_the_panels_and_f12_saves_exactly_it(display, folder, config):
+    r = _run(display, LAYOUT, cwd=folder, config=config)
+    x, y, w, h = r["view"]
+    view = [x, y, x + w, y + h]
+    # The window opens with room for the panels around the scene's render size.
+    assert r["window"] == [660, 440]
+    assert abs(w - 320) <= 2 and abs(h - 240) <= 2, r["view"]
+    assert r["target"] == [w, h], "the renderer draws at the view's size"
+    assert set(r["panels"]) == {"Scene", "Uniforms", "Stats", "Log"}
+    for name, rect in r["panels"].items():
+        assert not _overlaps(rect, view), f"{name} {rect} covers the 3D view {view}"
+    # What the window shows in the view region is the target, pixel for pixel; F12 saved the
+    # target, and that equals a headless render at the view's size.
+    window = np.asarray(Image.open(folder / "window.png").convert("RGB"))
+    target = np.asarray(Image.open(folder / "target.png").convert("RGB"))
+    assert window.shape[:2] == (440, 660)
+    # ... except the "F1: keys" hint drawn over its bottom right corner (and never saved by F12).
+    hint = [round(v) for v in r["hint"]]
+    assert x < hint[0] and hint[2] <= x + w and y < hint[1] and hint[3] <= y + h, "the hint lies in the view"
+    shown = window[y:y + h, x:x + w].copy()
+    differs = (shown != target).any(axis=2)
+    differs[hint[1] - y:hint[3] - y, hint[0] - x:hint[2] - x] = False
+    assert not differs.any(), "the presented view is not the rendered target"
+    assert (window[hint[1]:hint[3], hint[0]:hint[2]] != target[hint[1] - y:hint[3] - y, hint[0] - x:hint[2] - x]).any()
+    shot = np.asarray(Image.open(folder / r["shot"]).convert("RGB"))
+    assert shot.shape[:2] == (h, w)
+    assert (shot == target).all()
+    headless = _headless(folder, (w, h))
+    assert int(np.abs(shot.astype(int) - headless.astype(int)).max()) <= 2, "F12 differs from shaderlab render"
+    # The panels are ImGui windows: they differ from the 3D view's pixels there.
+    assert not (window[:, : x] == window[0, x + w // 2]).all()
+    # F2: the whole window, and back.
+    assert r["f2_view"] == [0, 0, 660, 440]
+    assert np.asarray(Image.open(folder / r["f2_shot"])).shape[:2] == (440, 660)
+    assert r["back_view"] == r["view"]
+    # After a resize the view grows with the window and no panel covers it or leaves the window.
+    rx, ry, rw, rh = r["resized"]["view"]
+    assert rw > w and rh > h and r["resized"]["target"] == [rw, rh]
+    for name, rect in r["resized"]["panels"].items():
+        assert not _overlaps(rect, [rx, ry, rx + rw, ry + rh]), f"{name} covers the view after a resize"
+        assert rect[0] >= 0 and rect[1] >= 0 and rect[2] <= 900 and rect[3] <= 600, f"{name} left the window"
+    resized = np.asarray(Image.open(folder / r["resized_shot"]).convert("RGB"))
+    assert int(np.abs(resized.astype(int) - _headless(folder, (rw, rh), "h2.png").astype(int)).max()) <= 2
+    # The combo lists every program at once.
+    assert r["combo"]["programs"] >= 5 and r["combo"]["scroll_max"] == 0, r["combo"]
+    assert r["after_esc"], "Esc closed the viewer instead of the open combo"
+    # The layout is kept in the user's config folder, never in the project folder.
+    assert r["ini"] == str(config / "shaderlab" / "layout.ini") and (config / "shaderlab" / "layout.ini").is_file()
+    assert not list(folder.glob("*.ini"))
+
+
+DRAGS = r"""
+viewer = open_viewer("scene.toml")
+frames(viewer, 3)
+v = viewer.view
+start_yaw = viewer.camera.yaw
+# A drag that starts over a panel (the Uniforms panel's empty area) moves neither it nor the camera.
+before = panel_rects()
+uniforms = before["Uniforms"]
+drag(viewer, (uniforms[0] + 40, uniforms[3] - 20), (uniforms[0] + 40 + 150, uniforms[3] - 60))
+panel_yaw = viewer.camera.yaw
+after = panel_rects()
+# A drag in the 3D view turns the camera.
+drag(viewer, (v.x + 40, v.y + v.height // 2), (v.x + 140, v.y + v.height // 2))
+view_yaw = viewer.camera.yaw
+done(viewer, {"start": start_yaw, "panel": panel_yaw, "view": view_yaw, "before": before, "after": after})
+"""
+
+
+def test_a_drag_over_a_panel_moves_nothing_and_one_in_the_view_turns_the_camera(display, folder, config):
+    r = _run(display, DRAGS, cwd=folder, config=config)
+    assert r["panel"] == r["start"], "a drag over a panel turned the camera"
+    assert r["after"] == r["before"], "a drag inside a panel moved a panel"
+    assert r["view"] > r["start"] + 0.1, "a drag to the right in the view should turn the camera right"
+
+
+REOPEN = r"""
+viewer = open_viewer("scene.toml")
+frames(viewer, 3)
+# Widen the side column by dragging its splitter (between the column and the view) 80 px right.
+v = viewer.view
+drag(viewer, (v.x - 2, v.y + 100), (v.x + 78, v.y + 100))
+first = view_of(viewer)
+done(viewer, {"first": first})
+"""
+REOPEN_2 = r"""
+viewer = open_viewer("scene.toml")
+frames(viewer, 3)
+done(viewer, {"second": view_of(viewer)})
+"""
+
+
+def test_the_layout_is_kept_per_user_between_sessions(display, folder, config):
+    first = _run(display, REOPEN, cwd=folder, config=config)["first"]
+    assert first[0] > 400, f"the splitter drag did not widen the side column: view at {first}"
+    second = _run(display, REOPEN_2, cwd=folder, config=config)["second"]
+    assert second == first, "the next session should open with the layout the last one left"
+    assert (config / "shaderlab" / "layout.ini").is_file()
+    assert sorted(p.name for p in folder.iterdir()) == ["scene.toml"], "nothing written into the project"
+
+
+def test_the_window_fits_the_screen(display, tmp_path):
+    # A scene rendered at 3000 x 2000 would ask for a window larger than the 1600 x 1000 screen.
+    scene = tmp_path / "scene.toml"
+    scene.write_text(SCENE.replace("size = [320, 240]", "size = [3000, 2000]"))
+    r = _run(display, 'viewer = open_viewer("scene.toml")\nframes(viewer, 2)\n'
+                      'done(viewer, {"window": list(viewer.window.framebuffer_size)})\n',
+             cwd=tmp_path, config=tmp_path / "config")
+    assert r["window"][0] <= 1600 and r["window"][1] <= 1000, r
