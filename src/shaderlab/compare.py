@@ -26,7 +26,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
 
 from shaderlab.errors import AssetError
 
@@ -109,23 +108,42 @@ def format_psnr(psnr: float) -> str:
 def load_rgb(path: str | os.PathLike[str]) -> np.ndarray:
     """An image file as (H, W, 3) uint8 RGB, or (H, W, 4) RGBA when it has alpha; top row first.
 
-    Raises :class:`AssetError` naming the file when it is missing or cannot be decoded.
+    Decoded as textures are (:func:`shaderlab.assets.decode_pixels`): 16-bit channels become 8-bit
+    (value / 257), grey becomes RGB, and images up to :data:`~shaderlab.assets.MAX_IMAGE_SIDE` on a
+    side (the largest ``render`` writes) are read. Raises :class:`AssetError` naming the file when
+    it is missing, too large or cannot be decoded.
     """
+    from shaderlab.assets import decode_pixels
+
     p = Path(path)
     if not p.is_file():
-        raise AssetError(f"image not found: {p}" if not p.exists() else f"{p} is a folder, not an image file")
-    try:
-        with Image.open(p) as img:
-            img.load()
-            has_alpha = "A" in img.getbands() or "transparency" in img.info
-            return np.asarray(img.convert("RGBA" if has_alpha else "RGB"), dtype=np.uint8).copy()
-    except (OSError, ValueError, SyntaxError, EOFError, Image.DecompressionBombError) as exc:
-        raise AssetError(f"cannot read image {p}: {exc} (is it a PNG or JPEG?)") from None
+        if not p.exists():
+            raise AssetError(f"image not found: {p}")
+        raise AssetError(f"{p} is a folder, not an image file" if p.is_dir() else
+                         f"{p} is not a regular file (a device, pipe or socket); give an image file")
+    pixels = decode_pixels(str(p))
+    channels = pixels.shape[2]
+    if channels == 1:
+        return np.repeat(pixels, 3, axis=2)
+    if channels == 2:
+        return np.concatenate([np.repeat(pixels[..., :1], 3, axis=2), pixels[..., 1:]], axis=2)
+    return np.ascontiguousarray(pixels)
+
+
+# Rows compared at a time: the temporaries of a band stay small however large the images are.
+_BAND_PIXELS = 1 << 20
+
+
+def _bands(height: int, width: int) -> range:
+    return range(0, height, max(1, _BAND_PIXELS // max(width, 1)))
 
 
 def compare_images(a: np.ndarray, b: np.ndarray, tolerance: Tolerance | None = None, *,
                    names: tuple[str, str] = ("first image", "second image")) -> Comparison:
-    """Compare two (H, W, 3|4) uint8 images; ``names`` label them in the error for different sizes."""
+    """Compare two (H, W, 3|4) uint8 images; ``names`` label them in the error for different sizes.
+
+    The work goes in bands of rows, so memory beyond the two images stays a few megabytes.
+    """
     tol = tolerance or Tolerance()
     x, y = _common_layout(_check(a, names[0]), _check(b, names[1]))
     if x.shape != y.shape:
@@ -135,18 +153,27 @@ def compare_images(a: np.ndarray, b: np.ndarray, tolerance: Tolerance | None = N
             f"cannot compare images of different sizes: {names[0]} is {x.shape[1]}x{x.shape[0]}, "
             f"{names[1]} is {y.shape[1]}x{y.shape[0]} ({fix})"
         )
-    diff = np.abs(x.astype(np.int16) - y.astype(np.int16))
-    per_pixel = diff.max(axis=2)
-    max_diff = int(per_pixel.max()) if per_pixel.size else 0
-    mean_diff = float(diff.mean()) if diff.size else 0.0
-    mse = float(np.mean(diff.astype(np.float64) ** 2)) if diff.size else 0.0
+    height, width = x.shape[:2]
+    max_diff, total, squares, over = 0, 0, 0, 0
+    step = _bands(height, width).step
+    for top in _bands(height, width):
+        diff = np.abs(x[top:top + step].astype(np.int16) - y[top:top + step].astype(np.int16))
+        per_pixel = diff.max(axis=2)
+        if per_pixel.size:
+            max_diff = max(max_diff, int(per_pixel.max()))
+        total += int(diff.sum(dtype=np.int64))
+        squares += int(np.square(diff, dtype=np.int32).sum(dtype=np.int64))
+        over += int(np.count_nonzero(per_pixel > tol.threshold))
+    count = x.size
+    mean_diff = total / count if count else 0.0
+    mse = squares / count if count else 0.0
     psnr = math.inf if mse == 0.0 else 10.0 * math.log10(255.0 ** 2 / mse)
-    over = float(np.count_nonzero(per_pixel > tol.threshold)) / max(per_pixel.size, 1)
+    over_share = over / max(height * width, 1)
     passed = (not tol.checks_max_diff or max_diff <= tol.threshold) and (
         tol.min_psnr is None or psnr >= tol.min_psnr
     )
-    return Comparison(size=(x.shape[1], x.shape[0]), max_diff=max_diff, mean_diff=mean_diff, psnr=psnr,
-                      over_share=over, tolerance=tol, passed=passed)
+    return Comparison(size=(width, height), max_diff=max_diff, mean_diff=mean_diff, psnr=psnr,
+                      over_share=over_share, tolerance=tol, passed=passed)
 
 
 def diff_heatmap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -155,16 +182,23 @@ def diff_heatmap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     Pixels that are equal show the first image darkened to a quarter, so the eye finds its way;
     different pixels are coloured by their largest channel difference d on a log scale,
     ``log2(1 + d) / 8``: 1 level is blue, 15 levels red, 63 yellow, 255 white (in between, blended).
+    Made in bands of rows, like :func:`compare_images`.
     """
     x, y = _common_layout(_check(a, "first image"), _check(b, "second image"))
     if x.shape != y.shape:
         raise AssetError(f"cannot make a diff of images of different sizes: {x.shape[:2]} and {y.shape[:2]}")
-    d = np.abs(x.astype(np.int16) - y.astype(np.int16)).max(axis=2)
-    level = np.log2(1.0 + d.astype(np.float64)) / 8.0
-    heat = np.stack([np.interp(level, _HEAT_AT, _HEAT_STOPS[:, c]) for c in range(3)], axis=-1)
-    context = x[..., :3].astype(np.float64) * 0.25
-    out = np.where((d > 0)[..., None], heat, context)
-    return np.clip(np.rint(out), 0, 255).astype(np.uint8)
+    height, width = x.shape[:2]
+    out = np.empty((height, width, 3), dtype=np.uint8)
+    step = _bands(height, width).step
+    for top in _bands(height, width):
+        xs, ys = x[top:top + step], y[top:top + step]
+        d = np.abs(xs.astype(np.int16) - ys.astype(np.int16)).max(axis=2)
+        level = np.log2(1.0 + d.astype(np.float64)) / 8.0
+        heat = np.stack([np.interp(level, _HEAT_AT, _HEAT_STOPS[:, c]) for c in range(3)], axis=-1)
+        context = xs[..., :3].astype(np.float64) * 0.25
+        band = np.where((d > 0)[..., None], heat, context)
+        out[top:top + step] = np.clip(np.rint(band), 0, 255).astype(np.uint8)
+    return out
 
 
 def _check(a: np.ndarray, name: str) -> np.ndarray:

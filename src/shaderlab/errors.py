@@ -72,6 +72,12 @@ def cannot_write(path: str | os.PathLike[str], exc: OSError | ValueError) -> Sha
         for parent in (out, *out.parents):
             if os.path.isfile(parent):
                 return ShaderlabError(f"cannot write {out}: {parent} is a file, not a folder; pick another output path")
+    if code in (errno.ENOSPC, errno.EDQUOT, errno.EFBIG):
+        why = "the file is too large for the file system" if code == errno.EFBIG else "the disk is full"
+        return ShaderlabError(f"cannot write {out}: {why} ({exc.strerror}); free some space or write elsewhere "
+                              "(any earlier file of that name is left as it was)")
+    if code == errno.EPIPE:
+        return ShaderlabError(f"cannot write {out}: the program it was handed to stopped reading (broken pipe)")
     if code == errno.ENAMETOOLONG:
         return ShaderlabError(f"cannot write {out}: the name is too long for the file system; pick a shorter one")
     if code in (errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOENT):

@@ -22,6 +22,7 @@ from typing import Literal
 import numpy as np
 from PIL import Image
 
+from shaderlab._atomic import atomic_file
 from shaderlab.compare import Comparison, Tolerance, compare_images, diff_heatmap, format_psnr, load_rgb
 from shaderlab.errors import ShaderlabError
 
@@ -108,8 +109,9 @@ def write_report(rows: Sequence[ReportRow], path: str | Path, *, title: str = "s
                  tolerance: Tolerance | None = None, notes: Sequence[str] = ()) -> Path:
     """Write :func:`render_report`'s page to ``path`` (UTF-8), creating its folder; returns it."""
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(render_report(rows, title=title, tolerance=tolerance, notes=notes), encoding="utf-8")
+    page = render_report(rows, title=title, tolerance=tolerance, notes=notes)
+    with atomic_file(out, "w", encoding="utf-8") as fh:  # whole, or the earlier report stays
+        fh.write(page)
     return out
 
 

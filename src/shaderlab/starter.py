@@ -20,7 +20,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from shaderlab.errors import ShaderlabError, cannot_write
+from shaderlab._atomic import atomic_file
+from shaderlab.errors import ShaderlabError
 from shaderlab.scene import glsl_dir
 
 __all__ = ["STARTER_PROGRAMS", "InitResult", "init_folder", "starter_files"]
@@ -169,14 +170,12 @@ def init_folder(folder: str | Path) -> InitResult:
             result.skipped.append(path)
             continue
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            with path.open("x", encoding="utf-8", newline="\n") as fh:  # "x": never replace a file
+            # Whole or not at all, and never over a file that appeared meanwhile (exclusive).
+            with atomic_file(path, "w", encoding="utf-8", newline="\n", exclusive=True) as fh:
                 fh.write(text)
         except FileExistsError:
             result.skipped.append(path)
             continue
-        except (OSError, ValueError) as exc:
-            raise cannot_write(path, exc) from None
         result.written.append(path)
     return result
 

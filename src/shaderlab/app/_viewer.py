@@ -396,8 +396,8 @@ class Viewer:
                 break
         try:
             save_png(self._target.read(), path)
-        except OSError as exc:
-            self.log.add("error", f"cannot save screenshot {path}: {exc.strerror or exc}")
+        except ShaderlabError as exc:  # the write's error, saying why (a full disk, a read-only folder)
+            self.log.add("error", f"cannot save screenshot: {exc}")
             return None
         self.log.add("info", f"screenshot saved: {path.resolve()}")
         return path

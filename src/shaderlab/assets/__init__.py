@@ -29,8 +29,11 @@ from shaderlab.assets._builtin import (
 from shaderlab.assets._images import (
     CUBE_FACE_EXTENSIONS,
     CUBE_FACES,
+    MAX_IMAGE_SIDE,
     CubeFaces,
     ImageData,
+    decode_pixels,
+    image_size,
     load_cube_faces,
     load_image,
 )
@@ -40,6 +43,7 @@ from shaderlab.assets._models import MODEL_FORMATS, ModelData, load_model
 __all__ = [
     "BUILTIN_PREFIX",
     "CUBE_FACES",
+    "MAX_IMAGE_SIDE",
     "CUBE_FACE_EXTENSIONS",
     "MODEL_FORMATS",
     "CubeFaces",
@@ -49,6 +53,8 @@ __all__ = [
     "ModelTexture",
     "builtin_root",
     "list_builtin_assets",
+    "decode_pixels",
+    "image_size",
     "load_cube_faces",
     "load_image",
     "load_model",

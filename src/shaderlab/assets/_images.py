@@ -26,12 +26,20 @@ from shaderlab.errors import AssetError
 __all__ = [
     "CUBE_FACES",
     "CUBE_FACE_EXTENSIONS",
+    "MAX_IMAGE_SIDE",
     "CubeFaces",
     "ImageData",
     "PathLike",
+    "decode_pixels",
+    "image_size",
     "load_cube_faces",
     "load_image",
 ]
+
+#: The widest and tallest image any command reads (a texture, a reference, ``compare``'s inputs):
+#: the largest that ``render`` writes. Pillow's own decompression-bomb limit (89 M pixels) would
+#: refuse the 268 M pixels of a 16384x16384 render; this one limit replaces it for our reads.
+MAX_IMAGE_SIDE = 16384
 
 PathLike = str | os.PathLike[str]
 
@@ -161,21 +169,54 @@ def load_image(path: PathLike, flip: bool = True) -> ImageData:
         )
     if os.path.isdir(abs_path):
         raise AssetError(f"texture path is a folder, not an image file: {abs_path}")
-    try:
-        with Image.open(abs_path) as img:
-            img.load()  # decode now: a truncated file fails here, inside the try, not later
-            pixels = _to_array(img)
-    except AssetError:
-        raise
-    except _DECODE_ERRORS as exc:
-        raise AssetError(
-            f"cannot read image {abs_path}: {exc} (is it a valid PNG or JPEG? re-export it from an image editor)"
-        ) from exc
+    pixels = decode_pixels(abs_path)
     if pixels.shape[0] == 0 or pixels.shape[1] == 0:
         raise AssetError(f"image {abs_path} is empty ({pixels.shape[1]}x{pixels.shape[0]} pixels)")
     if flip:
         pixels = pixels[::-1]
     return ImageData(np.ascontiguousarray(pixels), abs_path)
+
+
+def _open(path: str) -> Image.Image:
+    """``Image.open`` (lazy: the header only) with :data:`MAX_IMAGE_SIDE` as the only size limit."""
+    previous = Image.MAX_IMAGE_PIXELS
+    Image.MAX_IMAGE_PIXELS = None
+    try:
+        return Image.open(path)
+    finally:
+        Image.MAX_IMAGE_PIXELS = previous
+
+
+def image_size(path: str | os.PathLike[str]) -> tuple[int, int] | None:
+    """(width, height) from an image file's header, without decoding it; None when it is unreadable."""
+    try:
+        with _open(os.fspath(path)) as img:
+            return img.size
+    except _DECODE_ERRORS:
+        return None
+
+
+def decode_pixels(path: str) -> np.ndarray:
+    """The first frame of image file ``path`` as (H, W, C) uint8, C from 1 to 4, top row first,
+    laid out as :func:`load_image`'s table says; AssetError when it cannot be decoded or is larger
+    than :data:`MAX_IMAGE_SIDE` on a side (checked from the header, before any decoding)."""
+    try:
+        with _open(path) as img:
+            width, height = img.size
+            if max(width, height) > MAX_IMAGE_SIDE:
+                raise AssetError(
+                    f"image {path} is {width}x{height} pixels; shaderlab reads images of at most "
+                    f"{MAX_IMAGE_SIDE}x{MAX_IMAGE_SIDE} (the largest it renders): scale it down")
+            img.load()  # decode now: a truncated file fails here, inside the try, not later
+            return _to_array(img)
+    except AssetError:
+        raise
+    except _DECODE_ERRORS as exc:
+        raise AssetError(
+            f"cannot read image {path}: {exc} (is it a valid PNG or JPEG? re-export it from an image editor)"
+        ) from None
+    except MemoryError:
+        raise AssetError(f"cannot read image {path}: not enough memory to decode it") from None
 
 
 def load_cube_faces(source: PathLike | Mapping[str, PathLike]) -> CubeFaces:

@@ -9,7 +9,9 @@ Each command lives in its own module with a ``register(subparsers)`` that adds i
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
+import os
 import sys
 from collections.abc import Sequence
 
@@ -49,3 +51,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:
+        # stdout was closed early (`shaderlab check --format json | head -1`): no more to say there,
+        # and no traceback when Python flushes it at exit.
+        with contextlib.suppress(OSError, ValueError):
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        print("shaderlab: error: the output pipe was closed before everything was written", file=sys.stderr)
+        return 1

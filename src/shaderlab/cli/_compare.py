@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from shaderlab.cli._common import add_common_flags
-from shaderlab.errors import ShaderlabError, cannot_write
+from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
     import numpy as np
@@ -94,8 +94,8 @@ def report_comparison(actual: np.ndarray, expected: np.ndarray, args: argparse.N
 
         try:
             save_png(diff_heatmap(actual, expected), args.diff)
-        except (OSError, ValueError) as exc:
-            return _bad_input(cannot_write(args.diff, exc))
+        except ShaderlabError as exc:  # the write's own message (a file in the way, a full disk)
+            return _bad_input(exc)
         print(f"  diff:            {args.diff}")
     print(f"  result:          {'ok' if result.passed else 'FAIL'} (allowed: {tol.describe()})")
     return 0 if result.passed else EXIT_DIFFERENT

@@ -142,19 +142,15 @@ def _scene_rows(ctx: moderngl.Context, source: str, args: argparse.Namespace, to
 
 def _render_row(ctx: moderngl.Context, scene: Scene, name: str, label: str, args: argparse.Namespace,
                 tol: Tolerance) -> ReportRow:
-    from PIL import Image
-
+    from shaderlab.assets import MAX_IMAGE_SIDE, image_size
     from shaderlab.render import render_image
     from shaderlab.report import compare_row, error_row
 
     reference = args.references / f"{name}.png"
     if not args.size and reference.is_file():  # compare like with like: render at the reference's size
-        try:
-            with Image.open(reference) as img:
-                if max(img.size) <= 16384:  # else compare_row reports the sizes that differ
-                    scene.render.size = img.size
-        except (OSError, ValueError, SyntaxError):
-            pass  # compare_row reports the unreadable file
+        size = image_size(reference)  # None: unreadable, which compare_row reports
+        if size is not None and max(size) <= MAX_IMAGE_SIDE:  # else compare_row reports the size
+            scene.render.size = size
     try:
         pixels = render_image(scene, ctx=ctx)
     except ShaderlabError as exc:

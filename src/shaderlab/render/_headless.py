@@ -10,6 +10,7 @@ import moderngl
 import numpy as np
 from PIL import Image
 
+from shaderlab._atomic import atomic_file
 from shaderlab.errors import ShaderlabError
 from shaderlab.gl import create_headless_context
 from shaderlab.render._diagnose import blank_frame_message
@@ -105,10 +106,15 @@ def render_image(
 
 
 def save_png(pixels: np.ndarray, path: str | Path) -> Path:
-    """Write (H, W, 3|4) uint8 pixels as a PNG, creating the folder; returns the path."""
+    """Write (H, W, 3|4) uint8 pixels as a PNG, creating the folder; returns the path.
+
+    The PNG is written whole beside ``path`` and renamed over it (:mod:`shaderlab._atomic`), so an
+    earlier file survives a failed write. A write that fails raises ShaderlabError saying why.
+    """
     out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(pixels).save(out, format="PNG")
+    image = Image.fromarray(np.ascontiguousarray(pixels))
+    with atomic_file(out) as fh:
+        image.save(fh, format="PNG")
     return out
 
 

@@ -10,8 +10,8 @@
   ``iTime``, ``iFrame``...) animates, and frame ``i`` equals ``render --at i/FPS``.
 
 Both can run together. Frame 0 is the scene as a plain render at ``start`` shows it (angle 0). Frames
-are written as a GIF or MP4 (through imageio; MP4 needs the ``video`` extra, imageio-ffmpeg) or as
-``frame_0000.png``... in a folder.
+are written as a GIF (streamed, frame by frame), an MP4 (through imageio; it needs the ``video``
+extra, imageio-ffmpeg) or as ``frame_0000.png``... in a folder, each file whole or not at all.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ import logging
 import math
 import os
 from collections.abc import Iterable, Iterator
+from contextlib import suppress
 from dataclasses import replace
 from pathlib import Path
 from typing import Literal
@@ -27,9 +28,11 @@ from typing import Literal
 import moderngl
 import numpy as np
 
+from shaderlab._atomic import atomic_file, atomic_path
 from shaderlab.clock import inputs_at
 from shaderlab.errors import ShaderlabError, cannot_write
 from shaderlab.gl import create_headless_context
+from shaderlab.render._gif import GifStream, gif_duration_ms
 from shaderlab.render._headless import Offscreen, save_png
 from shaderlab.render._renderer import Renderer
 from shaderlab.scene import Camera, Scene
@@ -137,66 +140,82 @@ def frame_name(index: int, count: int) -> str:
 def write_frames(frames: Iterable[np.ndarray], out: Path, *, count: int, fps: float = 30.0) -> list[Path]:
     """Write ``count`` frames to ``out`` (see :func:`frame_format`); returns the files written.
 
-    GIFs loop forever with ``1000 / fps`` ms per frame (GIF keeps hundredths of a second). MP4 is
-    H.264 at ``fps``, yuv420p for players' sake, so an odd width or height is padded by repeating
-    the last column or row. Raises ShaderlabError naming the extra to install when imageio-ffmpeg
-    is missing.
+    GIFs loop forever with ``1000 / fps`` ms per frame (GIF keeps hundredths of a second) and are
+    written frame by frame (:class:`~shaderlab.render._gif.GifStream`), so a long sequence needs
+    the memory of one frame. MP4 is H.264 at ``fps``, yuv420p for players' sake, so an odd width or
+    height is padded by repeating the last column or row. A GIF or MP4 is written to a temporary
+    file beside ``out`` and renamed over it when complete, and each frame of a folder is written
+    the same way (:mod:`shaderlab._atomic`): Ctrl-C, a full disk or a failing encoder leave any
+    earlier file whole and no partial one. Raises ShaderlabError naming the extra to install when
+    imageio-ffmpeg is missing, and for a frame rate a GIF cannot hold.
     """
     kind = frame_format(out)
     if kind == "folder":
         return _write_folder(frames, out, count)
-    try:
-        import imageio.v2 as imageio
-        import imageio.v3 as iio
-    except ImportError:
-        raise ShaderlabError("writing GIF or MP4 needs imageio: pip install imageio (or write to a folder)") from None
-    try:  # can the file be made? Asked before any frame is rendered, and ffmpeg would only print it
-        out.parent.mkdir(parents=True, exist_ok=True)
-        existed = os.path.exists(out)
-        out.open("ab").close()  # "ab": an earlier output stays whole until the new one is written
-        if not existed:
-            out.unlink()
-    except (OSError, ValueError) as exc:
-        raise cannot_write(out, exc) from None
     if kind == "gif":
-        images = np.stack(list(frames))
-        try:
-            iio.imwrite(out, images, extension=".gif", duration=1000.0 / fps, loop=0)
-        except (OSError, ValueError) as exc:
-            raise cannot_write(out, exc) from None
+        duration = gif_duration_ms(fps)  # before any frame is rendered
+        with atomic_file(out) as fh:
+            stream = GifStream(fh, duration)
+            for frame in frames:
+                stream.add(frame)
+            stream.close()
         return [out]
     try:
+        import imageio.v2 as imageio
         import imageio_ffmpeg  # noqa: F401  (imageio's FFMPEG plugin needs it)
     except ImportError:
         raise ShaderlabError(
             f"writing {out} needs imageio-ffmpeg, in shaderlab's video extra: pip install 'shaderlab[video]' "
             f"(or write a .gif or a folder of PNGs instead)"
         ) from None
-    writer = imageio.get_writer(out, format="FFMPEG", fps=fps, codec="libx264", quality=8,
-                                pixelformat="yuv420p", macro_block_size=1)
-    try:
-        for frame in frames:
-            writer.append_data(_even(frame))
-    finally:
-        writer.close()
-    if not os.path.isfile(out) or os.path.getsize(out) == 0:  # ffmpeg failed, and said so on stderr only
-        raise ShaderlabError(f"cannot write {out}: ffmpeg wrote nothing (its messages are above)")
+    if not (math.isfinite(fps) and fps > 0.0):
+        raise ShaderlabError(f"--fps {fps:g}: give a positive number of frames per second, e.g. --fps 30")
+    with atomic_path(out) as temporary:
+        writer = imageio.get_writer(temporary, format="FFMPEG", fps=fps, codec="libx264", quality=8,
+                                    pixelformat="yuv420p", macro_block_size=1)
+        try:
+            for frame in frames:
+                writer.append_data(_even(frame))
+        except OSError as exc:
+            with suppress(Exception):
+                writer.close()
+            raise _ffmpeg_failed(out, exc) from None
+        except BaseException:
+            with suppress(Exception):  # Ctrl-C: the temporary file goes; ffmpeg's complaint does not matter
+                writer.close()
+            raise
+        try:
+            writer.close()
+        except OSError as exc:
+            raise _ffmpeg_failed(out, exc) from None
+        if os.path.getsize(temporary) == 0:  # ffmpeg failed, and said so on stderr only
+            raise ShaderlabError(f"cannot write {out}: ffmpeg wrote nothing (its messages are above)")
     return [out]
+
+
+def _ffmpeg_failed(out: Path, exc: OSError) -> ShaderlabError:
+    """imageio-ffmpeg's error (a page: the error, ffmpeg's command line, its output) as one line."""
+    if exc.errno is not None:
+        return cannot_write(out, exc)
+    text = str(exc).strip()
+    first = text.splitlines()[0] if text else type(exc).__name__
+    if "No space left" in text:
+        return ShaderlabError(f"cannot write {out}: the disk is full (ffmpeg: No space left on device); free some "
+                              "space or write elsewhere (any earlier file of that name is left as it was)")
+    return ShaderlabError(f"cannot write {out}: ffmpeg stopped ({first}); nothing was written there")
 
 
 def _write_folder(frames: Iterable[np.ndarray], out: Path, count: int) -> list[Path]:
     if os.path.exists(out) and not os.path.isdir(out):
-        raise ShaderlabError(f"output {out} is a file; give a folder for frame_0000.png...")
+        what = "a file" if os.path.isfile(out) else "not a folder (a device, pipe or socket)"
+        raise ShaderlabError(f"output {out} is {what}; give a folder for frame_0000.png...")
     try:
         out.mkdir(parents=True, exist_ok=True)
     except (OSError, ValueError) as exc:
         raise cannot_write(out / frame_name(0, count), exc) from None
     written = []
     for i, frame in enumerate(frames):
-        try:
-            written.append(save_png(frame, out / frame_name(i, count)))
-        except (OSError, ValueError) as exc:
-            raise cannot_write(out / frame_name(i, count), exc) from None
+        written.append(save_png(frame, out / frame_name(i, count)))  # each frame whole, or not there
     stale = sorted(p.name for p in out.glob("frame_*.png") if p not in written)
     if stale:
         log.warning("%s also holds %d frame file(s) from an earlier run (%s...); they were left alone",

@@ -1,0 +1,70 @@
+"""An animated GIF written frame by frame, so a long sequence needs the memory of one frame.
+
+Pillow's ``save(save_all=True)`` (and imageio on top of it) gathers every frame before it writes
+the first byte: a few thousand frames of a large render exhaust memory. Here each frame is turned
+into a 256-colour palette image (Pillow's adaptive median cut, as ``save`` would), encoded with
+Pillow's GIF encoder and written out before the next one is rendered. Each frame carries its own
+colour table; the first one's is also the global table. Pure Pillow and numpy, no GL.
+
+GIF keeps a frame's duration in hundredths of a second in 16 bits: at most 655.35 s a frame, which
+is why :func:`gif_duration_ms` refuses frame rates below about 0.0016 fps.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import IO
+
+import numpy as np
+from PIL import GifImagePlugin, Image
+
+from shaderlab.errors import ShaderlabError
+
+__all__ = ["GifStream", "gif_duration_ms"]
+
+_MAX_CENTISECONDS = 0xFFFF
+
+
+def gif_duration_ms(fps: float) -> float:
+    """Milliseconds per frame at ``fps``; ShaderlabError when a GIF cannot hold that duration."""
+    if not (math.isfinite(fps) and fps > 0.0):
+        raise ShaderlabError(f"--fps {fps:g}: give a positive number of frames per second, e.g. --fps 30")
+    duration = 1000.0 / fps
+    if duration / 10.0 >= _MAX_CENTISECONDS + 1:
+        slowest = 100.0 / _MAX_CENTISECONDS
+        raise ShaderlabError(
+            f"--fps {fps:g}: a GIF frame lasts at most {_MAX_CENTISECONDS / 100:g} s, so a GIF needs "
+            f"--fps {slowest:.4f} or more; write a folder of PNGs for slower sequences")
+    return duration
+
+
+class GifStream:
+    """Writes a looping GIF to the open binary file ``fh``: :meth:`add` each frame, then :meth:`close`.
+
+    Frames are (H, W, 3) uint8, top row first, all of one size.
+    """
+
+    def __init__(self, fh: IO[bytes], duration_ms: float, *, loop: int = 0) -> None:
+        self._fh = fh
+        self._duration = duration_ms
+        self._loop = loop
+        self._size: tuple[int, int] | None = None
+
+    def add(self, frame: np.ndarray) -> None:
+        image = Image.fromarray(np.ascontiguousarray(frame[..., :3])).convert("P", palette=Image.Palette.ADAPTIVE)
+        if self._size is None:
+            self._size = image.size
+            header, _ = GifImagePlugin.getheader(image, None, {"loop": self._loop, "duration": self._duration})
+            for chunk in header:
+                self._fh.write(chunk)
+        elif image.size != self._size:
+            raise ShaderlabError(f"GIF frames must all be {self._size[0]}x{self._size[1]}, got "
+                                 f"{image.size[0]}x{image.size[1]}")
+        for chunk in GifImagePlugin.getdata(image, (0, 0), duration=self._duration, include_color_table=True):
+            self._fh.write(chunk)
+        self._fh.flush()  # out of this process before the next frame is rendered
+
+    def close(self) -> None:
+        """End the file (the GIF trailer); a stream with no frame writes nothing."""
+        if self._size is not None:
+            self._fh.write(b";")
