@@ -54,10 +54,9 @@ SHAPES: dict[str, tuple[Callable[[], MeshData], tuple[int, int]]] = {
     "torus-min": (lambda: torus(2.0, 1.0, 2, 2), (3, 3)),
     "quad": (lambda: quad(), (1, 1)),
     "quad-split": (lambda: quad(2.0, 0.5, 3, 1), (4, 2)),
-    "ring": (lambda: circle_ring(0.5, 0.25, 15, 2), (16, 3)),
-    "ring-min": (lambda: circle_ring(0.5, 0.25, 2, 0), (3, 1)),
-    "disc": (lambda: circle_ring(0.0, 1.0, 7, 1), (8, 2)),
-    "disc-min": (lambda: circle_ring(0.0, 1.0, 2, 0), (3, 1)),
+    # The course's ring: rows run around the circle, columns across the band.
+    "ring": (lambda: circle_ring(0.5, 0.25, 15, 2), (3, 16)),
+    "ring-min": (lambda: circle_ring(0.5, 0.25, 2, 0), (1, 3)),
     "param-sphere": (
         lambda: parametric(user_sphere(2.0), (0.0, TAU), (-np.pi / 2, np.pi / 2), 15, 7),
         (16, 8),
@@ -115,7 +114,7 @@ def test_frames_are_unit_and_right_handed(name: str) -> None:
     np.testing.assert_allclose(n, unit(np.cross(t, b)), atol=UNIT)
 
 
-@pytest.mark.parametrize("name", ALL)
+@pytest.mark.parametrize("name", [n for n in ALL if not n.startswith("ring")])  # the course's ring stops short of 1
 def test_texcoords_cover_the_unit_square_on_the_grid(name: str) -> None:
     m = mesh(name)
     nu, nv = SHAPES[name][1]
@@ -276,40 +275,43 @@ def test_quad_lies_in_xy_with_texcoords_from_corner_to_corner(
         np.testing.assert_array_equal(getattr(m, attr), np.broadcast_to(axis, p.shape))
 
 
-@pytest.mark.parametrize(
-    ("radius", "spread", "su", "sv"),
-    [(0.5, 0.25, 15, 2), (0.0, 1.0, 7, 1), (2.0, 0.1, 2, 0), (0.0, 1.0, 2, 0)],
-)
-def test_circle_ring_is_a_flat_annulus(radius: float, spread: float, su: int, sv: int) -> None:
-    m = circle_ring(radius, spread, su, sv)
-    nu, nv = su + 1, sv + 1  # segments
-    assert m.vertex_count == (su + 2) * (sv + 2)
-    p, tc = m.positions.astype(np.float64), m.texcoords.astype(np.float64)
-    rho = np.linalg.norm(p, axis=1)
-    assert (p[:, 2] == 0.0).all()
-    np.testing.assert_allclose(rho, radius + spread * tc[:, 1], atol=1e-6 * (radius + spread))
-    np.testing.assert_array_equal(m.normals, np.broadcast_to([0.0, 0.0, 1.0], p.shape))
-    off = rho > 1e-9
-    np.testing.assert_allclose(rows_dot(m.tangents[off], p[off]) / rho[off], 0.0, atol=UNIT)
-    np.testing.assert_allclose(m.binormals[off], p[off] / rho[off, None], atol=UNIT)
-    collapsed = nu if radius == 0.0 else 0
-    assert m.triangle_count == 2 * nu * nv - collapsed
+@pytest.mark.parametrize(("radius", "spread", "circle_splits", "spread_splits"),
+                         [(0.5, 0.25, 15, 2), (2.0, 0.1, 2, 0), (1.0, 2.0, 7, 3)])
+def test_circle_ring_is_the_course_frameworks(radius: float, spread: float, circle_splits: int,
+                                              spread_splits: int) -> None:
+    """Vertex by vertex the formulas of CG_Labs' createCircleRing, written out here as loops."""
+    m = circle_ring(radius, spread, circle_splits, spread_splits)
+    around, across = circle_splits + 2, spread_splits + 2  # vertices
+    d_theta, d_spread = TAU / (circle_splits + 1), spread / (spread_splits + 1)
+    positions, texcoords, tangents, binormals = [], [], [], []
+    for i in range(around):
+        theta = i * d_theta
+        for j in range(across):
+            distance = radius - 0.5 * spread + j * d_spread
+            positions.append([distance * np.cos(theta), distance * np.sin(theta), 0.0])
+            texcoords.append([j / across, i / around, 0.0])
+            tangents.append([np.cos(theta), np.sin(theta), 0.0])
+            binormals.append([-np.sin(theta), np.cos(theta), 0.0])
+    np.testing.assert_allclose(m.positions, positions, atol=1e-6 * (radius + spread))
+    np.testing.assert_allclose(m.texcoords, texcoords, atol=1e-7)
+    np.testing.assert_allclose(m.tangents, tangents, atol=UNIT)
+    np.testing.assert_allclose(m.binormals, binormals, atol=UNIT)
+    np.testing.assert_allclose(m.normals, np.cross(tangents, binormals), atol=UNIT)
+    assert (m.normals == np.float32([0, 0, 1])).all()
+    indices = []
+    for i in range(around - 1):
+        for j in range(across - 1):
+            indices.append([across * i + j, across * i + j + 1, across * (i + 1) + j + 1])
+            indices.append([across * i + j, across * (i + 1) + j + 1, across * (i + 1) + j])
+    np.testing.assert_array_equal(m.indices, indices)
 
 
-def test_circle_ring_u_runs_clockwise_from_twelve() -> None:
-    m = circle_ring(1.0, 1.0, 3, 0)  # 4 x 1 segments
-    np.testing.assert_allclose(
-        m.positions[:5], [[0, 1, 0], [1, 0, 0], [0, -1, 0], [-1, 0, 0], [0, 1, 0]], atol=1e-7
-    )
-    np.testing.assert_allclose(m.tangents[0], [1.0, 0.0, 0.0], atol=1e-7)
-
-
-def test_disc_centre_has_a_frame_per_angle() -> None:
-    m = circle_ring(0.0, 1.0, 3, 0)  # 4 x 1 segments
-    np.testing.assert_array_equal(m.positions[:5], 0.0)
-    np.testing.assert_allclose(
-        m.binormals[:5], [[0, 1, 0], [1, 0, 0], [0, -1, 0], [-1, 0, 0], [0, 1, 0]], atol=1e-7
-    )
+def test_circle_ring_radius_is_the_middle_of_the_band() -> None:
+    m = circle_ring(1.0, 0.5, 31, 1)
+    rho = np.linalg.norm(m.positions, axis=1)
+    assert rho.min() == pytest.approx(0.75, abs=1e-6) and rho.max() == pytest.approx(1.25, abs=1e-6)
+    with pytest.raises(GeometryError, match=r"radius must be >= spread_length / 2; got radius 0.2 and spread_length 0.5"):
+        circle_ring(0.2, 0.5)
 
 
 def test_integer_like_numpy_values_are_accepted() -> None:
@@ -499,7 +501,7 @@ BAD_PARAMETERS = [
     (quad, {"height": float("inf")}, "quad: height must be a finite number > 0, got inf"),
     (quad, {"width_splits": -1}, "quad: width_splits must be an integer >= 0, got -1"),
     (quad, {"height_splits": 1.5}, "quad: height_splits must be an integer >= 0, got 1.5 (float)"),
-    (circle_ring, {"radius": -0.5}, "circle_ring: radius must be >= 0, got -0.5"),
+    (circle_ring, {"radius": -0.5}, "circle_ring: radius must be > 0, got -0.5"),
     (circle_ring, {"spread_length": 0.0}, "circle_ring: spread_length must be > 0, got 0.0"),
     (
         circle_ring,

@@ -151,35 +151,46 @@ def circle_ring(
     circle_splits: int = 63,
     spread_splits: int = 3,
 ) -> MeshData:
-    """A flat ring (annulus) in the xy plane, centred at the origin, facing +z.
+    """A flat ring (annulus) in the xy plane, centred at the origin, facing +z: exactly the course
+    framework's ``createCircleRing``.
 
-    The inner edge has ``radius`` (>= 0; 0 gives a disc), the outer edge ``radius + spread_length``
-    (spread_length > 0). As in the course framework, a split is an extra cut: circle_splits + 1
-    segments run around the circle (``circle_splits`` >= 2) and spread_splits + 1 bands across the
-    spread (``spread_splits`` >= 0; the defaults, 63 and 3, give 64 x 4); the grid has
-    (circle_splits + 2) x (spread_splits + 2) vertices and
-    2 * (circle_splits + 1) * (spread_splits + 1) triangles (circle_splits + 1 fewer with radius 0,
-    see below). u runs clockwise seen from +z, like a clock's hand, from 12 o'clock (+y): that,
-    with v running outward from the inner edge (v = 0) to the outer edge (v = 1), makes
-    tangent x binormal = +z, and a texture reads upright at the top of the ring.
-    Tangent is along the circle, binormal radial (outward), normal +z. With radius 0 the centre's
-    frame uses each vertex's own angle, and the zero-area triangles there are left out.
+    ``radius`` is the distance to the middle of the band, which spans radius - spread_length / 2
+    to radius + spread_length / 2 (so radius >= spread_length / 2 > 0). A split is an extra cut:
+    circle_splits + 1 segments run around the circle (``circle_splits`` >= 2) and
+    spread_splits + 1 across the band (``spread_splits`` >= 0; the defaults, 63 and 3, give 64 x 4).
+    Vertex (i, j), i = 0 .. circle_splits + 1 around from +x counter-clockwise (the last ring
+    repeats the first at 2 pi) and j = 0 .. spread_splits + 1 outward, is number
+    i * (spread_splits + 2) + j. Its texcoord is u = j / (spread_splits + 2) (radial, outward)
+    and v = i / (circle_splits + 2) (around): the course divides by the number of vertices, not
+    segments, so u and v stop short of 1. Tangent is radial (cos, sin, 0), binormal along the circle
+    (-sin, cos, 0), normal tangent x binormal = +z. Two triangles per cell, (i, j), (i, j + 1),
+    (i + 1, j + 1) and (i, j), (i + 1, j + 1), (i + 1, j), counter-clockwise seen from +z.
     """
-    r = _check_length("circle_ring", "radius", radius, allow_zero=True)
+    r = _check_length("circle_ring", "radius", radius)
     spread = _check_length("circle_ring", "spread_length", spread_length)
-    nu = _check_splits("circle_ring", "circle_splits", circle_splits, 2) + 1
-    nv = _check_splits("circle_ring", "spread_splits", spread_splits, 0) + 1
-    _check_vertex_count("circle_ring", nu, nv)
+    if r - 0.5 * spread < 0.0:
+        raise GeometryError(f"circle_ring: the band spans radius - spread_length / 2 to radius + spread_length / 2 "
+                            f"(radius is the middle of the band), so radius must be >= spread_length / 2; got radius "
+                            f"{r!r} and spread_length {spread!r}")
+    around = _check_splits("circle_ring", "circle_splits", circle_splits, 2) + 2  # vertices around
+    across = _check_splits("circle_ring", "spread_splits", spread_splits, 0) + 2  # vertices across
+    _check_vertex_count("circle_ring", around - 1, across - 1)
 
-    sin_a, cos_a = _circle(nu)  # a = clockwise angle from +y
-    sa, ca = sin_a[None, :], cos_a[None, :]
-    rho = np.linspace(r, r + spread, nv + 1)[:, None]
-    positions = _stack(rho * sa, rho * ca, 0.0)
-    tangents = _stack(ca, -sa, 0.0)
-    binormals = _stack(sa, ca, 0.0)
+    sin_t, cos_t = _circle(around - 1)  # theta_i = i * 2 pi / (circle_splits + 1), last = first
+    st, ct = sin_t[:, None], cos_t[:, None]
+    distance = (r - 0.5 * spread) + np.arange(across)[None, :] * (spread / (across - 1))
+    positions = _stack(distance * ct, distance * st, 0.0)
+    tangents = _stack(ct, st, 0.0)
+    binormals = _stack(-st, ct, 0.0)
+    texcoords = _stack(np.arange(across)[None, :] / across, np.arange(around)[:, None] / around, 0.0)
     normals = _constant(positions, (0.0, 0.0, 1.0))
-    indices = _grid_indices(nu, nv, collapsed_first_row=(r == 0.0))
-    return _mesh(positions, normals, tangents, binormals, indices)
+
+    def flat(a: NDArray[Any]) -> NDArray[np.float32]:
+        return np.ascontiguousarray(np.broadcast_to(a, (around, across, 3)), dtype=np.float32).reshape(-1, 3)
+
+    return MeshData(positions=flat(positions), normals=flat(normals), texcoords=flat(texcoords),
+                    tangents=flat(tangents), binormals=flat(binormals),
+                    indices=_grid_indices(across - 1, around - 1))
 
 
 def parametric(
