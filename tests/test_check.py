@@ -158,7 +158,7 @@ def test_exit_codes_clean_warnings_werror_and_errors() -> None:
     [
         (("no_such_thing",), "no_such_thing: no such file or folder, and no built-in scene of that name"),
         (("defualt",), "(did you mean 'default'?)"),
-        (("empty_folder",), "no .vert or .frag files in this folder"),
+        (("empty_folder",), "no vertex or fragment shaders in this folder"),
         (("nested_include/lib/inner.glsl",), "an include file has no stage of its own"),
     ],
 )

@@ -126,20 +126,43 @@ def _error_diagnostic(exc: ShaderlabError, files: Sequence[Path]) -> Diagnostic:
 
 
 def _stage_of(path: Path) -> str | None:
-    from shaderlab.shaders import stage_for_path
+    """The stage by the file's name, else by its contents (a plain .glsl that writes gl_Position)."""
+    from shaderlab.shaders import shader_stage
 
-    try:
-        return stage_for_path(path)
-    except ShaderError:
-        return None
+    return shader_stage(path)
 
 
 def _stem(path: Path) -> str:
-    name = path.name
-    for suffix in (".glsl", ".vert", ".frag"):
-        if name.lower().endswith(suffix):
-            name = name[: -len(suffix)]
-    return name
+    from shaderlab.shaders import split_shader_name
+
+    return split_shader_name(path)[0]
+
+
+_STAGE_WORDS = re.compile(r"(?i)(vertex|fragment|vert|frag|pixel|shader|vs|fs)(?=[A-Z_\-.]|$)|[_\-.]+$")
+
+
+def _pair_key(path: Path) -> str:
+    """What a vertex and a fragment file of one program share: the stem without stage words, so
+    opengl-tutorial's SimpleVertexShader.vertexshader pairs with SimpleFragmentShader.fragmentshader."""
+    stem = _stem(path)
+    key = _STAGE_WORDS.sub("", stem).strip("_-.").lower()
+    return key or stem.lower()
+
+
+def _pairs(paths: list[Path]) -> dict[str, dict[str, Path]]:
+    """Vertex and fragment files grouped into programs by :func:`_pair_key`; a folder with one
+    vertex and one fragment file left unpaired pairs those two."""
+    groups: dict[str, dict[str, Path]] = {}
+    for path in paths:
+        stage = _stage_of(path)
+        if stage in _SHADER_STAGES:
+            groups.setdefault(_pair_key(path), {}).setdefault(stage, path)
+    lone = [key for key, files in groups.items() if len(files) == 1]
+    vertex = [k for k in lone if "vertex" in groups[k]]
+    fragment = [k for k in lone if "fragment" in groups[k]]
+    if len(vertex) == 1 and len(fragment) == 1:
+        groups[vertex[0]].update(groups.pop(fragment[0]))
+    return groups
 
 
 def _files_job(files: dict[str, Path], run: _Run, shown: str) -> _Job:
@@ -172,32 +195,31 @@ def _folder_jobs(folder: Path, run: _Run) -> list[_Job]:
         entries = sorted(p for p in folder.iterdir() if p.is_file())
     except OSError as exc:
         raise _Usage(f"{folder}: cannot list the folder ({exc.strerror}); check its permissions") from None
-    groups: dict[str, dict[str, Path]] = {}
-    for path in entries:
-        stage = _stage_of(path)
-        if stage in _SHADER_STAGES:
-            groups.setdefault(_stem(path), {}).setdefault(stage, path)
+    groups = _pairs(entries)
     if not groups:
-        raise _Usage(f"{folder}: no .vert or .frag files in this folder; name a folder of shaders, a shader file "
-                     "or a scene")
-    return [_files_job(files, run, str(folder / stem)) for stem, files in groups.items()]
+        raise _Usage(f"{folder}: no vertex or fragment shaders in this folder (.vert/.frag, .vs/.fs, .vsh/.fsh, "
+                     ".vertexshader/.fragmentshader, NAME_vs.glsl/NAME_fs.glsl, or .glsl with a main); name a folder "
+                     "of shaders, a shader file or a scene")
+    return [_files_job(files, run, str(folder / _stem(next(iter(files.values()))))) for files in groups.values()]
 
 
 def _file_job(path: Path, run: _Run) -> _Job:
     stage = _stage_of(path)
     if stage not in _SHADER_STAGES:
-        if path.suffix.lower() == ".glsl":
-            raise _Usage(f"{path}: an include file has no stage of its own; check the shaders that #include it")
+        if stage is None and path.suffix.lower() == ".glsl":
+            raise _Usage(f"{path}: an include file has no stage of its own (it has no main); check the shaders that "
+                         "#include it")
         what = f"a {stage} shader" if stage else "not a shader file (.vert or .frag)"
         raise _Usage(f"{path}: {what}; check compiles vertex + fragment programs: name a .vert or .frag file, a "
                      "folder or a scene")
     files = {stage: path}
-    other = "fragment" if stage == "vertex" else "vertex"
-    for candidate in (path.with_name(_stem(path) + _EXTENSIONS[other]),
-                      path.with_name(_stem(path) + _EXTENSIONS[other] + ".glsl")):
-        if candidate.is_file():
-            files[other] = candidate
-            break
+    try:
+        siblings = sorted(p for p in path.parent.iterdir() if p.is_file() and p != path)
+    except OSError:
+        siblings = []
+    partner = _pairs([path, *siblings]).get(_pair_key(path), {})
+    if partner.get(stage) == path and len(partner) == 2:
+        files = partner
     return _files_job(files, run, str(path.with_name(_stem(path))))
 
 

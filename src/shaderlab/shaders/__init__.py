@@ -38,7 +38,15 @@ from shaderlab.shaders._glslang import GLSLANG_HINT, find_glslang, run_glslang
 from shaderlab.shaders._include import IncludeError, library_dir
 from shaderlab.shaders._interface import check_interface
 from shaderlab.shaders._preprocess import load_source, preprocess
-from shaderlab.shaders._source import LINE_STRIDE, STAGES, ShaderSource, stage_for_path
+from shaderlab.shaders._source import (
+    LINE_STRIDE,
+    STAGES,
+    ShaderSource,
+    shader_stage,
+    split_shader_name,
+    stage_for_path,
+    stage_from_text,
+)
 from shaderlab.shaders._std140 import BlockLayout, BlockMember, std140_layout
 from shaderlab.shaders._uniform_check import UniformSetters, check_uniforms
 
@@ -69,6 +77,9 @@ __all__ = [
     "parse_log",
     "preprocess",
     "run_glslang",
+    "shader_stage",
+    "split_shader_name",
     "stage_for_path",
+    "stage_from_text",
     "std140_layout",
 ]

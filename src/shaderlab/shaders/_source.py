@@ -36,7 +36,10 @@ __all__ = [
     "normalize_text",
     "parse_version",
     "read_shader_text",
+    "shader_stage",
+    "split_shader_name",
     "stage_for_path",
+    "stage_from_text",
     "version_of",
 ]
 
@@ -183,22 +186,80 @@ def version_of(code: str) -> tuple[int, str | None] | None:
     return line, arg if _VERSION_ARG_RE.match(arg) else None
 
 
+# Whole-name endings (lower case) that name a stage besides the extensions above: what tutorials,
+# engines and editors call their files. Longest first, so ".vert.glsl" wins over ".glsl".
+_STAGE_BY_ENDING: tuple[tuple[str, str], ...] = tuple(sorted({
+    **{f"{sep}{word}.glsl": "vertex" for sep in "._-" for word in ("vert", "vs", "vertex", "vsh")},
+    **{f"{sep}{word}.glsl": "fragment" for sep in "._-" for word in ("frag", "fs", "fragment", "fsh", "pixel", "ps")},
+    **{f"{sep}{word}.glsl": "geometry" for sep in "._-" for word in ("geom", "gs", "geometry")},
+    ".vs": "vertex", ".vsh": "vertex", ".vertexshader": "vertex", ".vertex": "vertex", ".vshader": "vertex",
+    ".fs": "fragment", ".fsh": "fragment", ".fragmentshader": "fragment", ".fragment": "fragment",
+    ".fshader": "fragment", ".ps": "fragment",
+    ".gs": "geometry", ".gsh": "geometry", ".geometryshader": "geometry",
+    **{f"{ext}.glsl": stage for ext, stage in _STAGE_BY_EXTENSION.items()},
+    **_STAGE_BY_EXTENSION,
+}.items(), key=lambda item: -len(item[0])))
+# A plain .glsl file named after its stage alone: "vertex.glsl", "fs.glsl".
+_STAGE_BY_STEM = {"vert": "vertex", "vertex": "vertex", "vs": "vertex",
+                  "frag": "fragment", "fragment": "fragment", "fs": "fragment", "pixel": "fragment"}
+_MAIN_RE = re.compile(r"\bvoid\s+main\s*\(")
+_WRITES_POSITION_RE = re.compile(r"\bgl_Position\s*(?:\.\s*\w+\s*)?=[^=]")
+
+
+def split_shader_name(path: os.PathLike[str] | str) -> tuple[str, str | None]:
+    """(stem, stage) as the file's name tells them: ``phong.vert``, ``phong.vs``, ``phong.vsh``,
+    ``phong.vertexshader``, ``phong.vert.glsl`` and ``phong_vs.glsl`` are all ("phong", "vertex");
+    a plain ``lighting.glsl`` is ("lighting", None): its contents decide (:func:`shader_stage`)."""
+    name = Path(path).name
+    lower = name.lower()
+    for ending, stage in _STAGE_BY_ENDING:
+        if lower.endswith(ending) and len(lower) > len(ending):
+            return name[: -len(ending)], stage
+    if lower.endswith(".glsl"):
+        stem = name[:-5]
+        return stem, _STAGE_BY_STEM.get(stem.lower())
+    return Path(name).stem, None
+
+
+def stage_from_text(text: str) -> str | None:
+    """The stage a shader's text is written for: a ``main`` that writes ``gl_Position`` is a vertex
+    shader, any other ``main`` a fragment shader; no ``main`` is an include file (None)."""
+    code = blank_comments(text)
+    if not _MAIN_RE.search(code):
+        return None
+    return "vertex" if _WRITES_POSITION_RE.search(code) else "fragment"
+
+
 def stage_for_path(path: os.PathLike[str] | str) -> str:
-    """The stage a file's extension names: ``.vert``, ``.tesc``, ``.tese``, ``.geom``, ``.frag``,
-    ``.comp``; a trailing ``.glsl`` is looked through (``phong.frag.glsl`` is a fragment shader)."""
+    """The stage a file's name says (:func:`split_shader_name`): ``.vert``, ``.tesc``, ``.tese``,
+    ``.geom``, ``.frag``, ``.comp``, their ``.glsl`` forms, and the common other spellings
+    (``.vs``/``.fs``, ``.vsh``/``.fsh``, ``.vertexshader``/``.fragmentshader``, ``_vs.glsl``/``_fs.glsl``).
+    Raises ShaderError when the name says nothing (see :func:`shader_stage` for contents)."""
     p = Path(path)
-    suffixes = [s.lower() for s in p.suffixes]
-    if suffixes and suffixes[-1] == ".glsl":
-        suffixes.pop()
-    stage = _STAGE_BY_EXTENSION.get(suffixes[-1]) if suffixes else None
+    stage = split_shader_name(p)[1]
     if stage is None:
-        known = ", ".join(f"{ext} ({name})" for ext, name in _STAGE_BY_EXTENSION.items())
         found = f"extension {p.suffix!r}" if p.suffix else "no extension"
         raise ShaderError(
             f"{p}: cannot tell the shader stage from {found}; name the file with one of "
-            f"{known}, or give the stage explicitly"
+            f"{', '.join(f'{ext} ({name})' for ext, name in _STAGE_BY_EXTENSION.items())} (or .vs/.fs, .vsh/.fsh, "
+            ".vertexshader/.fragmentshader, NAME_vs.glsl/NAME_fs.glsl), or give the stage explicitly"
         )
     return stage
+
+
+def shader_stage(path: os.PathLike[str] | str, text: str | None = None) -> str | None:
+    """The stage of a shader file by its name, else by its contents (:func:`stage_from_text`; the
+    file is read when ``text`` is not given); None for an include file or an unreadable one."""
+    stage = split_shader_name(path)[1]
+    if stage is not None:
+        return stage
+    if text is None:
+        try:
+            with open(path, encoding="utf-8", errors="replace") as f:
+                text = f.read(1 << 20)
+        except OSError:
+            return None
+    return stage_from_text(text)
 
 
 def read_shader_text(path: Path, what: str = "shader file") -> str:
