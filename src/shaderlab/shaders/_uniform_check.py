@@ -16,6 +16,7 @@ expects it to be optional) unless a bound name is close to it (a misspelling). W
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
@@ -31,7 +32,7 @@ from shaderlab.shaders._declarations import Declaration, declarations
 from shaderlab.shaders._diagnostics import Diagnostic
 from shaderlab.shaders._source import ShaderSource
 
-__all__ = ["UniformSetters", "check_uniforms"]
+__all__ = ["UniformSetters", "check_uniforms", "toml_example"]
 
 
 @dataclass(frozen=True)
@@ -61,6 +62,42 @@ def _close(word: str, options: Iterable[str], first: Iterable[str] = ()) -> str 
         if found:
             return found[0]
     return None
+
+
+_VECTOR = re.compile(r"^(b|i|u|d)?vec([234])$")
+_MATRIX = re.compile(r"^d?mat([234])(?:x([234]))?$")
+
+
+def toml_example(name: str, type_name: str) -> str:
+    """``name = VALUE`` as a scene's ``uniforms`` table takes it, with a value of GLSL ``type_name``
+    (zeros, an identity matrix), so a suggested fix is TOML that loads."""
+    base, _, count = type_name.partition("[")
+    value = _example_value(base.strip())
+    if count.rstrip("]").isdigit():
+        n = min(int(count.rstrip("]")), 4)
+        value = "[" + ", ".join([value] * n) + "]"
+    key = name if re.fullmatch(r"[A-Za-z0-9_-]+", name) else '"' + name + '"'
+    return f"{key} = {value}"
+
+
+def _example_value(type_name: str) -> str:
+    if type_name in ("float", "double"):
+        return "0.0"
+    if type_name in ("int", "uint"):
+        return "0"
+    if type_name == "bool":
+        return "false"
+    vector = _VECTOR.match(type_name)
+    if vector:
+        zero = {"b": "false", "i": "0", "u": "0"}.get(vector.group(1) or "", "0.0")
+        return "[" + ", ".join([zero] * int(vector.group(2))) + "]"
+    matrix = _MATRIX.match(type_name)
+    if matrix:
+        columns = int(matrix.group(1))
+        rows = int(matrix.group(2) or columns)
+        return "[" + ", ".join("[" + ", ".join("1.0" if r == c else "0.0" for c in range(columns)) + "]"
+                               for r in range(rows)) + "]"
+    return "0.0"
 
 
 def _course_names() -> list[str]:
@@ -147,8 +184,9 @@ class _Check:
         close = _close(name, (*framework, *s.uniforms), (*_course_names(), *s.uniforms))
         hint = f" (did you mean '{close}'?)" if close else ""
         setters = "the renderer does not set it" if s.scene is None else "neither the renderer nor a node's uniforms set it"
+        example = toml_example(name, self.active.get(name) or self.declared_type(name))
         self.add(name, f"uniform '{name}' is never set{hint}: {setters}, so it stays 0 ({self.where()}); rename it, "
-                       f"give it a value in the scene (uniforms = {{ {name} = ... }}), or give it an initializer")
+                       f"give it a value in the scene (uniforms = {{ {example} }}), or give it an initializer")
 
     def sampler(self, name: str, type_name: str, flags: set[str]) -> None:
         s = self.setters
