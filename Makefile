@@ -5,12 +5,12 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT := shaderlab-out
 
-.PHONY: setup run render test stress lint bench references assets readme-image clean
+.PHONY: setup run render test stress lint package-check bench references assets readme-image clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[dev,view]'
+	$(PY) -m pip install --quiet -e '.[view,video]' --group dev
 	@touch $(STAMP)
 
 setup: $(STAMP)
@@ -38,6 +38,10 @@ stress: setup
 lint: setup
 	$(VENV)/bin/ruff check src tests bench tools
 	$(VENV)/bin/mypy
+
+# Build the wheel and sdist, install the wheel into a clean venv, and run it from outside the repo.
+package-check: setup
+	bash .ci/package-check
 
 # Renderer against plain moderngl, scene loading against tomllib, and the viewer's save-to-frame
 # latency (Xvfb if no display).

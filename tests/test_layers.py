@@ -70,3 +70,35 @@ def test_cli_reports_missing_egl_without_traceback(monkeypatch, capsys):
     assert main(["render", "sphere", "--size", "8x8"]) == 1
     err = capsys.readouterr().err
     assert "libegl-mesa0" in err and "Traceback" not in err
+
+
+def test_the_package_imports_only_its_runtime_dependencies():
+    """PyGLM is for tests and imageio for the video extra: every module of the package imports
+    without them, and a GIF is written without imageio."""
+    code = (
+        "import sys, pkgutil, importlib\n"
+        "for name in ('glm', 'pyglm', 'imageio', 'imageio_ffmpeg', 'pytest', 'jsonschema'):\n"
+        "    sys.modules[name] = None\n"
+        "import shaderlab\n"
+        "skip = ('shaderlab.app',)  # the viewer: the view extra\n"
+        "mods = [m.name for m in pkgutil.walk_packages(shaderlab.__path__, 'shaderlab.')\n"
+        "        if not m.name.startswith(skip) and not m.name.endswith('__main__')]\n"
+        "for m in mods:\n"
+        "    importlib.import_module(m)\n"
+        "print(len(mods))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stderr
+    assert int(out.stdout) > 30
+
+
+def test_version_comes_from_the_installed_metadata(capsys):
+    from importlib.metadata import version
+
+    import shaderlab
+    from shaderlab.cli import main
+
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"shaderlab {version('shaderlab')}" == f"shaderlab {shaderlab.__version__}"

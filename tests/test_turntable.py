@@ -62,8 +62,40 @@ def test_frame_names_and_formats(tmp_path: Path):
 def test_mp4_without_imageio_ffmpeg_names_the_extra(tmp_path: Path, monkeypatch):
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)
     frames = [np.zeros((4, 4, 3), dtype=np.uint8)]
-    with pytest.raises(ShaderlabError, match=r"needs imageio-ffmpeg.*pip install 'shaderlab\[video\]'"):
+    with pytest.raises(ShaderlabError, match=r"needs imageio and imageio-ffmpeg.*pip install 'shaderlab\[video\]'"):
         write_frames(frames, tmp_path / "x.mp4", count=1)
+
+
+def test_mp4_with_an_imageio_ffmpeg_that_fails_to_import_shows_why(tmp_path: Path, monkeypatch):
+    """imageio-ffmpeg 0.4.9 is installed but fails to import (it needs pkg_resources): the error
+    says so, not just that the extra is missing."""
+    fake = tmp_path / "site" / "imageio_ffmpeg"
+    fake.mkdir(parents=True)
+    (fake / "__init__.py").write_text("import pkg_resources_that_is_not_there\n")
+    monkeypatch.syspath_prepend(str(tmp_path / "site"))
+    monkeypatch.delitem(sys.modules, "imageio_ffmpeg", raising=False)
+    frames = [np.zeros((4, 4, 3), dtype=np.uint8)]
+    with pytest.raises(ShaderlabError, match=r"video extra.*the import failed: ModuleNotFoundError: "
+                                             r"No module named 'pkg_resources_that_is_not_there'"):
+        write_frames(frames, tmp_path / "x.mp4", count=1)
+    assert not (tmp_path / "x.mp4").exists()
+
+
+def test_gif_needs_no_imageio(tmp_path: Path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "imageio", None)
+    monkeypatch.setitem(sys.modules, "imageio.v2", None)
+    monkeypatch.setitem(sys.modules, "imageio.v3", None)
+    frames = [np.full((4, 6, 3), v, dtype=np.uint8) for v in (0, 128, 255)]
+    out = write_frames(frames, tmp_path / "x.gif", count=3, fps=25)
+    from PIL import Image
+
+    with Image.open(out[0]) as gif:
+        assert gif.n_frames == 3 and gif.size == (6, 4) and gif.info["duration"] == 40
+        got = []
+        for i in range(3):
+            gif.seek(i)
+            got.append(np.asarray(gif.convert("RGB"))[0, 0].tolist())
+    assert got == [[0, 0, 0], [128, 128, 128], [255, 255, 255]]
 
 
 def test_progress_bar_only_on_a_terminal(monkeypatch):

@@ -11,6 +11,7 @@ framebuffer. The names below are the common entry points::
 
 from __future__ import annotations
 
+from importlib import metadata as _metadata
 from typing import TYPE_CHECKING, Any
 
 from shaderlab.errors import (
@@ -23,7 +24,10 @@ from shaderlab.errors import (
     UniformError,
 )
 
-__version__ = "0.1.0"
+try:  # one source of truth: the version in pyproject.toml, as installed
+    __version__ = _metadata.version("shaderlab")
+except _metadata.PackageNotFoundError:  # a source tree on sys.path without an install
+    __version__ = "0+unknown"
 
 __all__ = [
     "AssetError",

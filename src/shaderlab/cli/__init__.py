@@ -26,7 +26,10 @@ _COMMANDS = (_render, _view, _compare, _report, _init, _check)
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from shaderlab import __version__
+
     parser = argparse.ArgumentParser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.")
+    parser.add_argument("--version", action="version", version=f"shaderlab {__version__}")
     add_common_flags(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in _COMMANDS:

@@ -11,7 +11,7 @@
 
 Both can run together. Frame 0 is the scene as a plain render at ``start`` shows it (angle 0). Frames
 are written as a GIF (streamed, frame by frame), an MP4 (through imageio; it needs the ``video``
-extra, imageio-ffmpeg) or as ``frame_0000.png``... in a folder, each file whole or not at all.
+extra: imageio and imageio-ffmpeg) or as ``frame_0000.png``... in a folder, each file whole or not at all.
 """
 
 from __future__ import annotations
@@ -163,10 +163,11 @@ def write_frames(frames: Iterable[np.ndarray], out: Path, *, count: int, fps: fl
     try:
         import imageio.v2 as imageio
         import imageio_ffmpeg  # noqa: F401  (imageio's FFMPEG plugin needs it)
-    except ImportError:
+    except ImportError as exc:  # installed but broken (imageio-ffmpeg 0.4.9 without pkg_resources) says why
         raise ShaderlabError(
-            f"writing {out} needs imageio-ffmpeg, in shaderlab's video extra: pip install 'shaderlab[video]' "
-            f"(or write a .gif or a folder of PNGs instead)"
+            f"writing {out} needs imageio and imageio-ffmpeg, in shaderlab's video extra: "
+            f"pip install 'shaderlab[video]' (or write a .gif or a folder of PNGs instead); "
+            f"the import failed: {type(exc).__name__}: {exc}"
         ) from None
     if not (math.isfinite(fps) and fps > 0.0):
         raise ShaderlabError(f"--fps {fps:g}: give a positive number of frames per second, e.g. --fps 30")
