@@ -352,3 +352,19 @@ def test_view_with_a_dead_display_names_it(folder):
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 1 and "Traceback" not in out.stderr
     assert f"cannot open the display ':{number}'" in out.stderr and "shaderlab render" in out.stderr
+
+
+def test_the_log_shows_what_render_warns(display, folder):
+    """The same warnings as `shaderlab render`: at start, and for a program after it recompiles."""
+    frag = folder / "mine.frag"
+    frag.write_text(_frag("vec3(0.9, 0.3, 0.2) + light_pos").replace("uniform vec3 tint;", "uniform vec3 light_pos;"))
+    s = Session(display, folder)
+    try:
+        s.wait_stderr(re.escape(f"{frag.resolve()}:2:14: warning: uniform 'light_pos' is never set (did you mean "
+                                "'light_position'?)"))
+        mark = len(s.stderr())
+        frag.write_text(_frag("vec3(0.9, 0.3, 0.2) + glow").replace("uniform vec3 tint;", "uniform vec3 glow;"))
+        s.wait_stderr(r"uniform 'glow' is never set", after=mark)
+    finally:
+        code = s.close()
+    assert code == 0

@@ -98,6 +98,8 @@ class Viewer:
         self._drag_from: tuple[float, float] | None = None
         self._screenshots = 0
         self._screenshot_requested = False
+        # The first frame of a scene is drawn with diagnosis: the Log then says what render warns.
+        self._diagnose_next = True
         self._last_frame: float | None = None
         self._imgui_ready = False
         self.view = ViewRect(0, 0, 1, 1)  # where the 3D view is this frame (framebuffer pixels)
@@ -171,6 +173,7 @@ class Viewer:
         if scene.name != self.scene.name:
             self.window.set_title(f"shaderlab - {scene.name}")
         self.scene, self.renderer = scene, renderer
+        self._diagnose_next = True
         self.widgets = UniformWidgets()
         self.state.scene_error = None
         self.state.errors.clear()
@@ -233,6 +236,7 @@ class Viewer:
                 for node in self.scene.all_nodes():
                     if node.program == name:
                         self._reconcile_widgets(node, prog)
+                self.renderer.diagnose_programs([name])
         self._watch_program_files()
 
     def _reload_changed_files(self) -> bool:
@@ -340,7 +344,9 @@ class Viewer:
         mode = moderngl.POINTS if self.state.polygon_mode == "point" else moderngl.TRIANGLES
         ctx.point_size = 3.0
         try:
-            self.state.stats = self.renderer.draw(target.framebuffer, self.camera.camera(), mode=mode)
+            diagnose, self._diagnose_next = self._diagnose_next, False
+            self.state.stats = self.renderer.draw(target.framebuffer, self.camera.camera(), mode=mode,
+                                                  diagnose=diagnose)
         except (ShaderlabError, moderngl.Error) as exc:  # e.g. a value the driver refuses
             message = f"{exc}" if isinstance(exc, ShaderlabError) else f"the 3D view could not be drawn: {exc}"
             if message != self._draw_error:  # once, not every frame

@@ -521,6 +521,15 @@ class Renderer:
 
     # -- diagnosis ----------------------------------------------------------------------------
 
+    def diagnose_programs(self, names: Iterable[str] | None = None) -> None:
+        """Report (once each) the uniforms nothing sets, the inputs nothing feeds and the blocks
+        that cannot be filled, for the compiled programs ``names`` (all loaded ones by default):
+        the checks of ``draw(diagnose=True)`` that need no frame, for after a recompile."""
+        for name in list(names if names is not None else self.programs):
+            prog = self.programs.get(name)
+            if prog is not None and prog.ok:
+                self._diagnose_program(prog, self.bindings(prog))
+
     def _diagnose_program(self, prog: Program, b: ProgramBindings) -> None:
         from shaderlab.render._diagnose import program_warnings
 
