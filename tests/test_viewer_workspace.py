@@ -318,3 +318,107 @@ def test_the_window_fits_the_screen(display, tmp_path):
                       'done(viewer, {"window": list(viewer.window.framebuffer_size)})\n',
              cwd=tmp_path, config=tmp_path / "config")
     assert r["window"][0] <= 1600 and r["window"][1] <= 1000, r
+
+
+SAVE = r"""
+viewer = open_viewer("scene.toml")
+frames(viewer, 3)
+original = Path("scene.toml").read_text()
+ball = viewer.scene.find_node("ball")
+ball.material.diffuse = (0.1, 0.8, 0.2)  # as the colour editor leaves an edit
+ball.cull = "back"
+ball.uniforms["strength"] = 0.5
+viewer.scene.light.position = (3.0, 3.0, 3.0)
+frames(viewer, 1)
+unsaved = sorted(".".join(k) for k in viewer.unsaved_edits())
+generation = viewer.renderer.programs["phong"].generation
+xdo(viewer, "key", "--window", "WIN", "ctrl+s")  # a real key press
+until(viewer, lambda: Path("scene.toml").read_text() != original, "the save")
+saved = Path("scene.toml").read_text()
+# The watcher sees the file replaced; wait for it to be reported, then a few frames more.
+until(viewer, lambda: not viewer.watcher._pending, "the watcher to settle")
+frames(viewer, 5)
+after_save = {"log": [e.text for e in viewer.log.entries if "scene reloaded" in e.text],
+              "generation": viewer.renderer.programs["phong"].generation, "unsaved": len(viewer.unsaved_edits())}
+# An editor saves the file with another key changed (and cull, which the GUI also changed).
+ball.material.specular = (0.0, 0.0, 1.0)  # a new GUI edit after the save
+mark = len(viewer.log.entries)
+Path("scene.toml").write_text(saved.replace('cull = "back"', 'cull = "front"')
+                              .replace("# a little above", "# a little above\nfov_y = 30.0"))
+until(viewer, lambda: any("scene reloaded" in e.text for e in viewer.log.entries[mark:]), "the reload")
+frames(viewer, 2)
+ball = viewer.scene.find_node("ball")
+merged = {"specular": list(ball.material.specular), "diffuse": list(ball.material.diffuse), "cull": ball.cull,
+          "log": [e.text for e in viewer.log.entries[mark:]], "fov": viewer.camera.home.fov_y}
+# Esc with unsaved edits asks first; a second Esc quits.
+xdo(viewer, "key", "--window", "WIN", "Escape")
+until(viewer, lambda: viewer.state.notice is not None, "the Esc guard")
+frames(viewer, 2)
+first_esc = viewer.window.should_close()
+viewer.capture_window = True
+frames(viewer, 1)
+Image.fromarray(viewer.window_image).save("esc_guard.png")
+xdo(viewer, "key", "--window", "WIN", "Escape")
+until(viewer, lambda: viewer.window.should_close(), "the second Esc")
+done(viewer, {"unsaved": unsaved, "saved": saved, "generation": generation, "after_save": after_save,
+              "merged": merged, "first_esc": first_esc})
+"""
+
+
+def test_ctrl_s_saves_the_gui_edits_keeping_comments_and_an_editor_save_keeps_the_rest(display, folder, config):
+    r = _run(display, SAVE, cwd=folder, config=config)
+    assert r["unsaved"] == ["light.position", "node.ball.cull", "node.ball.material.diffuse",
+                            "node.ball.uniforms.strength"]
+    saved = r["saved"]
+    # Comments, blank lines and order kept; the edited values written where they belong.
+    assert saved.startswith("# A test scene: comments and order must survive a save.\n")
+    assert "position = [0.0, 0.5, 6.0]  # a little above" in saved, "the unmoved camera is left alone"
+    assert 'program = "phong"\n' in saved and 'cull = "back"' in saved
+    assert "material = {diffuse = [0.1, 0.8, 0.2]}" in saved or "diffuse = [0.1, 0.8, 0.2]" in saved
+    assert "strength = 0.5" in saved
+    assert "[light]\nposition = [3.0, 3.0, 3.0]" in saved
+    kept = [line for line in SCENE.splitlines() if line and line not in saved]
+    assert kept == [], f"lines of the original that the save changed: {kept}"
+    # The reload the save causes is a no-op: no scene reload, no recompile, nothing left unsaved.
+    after = r["after_save"]
+    assert after["log"] == [] and after["generation"] == r["generation"] and after["unsaved"] == 0
+    # The editor's save: its cull wins, the GUI's newer edit to a key it left alone stays.
+    merged = r["merged"]
+    assert merged["cull"] == "front" and merged["fov"] == 30.0, merged
+    assert merged["specular"] == [0.0, 0.0, 1.0], "a GUI edit to a key the file did not change was lost"
+    assert merged["diffuse"] == pytest.approx([0.1, 0.8, 0.2])
+    assert any("kept 1 GUI edit" in t for t in merged["log"]), merged["log"]
+    assert r["first_esc"] is False, "the first Esc with unsaved edits must not quit"
+    assert (folder / "scene.toml").read_text().count("#") == SCENE.count("#")
+    assert sorted(p.name for p in folder.iterdir()) == ["esc_guard.png", "scene.toml"], "no temporary file left"
+
+
+BUILTIN_SAVE = r"""
+viewer = open_viewer(builtin_scene_path("sphere"))
+frames(viewer, 2)
+viewer.scene.light.position = (0.5, 2.0, 1.0)
+viewer.camera.position = viewer.camera.position + 1.0  # the camera counts as an edit too
+press(viewer, glfw.KEY_S, mods=glfw.MOD_CONTROL)
+written = sorted(str(p) for p in Path(".").glob("*.toml"))
+# Copy as TOML: a real click on the button puts the [camera] table on the clipboard.
+rect = viewer.state.widget_rects["copy camera"]
+click(viewer, rect[0] + 10, centre(rect)[1])
+until(viewer, lambda: imgui.get_clipboard_text().startswith("[camera]"), "the clipboard")
+done(viewer, {"written": written, "path": str(viewer.scene.path), "clipboard": imgui.get_clipboard_text(),
+              "camera": list(viewer.camera.camera().position)})
+"""
+
+
+def test_a_builtin_scene_is_saved_as_a_new_file_and_the_camera_copies_as_toml(display, tmp_path, config):
+    import tomllib
+
+    from shaderlab.scene import load_scene
+
+    r = _run(display, BUILTIN_SAVE, cwd=tmp_path, config=config)
+    assert r["written"] == ["sphere.toml"] and r["path"] == str(tmp_path / "sphere.toml")
+    scene = load_scene(tmp_path / "sphere.toml")
+    assert scene.light.position == (0.5, 2.0, 1.0)
+    assert list(scene.camera.position) == pytest.approx(r["camera"], abs=1e-5)
+    table = tomllib.loads(r["clipboard"])["camera"]
+    assert table["position"] == pytest.approx(r["camera"], abs=1e-5)
+    assert set(table) == {"position", "target", "up", "fov_y", "near", "far"}

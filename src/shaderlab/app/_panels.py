@@ -15,6 +15,7 @@ from shaderlab.app._log import line_severity
 from shaderlab.app._uniform_widgets import default_value, describe_value, slider_range, widget_value
 from shaderlab.app._viewer import POLYGON_MODES
 from shaderlab.scene import Node
+from shaderlab.scene._save import camera_toml
 
 if TYPE_CHECKING:
     from shaderlab.app._viewer import Viewer
@@ -34,7 +35,8 @@ HELP = (
     ("F3", "hide or show the Log"),
     ("F11", "fullscreen"),
     ("F12", "save the 3D view (just the view) as a PNG under shaderlab-out/"),
-    ("Esc", "quit"),
+    ("Ctrl+S", "save the GUI's edits (and the camera) into the scene file"),
+    ("Esc", "close a popup; quit (twice with unsaved edits)"),
 )
 _COLOURS = {
     "error": ImVec4(1.0, 0.35, 0.3, 1.0),
@@ -49,6 +51,7 @@ _FLOATS = imgui.ColorEditFlags_.float  # colours as 0..1, as the scene file writ
 
 def draw(viewer: Viewer) -> None:
     _banner(viewer)
+    _notice(viewer)
     _hint(viewer)
     if viewer.state.show_help:
         _help(viewer)
@@ -80,6 +83,27 @@ def _banner(viewer: Viewer) -> None:
         imgui.text_unformatted(f"scene file not loaded, last good scene still showing - {text}")
     else:
         imgui.text_unformatted(f"compile failed, last good program still drawing - {text}")
+    imgui.pop_text_wrap_pos()
+    imgui.end()
+    imgui.pop_style_color()
+
+
+def _notice(viewer: Viewer) -> None:
+    """A yellow line at the bottom of the 3D view (the Esc guard's question)."""
+    text = viewer.state.notice
+    if text is None:
+        return
+    pos, size = viewer.layout.view
+    width = max(80.0, size.x - 16.0)
+    imgui.set_next_window_pos(ImVec2(pos.x + 8, pos.y + size.y - 8), 0, ImVec2(0.0, 1.0))
+    imgui.set_next_window_size_constraints(ImVec2(0, 0), ImVec2(width, max(40.0, size.y - 16.0)))
+    imgui.push_style_color(imgui.Col_.window_bg, ImVec4(0.45, 0.35, 0.0, 0.92))
+    flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
+             | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move
+             | imgui.WindowFlags_.no_docking | imgui.WindowFlags_.no_inputs)
+    imgui.begin("##notice", None, flags)
+    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width - 2 * imgui.get_style().window_padding.x)
+    imgui.text_unformatted(text)
     imgui.pop_text_wrap_pos()
     imgui.end()
     imgui.pop_style_color()
@@ -133,6 +157,7 @@ def _scene_panel(viewer: Viewer) -> None:
         mode = POLYGON_MODES.index(state.polygon_mode)
         changed, mode = imgui.combo("polygons", mode, list(POLYGON_MODES))
         state.polygon_mode = POLYGON_MODES[mode]
+        _camera_readout(viewer)
         orbit = viewer.camera.orbit
         changed, orbit = imgui.checkbox("orbit camera (O)", orbit)
         viewer.camera.orbit = orbit
@@ -141,7 +166,31 @@ def _scene_panel(viewer: Viewer) -> None:
         imgui.same_line()
         if imgui.button("reload (R)"):
             viewer.reload()
+        _save_row(viewer)
     imgui.end()
+
+
+def _camera_readout(viewer: Viewer) -> None:
+    cam = viewer.camera.camera()
+    for label, v in (("position", cam.position), ("target", cam.target)):
+        imgui.text_colored(_COLOURS[None], f"camera {label}: [{v[0]:.3f}, {v[1]:.3f}, {v[2]:.3f}]")
+    if imgui.button("copy camera as TOML"):
+        imgui.set_clipboard_text(camera_toml(cam))
+        viewer.log.add("info", "the [camera] table is on the clipboard")
+    _mark(viewer, "copy camera")
+
+
+def _save_row(viewer: Viewer) -> None:
+    edits = viewer.unsaved_edits()
+    imgui.separator()
+    if imgui.button("save (Ctrl+S)"):
+        viewer.save()
+    _mark(viewer, "save")
+    imgui.same_line()
+    if edits:
+        _wrapped(_COLOURS["warning"], f"{len(edits)} unsaved edit(s), to {viewer.save_target().name}")
+    else:
+        imgui.text_colored(_COLOURS[None], "no unsaved edits")
 
 
 def _node_controls(viewer: Viewer, node: Node) -> None:

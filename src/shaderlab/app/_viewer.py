@@ -8,11 +8,12 @@ diagnostic in the Log (and on stderr) and shows a red banner until the next good
 
 from __future__ import annotations
 
+import copy
 import logging
 import time
 import traceback
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TextIO
 
@@ -31,7 +32,8 @@ from shaderlab.app._window import Window
 from shaderlab.errors import ShaderError, ShaderlabError
 from shaderlab.gl import Presenter, Program, describe_context
 from shaderlab.render import FrameStats, Offscreen, Renderer, save_png
-from shaderlab.scene import Node, Scene
+from shaderlab.scene import Node, Scene, apply_edits, builtin_scenes, kept_edits, load_scene, save_scene, scene_edits
+from shaderlab.scene._save import Key
 
 __all__ = ["SCREENSHOT_DIR", "Viewer", "ViewerState"]
 
@@ -52,6 +54,7 @@ class ViewerState:
     selected: str | None = None  # node name
     errors: dict[str, ShaderError] = field(default_factory=dict)  # program -> its latest failure
     scene_error: str | None = None  # the scene file's latest mistake, while it lasts
+    notice: str | None = None  # a yellow line in the view (the Esc guard's question)
     frame_ms: float = 0.0
     stats: FrameStats = field(default_factory=FrameStats)
     log_filter: str = ""
@@ -76,6 +79,11 @@ class Viewer:
         saving the scene file reloads the scene too."""
         self.scene = scene
         self._load_scene = load_scene
+        # The scene as its file says (with the command line's overrides): what the GUI's edits are
+        # measured against, for Ctrl+S, for the Esc guard and when the file changes.
+        self._file_scene = copy.deepcopy(scene)
+        self._saved_text: str | None = None  # what Ctrl+S last wrote: its reload is a no-op
+        self._quit_armed = False
         self.log = LogBuffer(stream)
         # Start on the first node that is not the skybox: the thing the shader is being written for.
         nodes = scene.all_nodes()
@@ -154,8 +162,13 @@ class Viewer:
         """Read the scene file again; on a mistake keep the scene as it was and say so."""
         if self._load_scene is None:
             return False
+        edits = {k: v for k, v in self.unsaved_edits().items() if k[0] != "camera"}
         try:
             scene = self._load_scene()
+            file_scene = copy.deepcopy(scene)
+            # GUI edits to keys the file did not change stay; where the file changed a key, it wins.
+            kept = kept_edits(edits, self._file_scene, scene)
+            apply_edits(scene, kept)
             renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
         except ShaderlabError as exc:
             self.state.scene_error = str(exc).splitlines()[0]
@@ -167,9 +180,15 @@ class Viewer:
                                   f"{traceback.format_exc().rstrip()}\n(still showing the last good scene)")
             return False
         self.renderer.release()
-        if scene.camera != self.scene.camera:
+        if scene.camera != self._file_scene.camera:  # the file moved the camera: go there
             orbit = self.camera.orbit
             self.camera = CameraController(scene.camera, orbit=orbit)
+        else:  # the view the user flew to stays; Home still goes to the file's camera
+            scene.camera = self.camera.home
+        self._file_scene = file_scene
+        if len(kept) < len(edits):
+            gone = sorted(".".join(k[1:]) if k[0] == "node" else ".".join(k) for k in edits if k not in kept)
+            self.log.add("info", f"the scene file changed {', '.join(gone)}: the file's values replace the GUI's edits")
         if scene.name != self.scene.name:
             self.window.set_title(f"shaderlab - {scene.name}")
         self.scene, self.renderer = scene, renderer
@@ -180,7 +199,7 @@ class Viewer:
         if self.state.selected is None or scene.find_node(self.state.selected) is None:
             nodes = scene.all_nodes()
             self.state.selected = nodes[0].name if nodes else None
-        self.log.add("info", f"scene reloaded: {scene.path}")
+        self.log.add("info", f"scene reloaded: {scene.path}" + (f" (kept {len(kept)} GUI edit(s))" if kept else ""))
         for name, prog in renderer.programs.items():
             self._log_compile(name, prog, None)
         self._watch_program_files()
@@ -243,8 +262,11 @@ class Viewer:
         changed = self.watcher.poll()
         if not changed:
             return False
-        if self.scene.path is not None and self.scene.path.resolve() in changed and self.reload_scene():
-            return True  # the new renderer compiled everything afresh
+        if self.scene.path is not None and self.scene.path.resolve() in changed:
+            if self._saved_text is not None and _read_text(self.scene.path) == self._saved_text:
+                changed.discard(self.scene.path.resolve())  # our own Ctrl+S: the scene already is so
+            elif self.reload_scene():
+                return True  # the new renderer compiled everything afresh
         names = [n for n, p in self.renderer.programs.items() if changed & _program_files(p)]
         if names:
             self.reload(names, only_if_changed=True)
@@ -266,7 +288,7 @@ class Viewer:
 
     def _handle_keys(self, keys: list[tuple[int, int]]) -> None:
         io = imgui.get_io()
-        for key, _mods in keys:
+        for key, mods in keys:
             typing = io.want_text_input
             if key == glfw.KEY_ESCAPE and not typing:
                 # First an open popup (a combo's list, a colour picker) closes; only then Esc quits.
@@ -286,6 +308,8 @@ class Viewer:
                 self._screenshot_requested = True  # taken after this frame's 3D view is drawn
             elif typing or io.want_capture_keyboard:
                 continue
+            elif key == glfw.KEY_S and mods & glfw.MOD_CONTROL:
+                self.save()
             elif key == glfw.KEY_R:
                 self.log.add("info", "reloading every program (R)")
                 self.reload()
@@ -295,8 +319,61 @@ class Viewer:
                 self.camera.orbit = not self.camera.orbit
                 self.log.add("info", f"camera: {'orbit' if self.camera.orbit else 'fly'} mode")
 
+    def edited_scene(self) -> Scene:
+        """The scene as the GUI shows it, the camera where the user has taken it."""
+        return replace(self.scene, camera=self.camera.camera())
+
+    def unsaved_edits(self) -> dict[Key, object]:
+        """GUI edits the scene file does not have yet (the camera included)."""
+        return scene_edits(self.edited_scene(), self._file_scene)
+
+    def save_target(self) -> Path:
+        """Where Ctrl+S writes: the scene file, or for a built-in scene (or one made in code) a new
+        file in the working directory."""
+        path = self.scene.path
+        builtin = path is not None and path.parent == _builtin_scenes_dir()
+        if path is not None and not builtin:
+            return path
+        candidate = Path(f"{self.scene.name}.toml")
+        n = 1
+        while candidate.exists():
+            candidate = Path(f"{self.scene.name}-{n}.toml")
+            n += 1
+        return candidate.resolve()
+
+    def save(self) -> Path | None:
+        """Ctrl+S: write the GUI's edits into the scene file (comments and formatting kept)."""
+        edited = self.edited_scene()
+        target = self.save_target()
+        try:
+            written = save_scene(edited, target, base=self._file_scene)
+        except ShaderlabError as exc:
+            self.log.add("error", f"not saved: {exc}")
+            return None
+        changed = len(scene_edits(edited, self._file_scene))
+        self._saved_text = written.read_text(encoding="utf-8-sig")
+        self.scene.camera = edited.camera  # Home now returns to the saved camera
+        self.camera.home = edited.camera
+        self._file_scene = copy.deepcopy(edited)
+        if written != self.scene.path:  # a built-in scene saved as a new file: that file is the scene now
+            self.scene.path = written
+            self._load_scene = lambda: load_scene(written)
+            self._watch_program_files()
+        self._quit_armed = False
+        self.state.notice = None
+        self.log.add("info", f"saved {changed} edit(s) to {written}")
+        return written
+
     def request_quit(self) -> None:
-        """Esc: quit."""
+        """Esc: quit; with unsaved edits, only at the second Esc."""
+        edits = self.unsaved_edits()
+        if edits and not self._quit_armed:
+            self._quit_armed = True
+            self.state.notice = "unsaved edits: Ctrl+S saves them, Esc again quits without saving"
+            names = sorted({k[1] if k[0] == "node" else k[0] for k in edits})
+            self.log.add("warning", f"unsaved edits ({', '.join(names)}): Ctrl+S saves them to "
+                                    f"{self.save_target()}; press Esc again to quit without saving")
+            return
         self.window.close()
 
     def _move_input(self, scroll: float) -> MoveInput:
@@ -320,11 +397,13 @@ class Viewer:
             def axis(plus: int, minus: int) -> float:
                 return float(win.key_down(plus)) - float(win.key_down(minus))
 
-            move.forward = axis(glfw.KEY_W, glfw.KEY_S)
+            ctrl = win.key_down(glfw.KEY_LEFT_CONTROL) or win.key_down(glfw.KEY_RIGHT_CONTROL)
+            # Ctrl+S saves: with Ctrl held, S does not also move the camera back.
+            move.forward = float(win.key_down(glfw.KEY_W)) - float(win.key_down(glfw.KEY_S) and not ctrl)
             move.right = axis(glfw.KEY_D, glfw.KEY_A)
             move.up = axis(glfw.KEY_E, glfw.KEY_Q)
             move.fast = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
-            move.slow = win.key_down(glfw.KEY_LEFT_CONTROL) or win.key_down(glfw.KEY_RIGHT_CONTROL)
+            move.slow = ctrl
         return move
 
     # -- frames -------------------------------------------------------------------------------
@@ -474,6 +553,21 @@ class Viewer:
         self.renderer.release()
         self.presenter.release()
         self.window.destroy()
+
+
+def _builtin_scenes_dir() -> Path | None:
+    from shaderlab.scene import builtin_scene_path
+
+    names = builtin_scenes()
+    path = builtin_scene_path(names[0]) if names else None
+    return path.parent if path is not None else None
+
+
+def _read_text(path: Path) -> str | None:
+    try:
+        return path.read_bytes().decode("utf-8-sig")
+    except (OSError, UnicodeDecodeError):
+        return None
 
 
 def _program_files(prog: Program) -> set[Path]:

@@ -21,6 +21,7 @@ from shaderlab.scene._model import (
     TextureSpec,
     UniformValue,
 )
+from shaderlab.scene._save import apply_edits, kept_edits, save_scene, scene_edits
 from shaderlab.scene._text import parse_uniform_value
 from shaderlab.scene._validate import apply_overrides, validate_scene
 
@@ -37,14 +38,18 @@ __all__ = [
     "ShapeSpec",
     "TextureSpec",
     "UniformValue",
+    "apply_edits",
     "apply_overrides",
     "builtin_programs",
     "builtin_scene_path",
     "builtin_scenes",
     "glsl_dir",
+    "kept_edits",
     "load_scene",
     "parse_scene",
     "parse_uniform_value",
     "resolve_scene_source",
+    "save_scene",
+    "scene_edits",
     "validate_scene",
 ]
