@@ -24,7 +24,7 @@ from shaderlab._atomic import atomic_file
 from shaderlab.errors import ShaderlabError
 from shaderlab.scene import glsl_dir
 
-__all__ = ["STARTER_PROGRAMS", "InitResult", "init_folder", "starter_files"]
+__all__ = ["STARTER_PROGRAMS", "InitResult", "init_folder", "starter_files", "write_files"]
 
 #: The technique programs the starter scene draws with, copied into ``shaders/``.
 STARTER_PROGRAMS: tuple[str, ...] = ("phong", "normal_mapping", "skybox")
@@ -160,11 +160,16 @@ def starter_files() -> dict[str, str]:
 
 def init_folder(folder: str | Path) -> InitResult:
     """Write the starter folder into ``folder`` (made if needed), never overwriting a file."""
+    return write_files(folder, starter_files())
+
+
+def write_files(folder: str | Path, files: dict[str, str]) -> InitResult:
+    """Write ``files`` (relative path -> text) into ``folder`` (made if needed), never overwriting."""
     dest = Path(folder)
     if os.path.exists(dest) and not os.path.isdir(dest):  # os.path: no exception for a name too long
         raise ShaderlabError(f"{dest} is a file; give a folder for the starter scene (it may exist already)")
     result = InitResult(dest)
-    for rel, text in starter_files().items():
+    for rel, text in files.items():
         path = dest / rel
         if os.path.exists(path):
             result.skipped.append(path)

@@ -15,14 +15,14 @@ import os
 import sys
 from collections.abc import Sequence
 
-from shaderlab.cli import _check, _compare, _init, _render, _report, _view
+from shaderlab.cli import _check, _compare, _grade, _init, _render, _report, _view
 from shaderlab.cli._common import add_common_flags
 from shaderlab.errors import ShaderlabError
 
 __all__ = ["build_parser", "main"]
 
 # The command modules, in the order `shaderlab --help` lists them.
-_COMMANDS = (_render, _view, _compare, _report, _init, _check)
+_COMMANDS = (_render, _view, _compare, _report, _init, _check, _grade)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,187 @@
+"""``grade``: a student's self-check, or a teacher's batch over a class; HTML, JSON and CSV reports.
+
+``shaderlab grade DIR`` grades one folder against ``DIR/references``; ``shaderlab grade SUB...
+--references REF`` grades a class. Each submission runs in worker processes with a time limit per
+technique and a memory limit (:mod:`shaderlab.course._batch`). ``--shard K/N`` grades every Nth
+submission from the Kth; ``--merge part.json...`` joins the JSON of several runs into one report.
+Exit status: 0 when every technique of every submission passes, 1 otherwise, 2 on bad usage.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from shaderlab.cli._common import add_common_flags, positive_int
+from shaderlab.errors import ShaderlabError, cannot_write
+
+if TYPE_CHECKING:
+    from shaderlab.course._results import SubmissionResult, TechniqueResult
+
+__all__ = ["register"]
+
+EXIT_USAGE = 2
+_OUTPUTS = {".html": "html", ".htm": "html", ".json": "json", ".csv": "csv"}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "grade", help="grade course submissions against reference pictures (self-check or a whole class)",
+        description="Render each technique (phong, skybox, normal_mapping) of each submission from the reference "
+                    "views, compare with the reference pictures and print PASS or FAIL per technique with the PSNR, "
+                    "the share of pixels off and a likely cause. Exit status 0 when all pass, 1 otherwise, 2 on "
+                    "bad usage.",
+    )
+    parser.add_argument("submissions", nargs="*", type=Path, metavar="DIR",
+                        help="submission folders (one: a self-check against DIR/references)")
+    parser.add_argument("--references", type=Path, metavar="REF",
+                        help="the folder of reference pictures (default for one DIR: DIR/references)")
+    parser.add_argument("-o", "--output", action="append", default=[], type=Path, metavar="FILE",
+                        help="write a report: .html (the class page), .json or .csv (repeatable)")
+    parser.add_argument("--format", choices=("text", "json", "csv"), default="text",
+                        help="what to print on standard output (default: text)")
+    parser.add_argument("--jobs", type=positive_int, metavar="N", help="submissions graded at once (default: one per core)")
+    parser.add_argument("--timeout", type=_seconds, default=60.0, metavar="S",
+                        help="wall-clock seconds each technique may take before it is killed (default: 60)")
+    parser.add_argument("--memory", type=positive_int, default=4096, metavar="MB",
+                        help="address-space limit of each grading process in MiB (default: 4096)")
+    parser.add_argument("--diff", type=Path, metavar="DIR",
+                        help="write heat maps of where each view differs (with several submissions: DIR/<name>/)")
+    parser.add_argument("--shard", type=_shard, metavar="K/N", help="grade only submissions K, K+N, K+2N... (1 <= K <= N)")
+    parser.add_argument("--merge", nargs="+", type=Path, metavar="PART.json",
+                        help="join the JSON reports of several runs (e.g. shards) instead of grading")
+    parser.add_argument("--title", default="shaderlab class report", help="the HTML report's title")
+    add_common_flags(parser, top=False)
+    parser.set_defaults(run=cmd_grade)
+
+
+def _usage(message: str) -> int:
+    print(f"shaderlab grade: error: {message}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def cmd_grade(args: argparse.Namespace) -> int:
+    for out in args.output:
+        if out.suffix.lower() not in _OUTPUTS:
+            return _usage(f"-o {out}: give a name ending in .html, .json or .csv")
+        if os.path.isdir(out):
+            return _usage(f"-o {out} is a folder; give a file name ending in .html, .json or .csv")
+    if args.merge:
+        if args.submissions or args.references or args.diff or args.shard:
+            return _usage("--merge joins reports: give only the JSON files and -o (no submissions, --references, "
+                          "--diff or --shard)")
+        from shaderlab.course._results import read_results
+
+        try:
+            subs = read_results(args.merge)
+        except ShaderlabError as exc:
+            return _usage(str(exc))
+        return _finish(subs, args)
+    if not args.submissions:
+        return _usage("give the submission folder(s) to grade, e.g. shaderlab grade . (or --merge PART.json...)")
+    references = args.references
+    if references is None:
+        if len(args.submissions) > 1:
+            return _usage("several submissions: give the teacher's reference pictures with --references REF")
+        references = args.submissions[0] / "references"
+    from shaderlab.course._grade import missing_references
+
+    if not references.is_dir():
+        hint = ("run shaderlab init DIR --exercise to make a folder with references/" if args.references is None
+                else "give the references/ folder that shaderlab init --exercise wrote")
+        return _usage(f"no reference pictures: {references} is not a folder; {hint}")
+    missing = missing_references(references)
+    if missing:
+        return _usage(f"{references}: missing reference picture{'s' if len(missing) > 1 else ''} "
+                      f"{', '.join(p.name for p in missing)}; make them with shaderlab init DIR --exercise "
+                      "(it never overwrites a file)")
+    if args.diff is not None and os.path.exists(args.diff) and not os.path.isdir(args.diff):
+        return _usage(f"--diff {args.diff} is a file; give a folder for the heat maps")
+    subs_in = list(args.submissions)
+    if args.shard:
+        k, n = args.shard
+        subs_in = subs_in[k - 1::n]
+    from shaderlab.course._batch import Limits, grade_batch, grade_submission
+
+    limits = Limits(timeout=args.timeout, memory_mb=args.memory)
+    if len(args.submissions) == 1 and not args.shard:
+        results = [grade_submission(subs_in[0], references, limits, diff_dir=args.diff)]
+        results[0].path = str(subs_in[0])
+    else:
+        results = grade_batch(subs_in, references, jobs=args.jobs, limits=limits, diff_dir=args.diff)
+    return _finish(results, args)
+
+
+def _finish(subs: list[SubmissionResult], args: argparse.Namespace) -> int:
+    from shaderlab.course._html import class_report
+    from shaderlab.course._results import results_csv, results_json
+
+    writers = {"html": lambda: class_report(subs, title=args.title), "json": lambda: results_json(subs),
+               "csv": lambda: results_csv(subs)}
+    for out in args.output:
+        try:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(writers[_OUTPUTS[out.suffix.lower()]](), encoding="utf-8")
+        except (OSError, ValueError) as exc:
+            raise cannot_write(out, exc) from None
+    if args.format == "json":
+        sys.stdout.write(results_json(subs))
+    elif args.format == "csv":
+        sys.stdout.write(results_csv(subs))
+    else:
+        _print_text(subs, args)
+    return 0 if subs and all(s.passed for s in subs) else 1
+
+
+def _print_text(subs: list[SubmissionResult], args: argparse.Namespace) -> None:
+    width = max((len(r.technique) for s in subs for r in s.results), default=8)
+    for sub in subs:
+        if len(subs) > 1:
+            print(sub.path)
+        for r in sub.results:
+            print(f"  {r.technique:<{width}}  {_line(r)}")
+        if args.diff is not None and len(subs) == 1 and any(r.views for r in sub.results):
+            print(f"  heat maps in {args.diff}")
+    techniques = sum(len(s.results) for s in subs)
+    passed = sum(1 for s in subs for r in s.results if r.status == "pass")
+    summary = f"{passed} of {techniques} techniques pass"
+    if len(subs) > 1:
+        summary += f"; {sum(1 for s in subs if s.passed)} of {len(subs)} submissions pass every technique"
+    print(summary)
+    for out in args.output:
+        print(f"wrote {out}")
+
+
+def _line(r: TechniqueResult) -> str:
+    if r.status in ("error", "timed out"):
+        return f"{r.status.upper()}  {r.error or ''}"
+    psnr = "inf dB (identical)" if r.identical else f"{r.psnr:.2f} dB" if r.psnr is not None else "?"
+    share = f"{(r.off_share or 0.0) * 100:.2f}%"
+    text = f"{'PASS' if r.status == 'pass' else 'FAIL'}  PSNR {psnr}, {share} of pixels off"
+    if r.status == "fail":
+        text += f"; likely cause: {r.cause}" if r.cause else "; not one of the known mistakes"
+    return text
+
+
+def _seconds(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds, like 30, got {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be more than 0 seconds, got {text!r}")
+    return value
+
+
+def _shard(text: str) -> tuple[int, int]:
+    try:
+        k, n = (int(p) for p in text.split("/"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be K/N, like 2/4 (the 2nd of 4 shards), got {text!r}") from None
+    if not 1 <= k <= n:
+        raise argparse.ArgumentTypeError(f"K/N needs 1 <= K <= N, got {text!r}")
+    return k, n

@@ -1,0 +1,225 @@
+"""Grading a class: each submission in its own worker process, with time and memory limits.
+
+A worker (:mod:`shaderlab.course._worker`) grades one submission's techniques in turn. Each
+technique gets ``timeout`` seconds of wall-clock time from its start (the worker's start-up, its
+imports and GL context, gets :data:`STARTUP_SECONDS` of its own); one that runs longer, as a
+shader with an endless loop does on a software rasterizer, has its process group killed and is
+graded ``timed out``. A worker that dies (a crash in the driver, the memory limit) grades the
+technique it was on ``error`` with the end of its messages. Either way the techniques left are
+graded by a fresh worker, so one bad shader costs only its own technique. Workers run ``jobs`` at
+a time; nothing one submission does stops the batch.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import selectors
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+from shaderlab.course._results import SubmissionResult, TechniqueResult
+from shaderlab.course._views import TECHNIQUES
+
+__all__ = ["STARTUP_SECONDS", "Limits", "default_jobs", "grade_batch", "grade_submission"]
+
+#: Seconds a worker may take to start (import, make its GL context) before it is killed.
+STARTUP_SECONDS = 120.0
+
+
+@dataclass(frozen=True)
+class Limits:
+    """``timeout``: seconds of wall-clock time per technique; ``memory_mb``: the worker's address
+    space in MiB (``RLIMIT_AS``; 0 for none)."""
+
+    timeout: float = 60.0
+    memory_mb: int = 4096
+
+
+def default_jobs() -> int:
+    """One worker per core this process may run on."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+class _Lines:
+    """Lines from a pipe, each read with a deadline."""
+
+    def __init__(self, stream: object) -> None:
+        self.fd = stream.fileno()  # type: ignore[attr-defined]
+        self.selector = selectors.DefaultSelector()
+        self.selector.register(self.fd, selectors.EVENT_READ)
+        self.buffer = b""
+        self.eof = False
+
+    def next(self, deadline: float) -> str | None:
+        """The next line; None at the deadline; ``""`` at the end of the stream."""
+        while b"\n" not in self.buffer:
+            if self.eof:
+                rest, self.buffer = self.buffer, b""
+                return rest.decode("utf-8", "replace")
+            left = deadline - time.monotonic()
+            if left <= 0 or not self.selector.select(left):
+                return None
+            chunk = os.read(self.fd, 65536)
+            if not chunk:
+                self.eof = True
+            self.buffer += chunk
+        line, self.buffer = self.buffer.split(b"\n", 1)
+        return line.decode("utf-8", "replace") + "\n"
+
+    def close(self) -> None:
+        self.selector.close()
+
+
+def _tail(path: Path, limit: int = 600) -> str:
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace").strip()
+    except OSError:
+        return ""
+    lines = [ln for ln in text.splitlines() if ln.strip()]
+    tail = " | ".join(lines[-4:])
+    return tail[-limit:]
+
+
+def _exit_text(code: int | None) -> str:
+    if code is None:
+        return "did not exit"
+    if code < 0:
+        try:
+            name = signal.Signals(-code).name
+        except ValueError:
+            name = f"signal {-code}"
+        return f"killed by {name}" + (" (out of memory?)" if -code == signal.SIGKILL else "")
+    return f"exit status {code}"
+
+
+def _run_worker(folder: Path, references: Path, techniques: list[str], limits: Limits, diff_dir: Path | None,
+                results: dict[str, TechniqueResult]) -> list[str]:
+    """One worker over ``techniques``; fills ``results``; returns the techniques still to grade."""
+    cmd = [sys.executable, "-m", "shaderlab.course._worker", str(folder), "--references", str(references)]
+    for t in techniques:
+        cmd += ["--technique", t]
+    if diff_dir is not None:
+        cmd += ["--diff", str(diff_dir)]
+    if limits.memory_mb:
+        cmd += ["--memory-mb", str(limits.memory_mb)]
+    env = dict(os.environ)
+    env.setdefault("LP_NUM_THREADS", "1")  # one worker per core: each rasterizes on one thread
+    with tempfile.TemporaryDirectory(prefix="shaderlab-grade-") as tmp:
+        err_path = Path(tmp) / "stderr"
+        with err_path.open("wb") as err:
+            proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=err,
+                                    start_new_session=True, env=env)
+        assert proc.stdout is not None
+        lines = _Lines(proc.stdout)
+        current: str | None = None
+        started = False
+        deadline = time.monotonic() + STARTUP_SECONDS
+        try:
+            while True:
+                line = lines.next(deadline)
+                if line is None:  # past the deadline: kill the whole process group
+                    _kill(proc)
+                    if current is None:
+                        why = f"the grader did not start within {STARTUP_SECONDS:g} s"
+                        for t in techniques:
+                            results[t] = TechniqueResult(t, "error", error=why)
+                        return []
+                    results[current] = TechniqueResult(current, "timed out",
+                                                       error=f"timed out: still drawing after {limits.timeout:g} s "
+                                                             "(an endless loop in a shader?); the process was killed")
+                    return [t for t in techniques if t not in results]
+                if line == "":
+                    break
+                try:
+                    event = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                kind = event.get("event") if isinstance(event, dict) else None
+                if kind == "start":
+                    current = str(event.get("technique"))
+                    started = True
+                    deadline = time.monotonic() + limits.timeout
+                elif kind == "result":
+                    result = TechniqueResult.from_json(event.get("result"), "worker")
+                    results[result.technique] = result
+                    current = None
+                    deadline = time.monotonic() + limits.timeout
+        finally:
+            lines.close()
+            proc.stdout.close()
+        code = proc.wait()
+        left = [t for t in techniques if t not in results]
+        if not left:
+            return []
+        limit = f"; its memory limit is {limits.memory_mb} MiB (--memory)" if limits.memory_mb else ""
+        why = f"the grader crashed ({_exit_text(code)}{limit})"
+        tail = _tail(err_path)
+        if tail:
+            why += f": {tail}"
+        if current is not None:
+            results[current] = TechniqueResult(current, "error", error=why)
+            return [t for t in left if t != current]
+        if not started:  # it died before grading anything: a fresh worker would too
+            for t in left:
+                results[t] = TechniqueResult(t, "error", error=why)
+            return []
+        return left
+
+
+def _kill(proc: subprocess.Popen[bytes]) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()
+
+
+def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), *,
+                     techniques: Sequence[str] = TECHNIQUES, diff_dir: Path | None = None) -> SubmissionResult:
+    """Grade one submission folder in worker processes (see the module docstring)."""
+    result = SubmissionResult(str(folder))
+    if not folder.is_dir():
+        why = (f"{folder}: no such folder" if not folder.exists() else
+               f"{folder} is a file; a submission is a folder holding shaders/")
+        result.results = [TechniqueResult(t, "error", error=why) for t in techniques]
+        return result
+    done: dict[str, TechniqueResult] = {}
+    left = list(techniques)
+    while left:
+        left = _run_worker(folder.resolve(), references.resolve(), left, limits, diff_dir, done)
+    result.results = [done[t] for t in techniques]
+    return result
+
+
+def grade_batch(submissions: Sequence[Path], references: Path, *, jobs: int | None = None, limits: Limits = Limits(),
+                diff_dir: Path | None = None, on_done: Callable[[SubmissionResult], None] | None = None
+                ) -> list[SubmissionResult]:
+    """Grade every submission, ``jobs`` at a time (default: one per core); results in input order.
+
+    With ``diff_dir``, each submission's heat maps go to ``diff_dir/<its folder name>/`` (its
+    number in the list is put in front where two share a name).
+    """
+    names = [s.resolve().name or str(i) for i, s in enumerate(submissions)]
+    clash = {n for n in names if names.count(n) > 1}
+    dirs = [None if diff_dir is None else diff_dir / (f"{i + 1}-{n}" if n in clash else n) for i, n in enumerate(names)]
+
+    def one(i: int) -> SubmissionResult:
+        sub = grade_submission(submissions[i], references, limits, diff_dir=dirs[i])
+        sub.path = str(submissions[i])
+        if on_done is not None:
+            on_done(sub)
+        return sub
+
+    with ThreadPoolExecutor(max_workers=jobs or default_jobs()) as pool:
+        return list(pool.map(one, range(len(submissions))))

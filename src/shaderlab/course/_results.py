@@ -1,0 +1,158 @@
+"""Grading results: per submission, per technique; JSON and CSV in and out. No GL.
+
+JSON (``shaderlab grade --format json``, and the parts ``--merge`` joins)::
+
+    {"submissions": [{"path": "class/alice",
+                      "results": [{"technique": "phong", "passed": true, "psnr": 48.1, "error": null,
+                                   "status": "pass", "off_share": 0.0, "cause": null, "identical": false,
+                                   "views": [{"view": "phong", "psnr": 48.1, "off_share": 0.0,
+                                              "render": "data:image/png;base64,...", "diff": "..."}]}]}]}
+
+``passed`` is null when the technique could not be graded (``status`` ``error`` or ``timed out``,
+``error`` says why); ``psnr`` is the lowest of the technique's views in dB, null where not known and
+where every view is identical to its reference (``identical`` is then true); ``off_share`` is the
+largest share (0..1) of pixels off in any view; ``cause`` the likely cause of a FAIL, where a known
+mistake matches. CSV has one row per submission and technique with the same fields, no pictures.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+from shaderlab.errors import ShaderlabError
+
+__all__ = ["CSV_FIELDS", "Status", "SubmissionResult", "TechniqueResult", "ViewResult", "read_results", "results_csv",
+           "results_json"]
+
+Status = Literal["pass", "fail", "error", "timed out"]
+_STATUSES: tuple[Status, ...] = ("pass", "fail", "error", "timed out")
+CSV_FIELDS = ("path", "technique", "status", "passed", "psnr", "off_share", "cause", "error")
+
+
+@dataclass
+class ViewResult:
+    """One view of a technique: the figures, and thumbnails (``data:`` PNG URIs) where rendered."""
+
+    view: str
+    psnr: float | None = None  # dB; None where identical or not rendered
+    off_share: float | None = None
+    render: str | None = None
+    diff: str | None = None
+
+
+@dataclass
+class TechniqueResult:
+    technique: str
+    status: Status
+    psnr: float | None = None
+    off_share: float | None = None
+    cause: str | None = None
+    error: str | None = None
+    identical: bool = False
+    views: list[ViewResult] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool | None:
+        return None if self.status in ("error", "timed out") else self.status == "pass"
+
+    def to_json(self) -> dict[str, Any]:
+        data = asdict(self)
+        return {"technique": self.technique, "passed": self.passed, "psnr": self.psnr, "error": self.error,
+                **{k: data[k] for k in ("status", "off_share", "cause", "identical", "views")}}
+
+    @classmethod
+    def from_json(cls, data: Any, where: str) -> TechniqueResult:
+        if not isinstance(data, dict) or not isinstance(data.get("technique"), str):
+            raise ShaderlabError(f"{where}: each result must be an object with a \"technique\" name")
+        status: Status
+        given = data.get("status")
+        if given in _STATUSES:
+            status = given
+        else:  # a JSON from elsewhere with only the four documented keys
+            passed = data.get("passed")
+            status = "pass" if passed is True else "fail" if passed is False else "error"
+        views = [ViewResult(v["view"], _number(v.get("psnr")), _number(v.get("off_share")), _text(v.get("render")),
+                            _text(v.get("diff")))
+                 for v in data.get("views") or [] if isinstance(v, dict) and isinstance(v.get("view"), str)]
+        return cls(data["technique"], status, _number(data.get("psnr")), _number(data.get("off_share")),
+                   _text(data.get("cause")), _text(data.get("error")), bool(data.get("identical")), views)
+
+
+@dataclass
+class SubmissionResult:
+    path: str
+    results: list[TechniqueResult] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.results) and all(r.status == "pass" for r in self.results)
+
+    @property
+    def name(self) -> str:
+        return Path(self.path).name or self.path
+
+    def to_json(self) -> dict[str, Any]:
+        return {"path": self.path, "results": [r.to_json() for r in self.results]}
+
+
+def results_json(submissions: Sequence[SubmissionResult]) -> str:
+    return json.dumps({"submissions": [s.to_json() for s in submissions]}, indent=1, allow_nan=False) + "\n"
+
+
+def results_csv(submissions: Sequence[SubmissionResult]) -> str:
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(CSV_FIELDS)
+    for sub in submissions:
+        for r in sub.results:
+            passed = "" if r.passed is None else str(r.passed).lower()
+            psnr = "inf" if r.identical else "" if r.psnr is None else f"{r.psnr:.2f}"
+            share = "" if r.off_share is None else f"{r.off_share:.5f}"
+            writer.writerow([sub.path, r.technique, r.status, passed, psnr, share, r.cause or "", r.error or ""])
+    return buf.getvalue()
+
+
+def read_results(paths: Iterable[Path]) -> list[SubmissionResult]:
+    """The submissions of several JSON files (``grade --format json`` outputs), in order."""
+    out: list[SubmissionResult] = []
+    for path in paths:
+        try:
+            data = json.loads(Path(path).read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise ShaderlabError(f"--merge {path}: no such file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ShaderlabError(f"--merge {path}: cannot read it: {exc}") from None
+        except json.JSONDecodeError as exc:
+            raise ShaderlabError(f"{path}:{exc.lineno}:{exc.colno}: not JSON: {exc.msg} (give the files "
+                                 "`shaderlab grade ... --format json` wrote)") from None
+        subs = data.get("submissions") if isinstance(data, dict) else None
+        if not isinstance(subs, list):
+            raise ShaderlabError(f"{path}: has no \"submissions\" list; give the files `shaderlab grade ... "
+                                 "--format json -o part.json` wrote")
+        for i, sub in enumerate(subs):
+            where = f"{path}: submissions[{i}]"
+            if not isinstance(sub, dict) or not isinstance(sub.get("path"), str):
+                raise ShaderlabError(f"{where}: must be an object with a \"path\"")
+            results = sub.get("results")
+            if not isinstance(results, list):
+                raise ShaderlabError(f"{where}: needs a \"results\" list")
+            out.append(SubmissionResult(sub["path"], [TechniqueResult.from_json(r, f"{where}.results[{j}]")
+                                                      for j, r in enumerate(results)]))
+    return out
+
+
+def _number(value: Any) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        return None
+    return float(value)
+
+
+def _text(value: Any) -> str | None:
+    return value if isinstance(value, str) else None

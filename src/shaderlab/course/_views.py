@@ -1,0 +1,149 @@
+"""The assignment's scene and the fixed views a submission is graded from. Pure data, no GL.
+
+The scene is the course's: a skybox sphere of radius 20 drawn with culling off (the camera is
+inside it), the demo sphere of radius 1.5 with the brick textures, the light at (-2, 4, 2) and the
+camera at (0, 0, 6). The student's ``phong``, ``skybox`` and ``normal_mapping`` programs are
+registered from ``shaders/NAME.vert`` and ``.frag``; every other built-in program (``fallback``,
+``diffuse``, ``normal``, ``texcoord``, ``tangent``, ``binormal``) stays in the viewer's program
+switcher.
+
+A *view* draws one technique alone, so that each is graded on its own: ``phong`` on the demo sphere
+with the material's colours (no textures), ``skybox`` from the sphere's centre looking at two
+opposite corners of the cube map (between them every face shows), and ``normal_mapping`` with
+``use_normal_mapping`` on and off. A technique passes when each of its views does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from shaderlab.scene import Camera, Scene, UniformValue, parse_scene
+
+__all__ = ["DEMO", "MAX_OFF_SHARE", "OFF_LEVELS", "SKYBOX", "TECHNIQUES", "VIEWS", "View", "exercise_scene_text",
+           "view_scene", "views_of"]
+
+#: The techniques the assignment asks for, in the order they are graded and reported.
+TECHNIQUES: tuple[str, ...] = ("phong", "skybox", "normal_mapping")
+
+#: A pixel is off when a channel differs from the reference by more than this many levels (of 255).
+OFF_LEVELS = 10
+#: A view passes when at most this share of its pixels is off.
+MAX_OFF_SHARE = 0.01
+
+#: The scene's node names.
+SKYBOX = "skybox"
+DEMO = "demo"
+
+
+@dataclass(frozen=True)
+class View:
+    """One graded picture: ``technique`` drawn on ``node`` (every other node hidden), from
+    ``camera``, with the node's textures kept or dropped and ``uniforms`` set on it."""
+
+    name: str
+    technique: str
+    node: str
+    camera: Camera
+    textures: bool = True
+    uniforms: dict[str, UniformValue] = field(default_factory=dict)
+
+    @property
+    def file(self) -> str:
+        """The reference picture's file name in ``references/``."""
+        return f"{self.name}.png"
+
+
+_FRONT = Camera(position=(0.0, 0.0, 6.0), target=(0.0, 0.0, 0.0), fov_y=35.0)
+
+VIEWS: tuple[View, ...] = (
+    View("phong", "phong", DEMO, _FRONT, textures=False),
+    View("skybox_positive", "skybox", SKYBOX, Camera(position=(0.0, 0.0, 0.0), target=(1.0, 1.0, 1.0), fov_y=100.0)),
+    View("skybox_negative", "skybox", SKYBOX, Camera(position=(0.0, 0.0, 0.0), target=(-1.0, -1.0, -1.0), fov_y=100.0)),
+    View("normal_mapping_on", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": True}),
+    View("normal_mapping_off", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": False}),
+)
+
+
+def views_of(technique: str) -> list[View]:
+    """The views that grade ``technique``."""
+    return [v for v in VIEWS if v.technique == technique]
+
+
+def exercise_scene_text(programs: Sequence[str] = TECHNIQUES) -> str:
+    """The assignment's ``scene.toml``, registering ``programs`` from ``shaders/``."""
+    tables = "".join(f'[programs.{p}]\nvertex = "shaders/{p}.vert"\nfragment = "shaders/{p}.frag"\n\n' for p in programs)
+    return _SCENE.format(programs=tables)
+
+
+_SCENE = """\
+# The assignment: Phong shading, a cube-map skybox and normal mapping on the course's scene.
+# Write the three techniques in shaders/ (they replace the built-in programs of the same name);
+# `shaderlab view scene.toml` shows them, `shaderlab grade .` checks them against references/.
+name = "assignment"
+
+[camera]
+position = [0.0, 0.0, 6.0]
+target = [0.0, 0.0, 0.0]
+up = [0.0, 1.0, 0.0]
+fov_y = 45.0
+
+[light]
+position = [-2.0, 4.0, 2.0]
+
+[render]
+size = [1280, 720]
+background = [0.1, 0.1, 0.1]
+
+{programs}[textures.sky]
+cube = "builtin:cubemaps/sky"
+
+[textures.brick_diffuse]
+file = "builtin:textures/brick_diffuse.png"
+
+[textures.brick_specular]
+file = "builtin:textures/brick_specular.png"
+
+[textures.brick_normal]
+file = "builtin:textures/brick_normal.png"
+
+[[nodes]]
+name = "skybox"
+shape = {{ type = "sphere", radius = 20.0, longitude_splits = 100, latitude_splits = 100 }}
+program = "skybox"
+cull = "none"   # the camera is inside the sphere: its front faces point away from it
+textures = {{ cube_map = "sky" }}
+
+[[nodes]]
+name = "demo"
+shape = {{ type = "sphere", radius = 1.5, longitude_splits = 100, latitude_splits = 100 }}
+program = "normal_mapping"   # the viewer's Scene panel switches it to phong, or a debug program
+cull = "back"
+textures = {{ diffuse_texture = "brick_diffuse", specular_texture = "brick_specular", normals_texture = "brick_normal" }}
+material = {{ ambient = [0.1, 0.1, 0.1], diffuse = [0.7, 0.2, 0.4], specular = [1.0, 1.0, 1.0], shininess = 10.0 }}
+uniforms = {{ use_normal_mapping = true }}
+"""
+
+
+def view_scene(folder: Path, view: View, size: tuple[int, int]) -> Scene:
+    """The scene that draws ``view`` with the technique's shaders from ``folder``'s ``shaders/``.
+
+    Loaded confined to ``folder``: the shaders and everything they include must lie inside it (or
+    be shaderlab's library). Only ``view.technique``'s program is registered, so a missing or
+    broken file of another technique does not stop this one. Raises SceneError (a missing file,
+    a path that leaves the folder).
+    """
+    label = folder / f"<grading scene: {view.name}>"
+    scene = parse_scene(exercise_scene_text([view.technique]), label, root=folder, base=folder)
+    for node in scene.all_nodes():
+        node_visible = node.name == view.node
+        node.visible = node_visible
+        if node_visible:
+            node.program = view.technique
+            if not view.textures:
+                node.textures.clear()
+            node.uniforms.update(view.uniforms)
+    scene.camera = view.camera
+    scene.render.size = size
+    return scene

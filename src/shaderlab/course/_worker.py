@@ -1,0 +1,70 @@
+"""The worker process of ``shaderlab grade``: grades one submission, one JSON line per event.
+
+``python -m shaderlab.course._worker FOLDER --references REF [--technique T]... [--diff DIR]
+[--memory-mb N]`` writes to its standard output, one JSON object a line: ``{"event": "ready"}``
+once its GL context is up, ``{"event": "start", "technique": T}`` before each technique and
+``{"event": "result", "result": {...}}`` after it. The parent (:mod:`shaderlab.course._batch`)
+times each technique from its ``start`` and kills the process when one runs too long. Anything
+else the process prints goes to standard error, which the parent keeps for a crash's message.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import IO, Any
+
+
+def _limit_memory(megabytes: int) -> None:
+    import resource
+
+    limit = megabytes * 1024 * 1024
+    try:
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    except (ValueError, OSError) as exc:  # a hard limit below it already: keep that one
+        print(f"shaderlab grade: cannot limit memory to {megabytes} MiB: {exc}", file=sys.stderr)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m shaderlab.course._worker")
+    parser.add_argument("folder", type=Path)
+    parser.add_argument("--references", type=Path, required=True)
+    parser.add_argument("--technique", action="append", default=[])
+    parser.add_argument("--diff", type=Path)
+    parser.add_argument("--memory-mb", type=int)
+    args = parser.parse_args(argv)
+    if args.memory_mb:
+        _limit_memory(args.memory_mb)
+    # The events go out on a copy of standard output; the real one becomes standard error, so
+    # nothing a library prints can break a line of the protocol.
+    events: IO[str] = os.fdopen(os.dup(1), "w", buffering=1, encoding="utf-8")
+    os.dup2(2, 1)
+
+    def emit(event: dict[str, Any]) -> None:
+        events.write(json.dumps(event, allow_nan=False) + "\n")
+        events.flush()
+
+    from shaderlab.course._grade import grade_technique
+    from shaderlab.course._results import TechniqueResult
+    from shaderlab.course._views import TECHNIQUES
+    from shaderlab.gl import create_headless_context
+
+    ctx = create_headless_context()
+    emit({"event": "ready"})
+    for technique in args.technique or TECHNIQUES:
+        emit({"event": "start", "technique": technique})
+        try:
+            result = grade_technique(ctx, args.folder, args.references, technique, diff_dir=args.diff)
+        except MemoryError:
+            result = TechniqueResult(technique, "error", error="ran out of memory (the grader's memory limit)")
+        except Exception as exc:  # noqa: BLE001 - one submission's surprise is that submission's error
+            result = TechniqueResult(technique, "error", error=f"the grader failed: {type(exc).__name__}: {exc}")
+        emit({"event": "result", "result": result.to_json()})
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,394 @@
+"""Course mode: ``init --exercise`` (the starter and its references), ``grade`` (self-check and a
+class in worker processes), the JSON, CSV and HTML reports (the page checked in headless
+Chromium), against a class of fake submissions made here: the reference solution, every known
+mistake, a compile error, an endless loop, a path that leaves its folder and a missing file."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from test_report import browser  # noqa: F401 - the headless Chromium fixture
+
+from shaderlab.cli import main
+from shaderlab.compare import load_rgb
+from shaderlab.course import (
+    MISTAKES,
+    TECHNIQUES,
+    VIEWS,
+    Edit,
+    Mistake,
+    apply_edits,
+    exercise_files,
+    mistakes_of,
+    starter_shader_files,
+    views_of,
+    write_exercise_files,
+)
+from shaderlab.course._html import class_report
+from shaderlab.course._results import SubmissionResult, TechniqueResult, read_results, results_csv, results_json
+from shaderlab.errors import ShaderlabError
+from shaderlab.starter import starter_files
+
+SIZE = "64x48"
+# Per technique; generous for a busy machine, while the endless loop still costs only this long.
+TIMEOUT = "8"
+
+# -- the starter (no GL) ---------------------------------------------------------------------------
+
+
+def test_the_exercise_puts_todo_shaders_where_init_puts_the_solutions():
+    files = exercise_files()
+    solution = {rel for rel in starter_files() if rel.endswith((".vert", ".frag"))}
+    assert {rel for rel in files if rel.endswith((".vert", ".frag"))} == solution
+    for name, text in starter_shader_files().items():
+        assert "TODO" in text, name
+        assert "#include" not in text, f"{name}: the starter must not hand the solution over"
+    scene = files["scene.toml"]
+    assert 'radius = 20.0' in scene and 'cull = "none"' in scene and 'cull = "back"' in scene
+    assert 'name = "demo"' in scene and "position = [-2.0, 4.0, 2.0]" in scene and "position = [0.0, 0.0, 6.0]" in scene
+    for technique in TECHNIQUES:
+        assert f'fragment = "shaders/{technique}.frag"' in scene
+    readme = files["README.md"]
+    assert "shaderlab grade ." in readme and "--diff" in readme
+    assert all(f"references/{v.file}" in readme for v in VIEWS)
+
+
+def test_the_exercise_never_overwrites(tmp_path: Path):
+    folder = tmp_path / "lab"
+    (folder / "shaders").mkdir(parents=True)
+    (folder / "shaders" / "phong.frag").write_text("// my own work\n")
+    result = write_exercise_files(folder)
+    assert folder / "shaders" / "phong.frag" in result.skipped
+    assert (folder / "shaders" / "phong.frag").read_text() == "// my own work\n"
+    assert len(result.written) == len(exercise_files()) - 1
+
+
+def test_every_view_and_every_mistake_fits_the_reference_shaders():
+    assert {v.technique for v in VIEWS} == set(TECHNIQUES)
+    assert {v.uniforms.get("use_normal_mapping") for v in views_of("normal_mapping")} == {True, False}
+    solution = {rel.removeprefix("shaders/"): t for rel, t in starter_files().items() if rel.startswith("shaders/")}
+    keys = [(m.technique, m.key) for m in MISTAKES]
+    assert len(keys) == len(set(keys))
+    for mistake in MISTAKES:
+        if mistake.starter:
+            continue
+        changed = apply_edits(mistake, solution)
+        assert changed != solution, mistake.key
+    broken = Mistake("phong", "x", "x", (Edit("phong.frag", "no such text", ""),))
+    with pytest.raises(ShaderlabError, match="phong.frag has no text 'no such text' to change"):
+        apply_edits(broken, solution)
+
+
+def test_the_course_pure_parts_need_no_gl():
+    import subprocess
+    import sys
+
+    code = ("import sys; sys.modules['moderngl'] = None\n"
+            "from shaderlab.course import exercise_files, view_scene\n"
+            "from shaderlab.course import _batch, _grade, _html, _results\n"
+            "print(len(exercise_files()), _html.class_report([]).startswith('<!DOCTYPE html>'))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == [str(len(exercise_files())), "True"]
+
+
+# -- results and reports (no GL) -------------------------------------------------------------------
+
+
+def _some_results() -> list[SubmissionResult]:
+    return [
+        SubmissionResult("class/alice", [TechniqueResult("phong", "pass", None, 0.0, identical=True),
+                                         TechniqueResult("skybox", "fail", 18.25, 0.5, cause="upside <down>")]),
+        SubmissionResult("class/bob", [TechniqueResult("phong", "timed out", error="timed out: after 8 s")]),
+    ]
+
+
+def test_json_has_the_documented_shape_and_round_trips(tmp_path: Path):
+    text = results_json(_some_results())
+    data = json.loads(text)
+    first = data["submissions"][0]
+    assert first["path"] == "class/alice"
+    assert {k: first["results"][1][k] for k in ("technique", "passed", "psnr", "error")} == {
+        "technique": "skybox", "passed": False, "psnr": 18.25, "error": None}
+    assert data["submissions"][0]["results"][0]["psnr"] is None and data["submissions"][0]["results"][0]["identical"]
+    assert data["submissions"][1]["results"][0]["passed"] is None
+    (tmp_path / "part.json").write_text(text)
+    back = read_results([tmp_path / "part.json"])
+    assert results_json(back) == text
+
+
+def test_csv_has_a_row_per_submission_and_technique():
+    lines = results_csv(_some_results()).splitlines()
+    assert lines[0] == "path,technique,status,passed,psnr,off_share,cause,error"
+    assert lines[1:] == ["class/alice,phong,pass,true,inf,0.00000,,", "class/alice,skybox,fail,false,18.25,0.50000,upside <down>,",
+                         "class/bob,phong,timed out,,,,,timed out: after 8 s"]
+
+
+def test_merge_inputs_that_are_not_reports_name_the_file(tmp_path: Path):
+    (tmp_path / "bad.json").write_text('{"submissions": [\n  {"path": 3}]}')
+    with pytest.raises(ShaderlabError, match=r"bad.json: submissions\[0\]: must be an object with a \"path\""):
+        read_results([tmp_path / "bad.json"])
+    (tmp_path / "broken.json").write_text('{"submissions": [\n  {"path": }')
+    with pytest.raises(ShaderlabError, match=r"broken.json:2:12: not JSON"):
+        read_results([tmp_path / "broken.json"])
+
+
+def test_class_page_is_self_contained_and_escapes_text():
+    page = class_report(_some_results(), title="EDAF80 <lab 3>")
+    assert page.startswith("<!DOCTYPE html>") and "<title>EDAF80 &lt;lab 3&gt;</title>" in page
+    assert "http" not in page and "<link" not in page and "src=\"http" not in page
+    assert "upside &lt;down&gt;" in page and page.count('class="student-row"') == 2
+
+
+def test_shards_and_merge(tmp_path: Path, capsys):
+    # Folders that do not exist are graded (as errors) without a worker: quick, and enough to
+    # see which submissions a shard takes and that the merge joins them in order.
+    refs = tmp_path / "refs"
+    refs.mkdir()
+    for view in VIEWS:
+        (refs / view.file).write_bytes(b"")
+    subs = [str(tmp_path / f"s{i}") for i in range(1, 6)]
+    parts = []
+    for k in (1, 2):
+        parts.append(tmp_path / f"part{k}.json")
+        assert main(["grade", *subs, "--references", str(refs), "--shard", f"{k}/2", "-o", str(parts[-1])]) == 1
+    assert [s["path"] for s in json.loads(parts[0].read_text())["submissions"]] == [subs[0], subs[2], subs[4]]
+    assert [s["path"] for s in json.loads(parts[1].read_text())["submissions"]] == [subs[1], subs[3]]
+    capsys.readouterr()
+    out = tmp_path / "class.csv"
+    assert main(["grade", "--merge", *map(str, parts), "-o", str(out), "-o", str(tmp_path / "class.html")]) == 1
+    rows = out.read_text().splitlines()[1:]
+    assert len(rows) == 5 * len(TECHNIQUES) and all(",error,,,,," in r and "no such folder" in r for r in rows)
+    assert (tmp_path / "class.html").read_text().count('class="student-row"') == 5
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["grade"], "give the submission folder(s) to grade"),
+    (["grade", "a", "b"], "give the teacher's reference pictures with --references REF"),
+    (["grade", "{tmp}"], "no reference pictures: {tmp}/references is not a folder; run shaderlab init DIR --exercise"),
+    (["grade", "{tmp}", "--references", "{tmp}"], "missing reference pictures phong.png, skybox_positive.png"),
+    (["grade", "{tmp}", "-o", "x.txt"], "-o x.txt: give a name ending in .html, .json or .csv"),
+    (["grade", "{tmp}", "--merge", "p.json"], "--merge joins reports: give only the JSON files and -o"),
+])
+def test_usage_errors_exit_2(tmp_path: Path, capsys, argv: list[str], message: str):
+    assert main([a.format(tmp=tmp_path) for a in argv]) == 2
+    assert message.format(tmp=tmp_path) in capsys.readouterr().err
+
+
+def test_bad_flag_values_exit_2(capsys):
+    for argv in (["grade", ".", "--shard", "3/2"], ["grade", ".", "--timeout", "0"], ["grade", ".", "--jobs", "0"]):
+        with pytest.raises(SystemExit) as info:
+            main(argv)
+        assert info.value.code == 2
+    assert "K/N needs 1 <= K <= N" in capsys.readouterr().err
+
+
+# -- a class, graded (GL) --------------------------------------------------------------------------
+
+
+def _solution() -> dict[str, str]:
+    return {rel.removeprefix("shaders/"): t for rel, t in starter_files().items() if rel.startswith("shaders/")}
+
+
+def _submission(root: Path, name: str, shaders: dict[str, str]) -> Path:
+    """A student's folder: what init --exercise wrote, then their shaders saved over the TODOs."""
+    folder = root / name
+    write_exercise_files(folder)
+    for rel, text in shaders.items():
+        path = folder / "shaders" / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return folder
+
+
+# llvmpipe ends any loop after 65535 iterations of a fragment, so an endless loop alone takes only
+# seconds; with eight cube-map lookups an iteration it takes minutes, far past the timeout.
+_ENDLESS = ("vec3 d = normalize(direction);\n\tfloat x = 1.0;\n"
+            "\twhile (x > 0.0) { " + "x = fract(x + texture(cube_map, d * x).r) + 0.5; " * 8 + "}\n"
+            "\tfrag_color = vec4(texture(cube_map, d).rgb * x, 1.0);")
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    """The teacher's references, a class, and one batch over it: (folders by name, JSON, files)."""
+    root = tmp_path_factory.mktemp("course")
+    teacher = root / "teacher"
+    assert main(["init", str(teacher), "--exercise", "--reference-size", SIZE]) == 0
+    subs: dict[str, Path] = {}
+    # The reference solution: init's shaders copied over an exercise folder.
+    good = _submission(root, "good", {})
+    plain = root / "plain"
+    assert main(["init", str(plain)]) == 0
+    shutil.copytree(plain / "shaders", good / "shaders", dirs_exist_ok=True)
+    subs["good"] = good
+    # Every known mistake: submission i makes the i-th mistake of each technique.
+    per = {t: mistakes_of(t) for t in TECHNIQUES}
+    for i in range(max(len(m) for m in per.values())):
+        shaders = _solution()
+        made = [per[t][i] for t in TECHNIQUES if i < len(per[t])]
+        for mistake in made:
+            wrong = starter_shader_files() if mistake.starter else apply_edits(mistake, _solution())
+            for stage in ("vert", "frag"):
+                shaders[f"{mistake.technique}.{stage}"] = wrong[f"{mistake.technique}.{stage}"]
+        subs[f"mistakes{i}"] = _submission(root, f"mistakes{i}", shaders)
+    broken = _solution()
+    broken["phong.frag"] = broken["phong.frag"].replace("vec3 n = normalize(", "vec3 n = normalise(")
+    subs["compile_error"] = _submission(root, "compile_error", broken)
+    endless = _solution()
+    endless["skybox.frag"] = endless["skybox.frag"].replace(
+        "frag_color = vec4(texture(cube_map, normalize(direction)).rgb, 1.0);", _ENDLESS)
+    subs["endless_loop"] = _submission(root, "endless_loop", endless)
+    (root / "secret.glsl").write_text("vec3 secret() { return vec3(1.0); }\n")
+    leaving = _solution()
+    leaving["normal_mapping.frag"] = leaving["normal_mapping.frag"].replace(
+        '#include "shaderlab/lighting.glsl"', '#include "shaderlab/lighting.glsl"\n#include "../../secret.glsl"')
+    subs["leaves_folder"] = _submission(root, "leaves_folder", leaving)
+    missing = _submission(root, "missing_file", _solution())
+    (missing / "shaders" / "skybox.frag").unlink()
+    subs["missing_file"] = missing
+    out = root / "out"
+    status = main(["grade", *map(str, subs.values()), "--references", str(teacher / "references"),
+                   "--timeout", TIMEOUT, "--jobs", "2", "-o", str(out / "class.html"), "-o", str(out / "class.json"),
+                   "-o", str(out / "class.csv"), "--diff", str(out / "diffs")])
+    assert status == 1
+    data = json.loads((out / "class.json").read_text())
+    by_path = {s["path"]: {r["technique"]: r for r in s["results"]} for s in data["submissions"]}
+    results = {name: by_path[str(path)] for name, path in subs.items()}
+    return subs, results, out, teacher, per
+
+
+@pytest.mark.gpu
+def test_every_verdict_of_the_class_is_right(graded):
+    subs, results, out, _, per = graded
+    assert list(results) == list(subs)
+    assert all(r["passed"] is True and r["error"] is None for r in results["good"].values()), results["good"]
+    for i in range(max(len(m) for m in per.values())):
+        got = results[f"mistakes{i}"]
+        for technique in TECHNIQUES:
+            if i < len(per[technique]):
+                mistake = per[technique][i]
+                assert got[technique]["passed"] is False, (technique, mistake.key)
+                assert got[technique]["cause"] == mistake.cause, (technique, mistake.key, got[technique]["cause"])
+                assert got[technique]["psnr"] is not None and got[technique]["off_share"] > 0.01
+            else:
+                assert got[technique]["passed"] is True, (i, technique)
+
+    def only(name: str, technique: str, status: str) -> str:
+        got = results[name]
+        assert got[technique]["status"] == status and got[technique]["passed"] is None, got[technique]
+        assert got[technique]["psnr"] is None
+        for other in TECHNIQUES:
+            if other != technique:
+                assert got[other]["passed"] is True, (name, other, got[other])
+        return got[technique]["error"]
+
+    frag = subs["compile_error"] / "shaders" / "phong.frag"
+    line = frag.read_text().splitlines().index("\tvec3 n = normalise(fs_in.world_normal);") + 1
+    assert f"{frag}:{line}:" in only("compile_error", "phong", "error")
+    assert "timed out: still drawing after 8 s" in only("endless_loop", "skybox", "timed out")
+    error = only("leaves_folder", "normal_mapping", "error")
+    assert '#include "../../secret.glsl"' in error and f"outside the folder {subs['leaves_folder']}" in error
+    error = only("missing_file", "skybox", "error")
+    assert "file 'shaders/skybox.frag' not found" in error
+
+
+@pytest.mark.gpu
+def test_the_batch_ends_within_its_limits(graded):
+    subs, _, out, _, _ = graded
+    # Every worker is gone (the endless loop's was killed with its process group).
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
+        except OSError:
+            continue
+        assert not ("shaderlab.course._worker" in cmdline and str(subs["good"].parent) in cmdline), cmdline
+    # Heat maps went to --diff, one folder per submission, one picture per view.
+    assert sorted(p.name for p in (out / "diffs" / "good").iterdir()) == sorted(v.file for v in VIEWS)
+    heat = load_rgb(out / "diffs" / "mistakes1" / "phong.png")
+    assert heat.shape == (48, 64, 3) and np.any(heat != heat[0, 0])
+    with (out / "class.csv").open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert len(rows) == 1 + len(subs) * len(TECHNIQUES)
+    loop = next(r for r in rows if r[:2] == [str(subs["endless_loop"]), "skybox"])
+    assert loop[2:7] == ["timed out", "", "", "", ""] and loop[7].startswith("timed out: still drawing after 8 s")
+
+
+@pytest.mark.gpu
+def test_self_check_prints_a_verdict_per_technique(tmp_path: Path, capsys):
+    folder = tmp_path / "lab"
+    assert main(["init", str(folder), "--exercise", "--reference-size", "48x36"]) == 0
+    assert "then: shaderlab grade" in capsys.readouterr().out
+    assert main(["grade", str(folder), "--diff", str(tmp_path / "diffs"), "--timeout", TIMEOUT]) == 1
+    out = capsys.readouterr().out.splitlines()
+    cause = "likely cause: the TODOs are not done yet: this is the starter's placeholder"
+    for technique in TECHNIQUES:
+        line = next(ln for ln in out if ln.strip().startswith(technique))
+        assert "FAIL  PSNR " in line and "% of pixels off" in line and cause in line, line
+    assert out[-1] == "0 of 3 techniques pass"
+    assert sorted(p.name for p in (tmp_path / "diffs").iterdir()) == sorted(v.file for v in VIEWS)
+    # init's shaders copied over the exercise: the reference solution, which passes.
+    assert main(["init", str(tmp_path / "plain")]) == 0
+    shutil.copytree(tmp_path / "plain" / "shaders", folder / "shaders", dirs_exist_ok=True)
+    capsys.readouterr()
+    assert main(["grade", str(folder), "--timeout", TIMEOUT]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert [ln.split()[:2] for ln in out[:3]] == [[t, "PASS"] for t in TECHNIQUES]
+    assert "inf dB (identical)" in out[0] and out[-1] == "3 of 3 techniques pass"
+    # init --exercise again: nothing of the student's, and no picture, is overwritten.
+    before = {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+    assert main(["init", str(folder), "--exercise", "--reference-size", "48x36"]) == 0
+    assert "nothing written" in capsys.readouterr().out
+    assert {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()} == before
+
+
+@pytest.mark.gpu
+def test_a_worker_over_its_memory_limit_is_that_submissions_error(tmp_path: Path, capsys):
+    folder = tmp_path / "lab"
+    assert main(["init", str(folder), "--exercise", "--reference-size", "32x24"]) == 0
+    capsys.readouterr()
+    assert main(["grade", str(folder), "--memory", "40", "--format", "json"]) == 1
+    results = json.loads(capsys.readouterr().out)["submissions"][0]["results"]
+    assert [r["technique"] for r in results] == list(TECHNIQUES)
+    for r in results:
+        assert r["passed"] is None, r
+        assert r["error"].startswith("the grader crashed (exit status 1; its memory limit is 40 MiB (--memory)): "), r
+
+
+@pytest.mark.gpu
+def test_the_class_page_in_chromium(graded, browser):  # noqa: F811
+    from selenium.webdriver.common.by import By
+
+    subs, results, out, _, _ = graded
+    browser.get((out / "class.html").as_uri())
+    assert browser.execute_script("return document.readyState") == "complete"
+    heads = [th.text for th in browser.find_elements(By.CSS_SELECTOR, "#class thead th")]
+    assert heads == ["student", "passed", *TECHNIQUES]
+    rows = browser.find_elements(By.CSS_SELECTOR, "tr.student-row")
+    assert [r.get_attribute("data-path") for r in rows] == [str(p) for p in subs.values()]
+    images = browser.find_elements(By.TAG_NAME, "img")
+    graded_views = sum(len(views_of(t)) for r in results.values() for t, v in r.items() if v["status"] in ("pass", "fail"))
+    assert len(images) == 2 * graded_views
+    for img in images:
+        done, width = browser.execute_script("return [arguments[0].complete, arguments[0].naturalWidth]", img)
+        assert done and width == 64, img.get_attribute("alt")
+    good = next(r for r in rows if r.get_attribute("data-path") == str(subs["good"]))
+    assert [c.text.split()[0] for c in good.find_elements(By.CSS_SELECTOR, "td.technique")] == ["PASS"] * 3
+    loop = next(r for r in rows if r.get_attribute("data-path") == str(subs["endless_loop"]))
+    assert "TIMED OUT" in loop.find_element(By.CSS_SELECTOR, 'td[data-technique="skybox"]').text
+    # Sorting: by the number passed (best first), then by name (A to Z), then back.
+    browser.find_element(By.CSS_SELECTOR, "#class thead th:nth-child(2)").click()
+    scores = [int(c.get_attribute("data-sort")) for c in browser.find_elements(By.CSS_SELECTOR, "td.score")]
+    assert scores == sorted(scores, reverse=True) and scores[0] == 3 and scores[-1] == 0
+    browser.find_element(By.CSS_SELECTOR, "#class thead th:nth-child(1)").click()
+    names = [c.get_attribute("data-sort") for c in browser.find_elements(By.CSS_SELECTOR, "td.student")]
+    assert names == sorted(names)
+    browser.find_element(By.CSS_SELECTOR, "#class thead th:nth-child(1)").click()
+    names = [c.get_attribute("data-sort") for c in browser.find_elements(By.CSS_SELECTOR, "td.student")]
+    assert names == sorted(names, reverse=True)
+    browser.save_screenshot(str(out / "class.png"))
