@@ -16,8 +16,9 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from shaderlab._atomic import atomic_file
 from shaderlab.cli._common import add_common_flags, positive_int
-from shaderlab.errors import ShaderlabError, cannot_write
+from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
     from shaderlab.course._results import SubmissionResult, TechniqueResult
@@ -123,11 +124,9 @@ def _finish(subs: list[SubmissionResult], args: argparse.Namespace) -> int:
     writers = {"html": lambda: class_report(subs, title=args.title), "json": lambda: results_json(subs),
                "csv": lambda: results_csv(subs)}
     for out in args.output:
-        try:
-            out.parent.mkdir(parents=True, exist_ok=True)
-            out.write_text(writers[_OUTPUTS[out.suffix.lower()]](), encoding="utf-8")
-        except (OSError, ValueError) as exc:
-            raise cannot_write(out, exc) from None
+        text = writers[_OUTPUTS[out.suffix.lower()]]()
+        with atomic_file(out, "w", encoding="utf-8", newline="\n") as fh:  # whole, or the earlier file stays
+            fh.write(text)
     if args.format == "json":
         sys.stdout.write(results_json(subs))
     elif args.format == "csv":
