@@ -272,3 +272,55 @@ def test_a_lone_es_shader_gets_an_es_partner(tmp_path: Path, capsys: pytest.Capt
     lone.write_text("#version 300 es\nprecision mediump float;\nout vec4 c;\nvoid main() { c = vec4(x); }\n")
     assert main(["check", str(lone)]) == 1
     assert f"{lone}:4:" in capsys.readouterr().out
+
+
+# -- shader files by their common names ---------------------------------------------------------
+
+_PAIR_VERT = "#version 410\nin vec3 aPos;\nout vec3 shade;\nvoid main() { shade = aPos; gl_Position = vec4(aPos, 1.0); }\n"
+_PAIR_FRAG = "#version 410\nin vec3 shade;\nout vec4 c;\nvoid main() { c = vec4(shade, 1.0); }\n"
+
+
+@pytest.mark.parametrize("vertex, fragment", [
+    ("a.vs", "a.fs"), ("a.vsh", "a.fsh"), ("a.vertexshader", "a.fragmentshader"), ("a.vert.glsl", "a.frag.glsl"),
+    ("a_vs.glsl", "a_fs.glsl"), ("SimpleVertexShader.vertexshader", "SimpleFragmentShader.fragmentshader"),
+    ("basic.glsl", "basic_colour.glsl"),  # plain .glsl, told by contents: writes gl_Position or not
+])
+def test_check_dir_pairs_common_file_names(tmp_path: Path, vertex: str, fragment: str) -> None:
+    (tmp_path / vertex).write_text(_PAIR_VERT)
+    # A mismatched interface is reported only when the two are linked as one program.
+    (tmp_path / fragment).write_text(_PAIR_FRAG.replace("shade", "shde"))
+    (tmp_path / "lighting.glsl").write_text("vec3 lambert(vec3 n, vec3 l) { return vec3(max(dot(n, l), 0.0)); }\n")
+    result = run_check(".", "--format", "json", cwd=tmp_path)
+    data = json.loads(result.stdout)
+    programs = {row["program"] for row in data["diagnostics"]}
+    assert len(programs) == 1, (programs, result.stderr)  # one program: the include file is no stage
+    assert any("shde" in row["message"] for row in data["diagnostics"]), data
+    single = run_check(vertex, "--format", "json", cwd=tmp_path)  # a file finds its partner by name
+    assert any("shde" in row["message"] for row in json.loads(single.stdout)["diagnostics"])
+
+
+def test_an_include_file_is_not_a_stage(tmp_path: Path) -> None:
+    (tmp_path / "lighting.glsl").write_text("vec3 lambert(vec3 n, vec3 l) { return vec3(max(dot(n, l), 0.0)); }\n")
+    result = run_check("lighting.glsl", cwd=tmp_path)
+    assert result.returncode == 2 and "an include file has no stage of its own" in result.stderr
+
+
+def test_every_suggested_uniform_fix_is_toml_that_loads(tmp_path: Path) -> None:
+    """The fix a warning suggests, pasted into the node, loads and silences the warning."""
+    from shaderlab.scene import load_scene
+
+    (tmp_path / "m.vert").write_text(_PAIR_VERT)
+    (tmp_path / "m.frag").write_text(
+        "#version 410\nstruct S { float k; };\nuniform S s;\nuniform vec3 tint;\nuniform mat3 warp;\nuniform int steps;\n"
+        "uniform bool on;\nuniform vec2 offsets[3];\nin vec3 shade;\nout vec4 c;\n"
+        "void main() { c = vec4(warp * shade * tint * s.k + vec3(offsets[2], float(steps)) * float(on), 1.0); }\n")
+    scene = tmp_path / "scene.toml"
+    scene.write_text('[programs.m]\nvertex = "m.vert"\nfragment = "m.frag"\n'
+                     '[[nodes]]\nname = "a"\nshape = { type = "quad" }\nprogram = "m"\n')
+    first = run_check("scene.toml", cwd=tmp_path)
+    fixes = [m.split("uniforms = { ", 1)[1].split(" })", 1)[0] for m in first.stdout.splitlines() if "uniforms = {" in m]
+    assert len(fixes) == 6, first.stdout
+    scene.write_text(scene.read_text() + "uniforms = { " + ", ".join(fixes) + " }\n")
+    load_scene(scene)  # loads
+    again = run_check("scene.toml", cwd=tmp_path)
+    assert (again.returncode, again.stdout) == (0, "checked 1 program: 0 errors, 0 warnings\n"), again.stdout

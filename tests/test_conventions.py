@@ -421,7 +421,9 @@ def test_std140_block_is_filled_from_the_table_and_the_scene(tmp_path: Path, ctx
     scene = _scene(tmp_path, "b.vert", "b.frag",
                    "uniforms = { tint = [0.5, 0.25, 0.0], gain = 0.8, steps = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.6]] }")
     pixels, warnings = _render(scene)
-    assert warnings == []
+    # A member nothing sets is a warning at the block, with a fix that loads.
+    assert len(warnings) == 1 and f"{tmp_path / 'b.frag'}:2: warning: program 'mine': uniform block 'Look' member " \
+        "'pad' (vec2) is never set" in warnings[0] and "uniforms = { pad = [0.0, 0.0] }" in warnings[0], warnings
     _, inside, closest = _expected()
     centre = pixels[closest < 0.9]
     np.testing.assert_array_equal(np.unique(centre, axis=0), [[102, 51, 153]])  # (0.4, 0.2, 0.6) of 255
@@ -469,3 +471,26 @@ def test_struct_member_by_set_on_the_command_line(tmp_path: Path) -> None:
     assert run.returncode == 0, run.stderr
     pixels = np.asarray(Image.open(out).convert("RGB"))
     assert tuple(pixels[SIZE[1] // 2, SIZE[0] // 2]) == (0, 255, 0)
+
+
+def test_shared_blocks_and_instance_names(tmp_path: Path, ctx) -> None:
+    """A block with no layout qualifier is ``shared``: laid out as std140 once the driver's size
+    agrees; its members are set through the instance name (``light.position``) and by the node."""
+    _write(tmp_path, "c.vert", """
+        #version 410
+        layout(location = 0) in vec3 aPos;
+        uniform Camera { mat4 projection; mat4 view; } cam;
+        uniform mat4 model;
+        void main() { gl_Position = cam.projection * cam.view * model * vec4(aPos, 1.0); }
+        """)
+    _write(tmp_path, "c.frag", """
+        #version 410
+        uniform LightBlock { vec3 position; vec3 colour; float gain; } light;
+        out vec4 c;
+        void main() { c = vec4(light.colour * light.gain + 0.0 * light.position, 1.0); }
+        """)
+    pixels, warnings = _render(_scene(tmp_path, "c.vert", "c.frag", 'uniforms = { "light.colour" = [1.0, 0.5, 0.0], '
+                                                                    '"LightBlock.gain" = 0.4 }'))
+    assert warnings == []
+    _, inside, closest = _expected()
+    np.testing.assert_array_equal(np.unique(pixels[closest < 0.9], axis=0), [[102, 51, 0]])

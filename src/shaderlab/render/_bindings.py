@@ -33,6 +33,7 @@ class BlockBinding:
     semantics: list[tuple[BlockMember, str]] = field(default_factory=list)
     # Names a node's ``uniforms`` may set a member by: "member", "instance.member", "Block.member".
     names: dict[str, BlockMember] = field(default_factory=dict)
+    where: str = ""  # "file:line" of the declaration
 
 
 @dataclass
@@ -101,12 +102,15 @@ def _bind_blocks(ctx: moderngl.Context, prog: Program, out: ProgramBindings) -> 
             out.problems.append(f"uniform block '{name}' stays zero: {layout.problem}")
             out.blocks.append(BlockBinding(name, binding, layout, ctx.buffer(reserve=max(size, 16))))
             continue
-        bound = BlockBinding(name, binding, layout, ctx.buffer(reserve=max(size, 16)))
+        bound = BlockBinding(name, binding, layout, ctx.buffer(reserve=max(size, 16)), where=found.where)
         for member in layout.members:
             qualified = f"{layout.instance}.{member.name}" if layout.instance else member.name
             bound.names[qualified] = member
+            bound.names.setdefault(member.name, member)
             bound.names[f"{name}.{member.name}"] = member
-            row = uniform_convention(qualified)
+            # The instance name may be part of the convention (light.position) or only a handle
+            # (cam.projection means projection).
+            row = uniform_convention(qualified) or uniform_convention(member.name)
             if row is not None and member.count == 1 and member.type in row.types:
                 bound.semantics.append((member, row.semantic))
         out.blocks.append(bound)

@@ -15,7 +15,7 @@ import numpy as np
 from shaderlab.gl import Program
 from shaderlab.render._bindings import ProgramBindings
 from shaderlab.scene import Camera, Node, Scene
-from shaderlab.shaders import UniformSetters, check_uniforms, declarations
+from shaderlab.shaders import UniformSetters, check_uniforms, declarations, toml_example
 
 __all__ = ["blank_frame_message", "no_pixels_message", "program_warnings"]
 
@@ -28,7 +28,7 @@ def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterato
     if prog.sources is None:
         return
     nodes = [n for n in scene.all_nodes() if n.program == prog.name and n.visible]
-    names = ", ".join(f"'{n.name}'" for n in nodes) or "none"
+    names = names_shown = ", ".join(f"'{n.name}'" for n in nodes) or "none"
     textures: dict[str, str] = {}
     set_names: set[str] = set()
     for node in nodes:
@@ -49,6 +49,20 @@ def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterato
                    f"(0, 0, 0, 1): its name names no mesh array and it has no layout(location = N) with N in 0-4 "
                    f"({_SLOTS}); rename it (aPos, aNormal, aTexCoords, aTangent, aBitangent) or give it a location "
                    f"[nodes {names}]")
+    for block in b.blocks:
+        filled = {id(member) for member, _ in block.semantics}
+        by_member: dict[int, list[str]] = {}
+        for name, member in block.names.items():
+            by_member.setdefault(id(member), []).append(name)
+        for member in block.layout.members:
+            names = by_member.get(id(member), [member.name])
+            if id(member) in filled or any(n in set_names for n in names):
+                continue
+            size = f"{member.type}[{member.count}]" if member.count > 1 else member.type
+            yield (f"{block.where}: warning: program '{prog.name}': uniform block '{block.name}' member "
+                   f"'{names[0]}' ({size}) is never set, so it stays 0: name it as shaderlab's conventions do or "
+                   f"give it a value in the scene (uniforms = {{ {toml_example(names[0], size)} }}) "
+                   f"[nodes {names_shown}]")
     for problem in b.problems:
         yield f"{prog.vertex_path}: warning: program '{prog.name}': {problem} [nodes {names}]"
 

@@ -48,7 +48,7 @@ from shaderlab.shaders._source import (
     stage_from_text,
 )
 from shaderlab.shaders._std140 import BlockLayout, BlockMember, std140_layout
-from shaderlab.shaders._uniform_check import UniformSetters, check_uniforms
+from shaderlab.shaders._uniform_check import UniformSetters, check_uniforms, toml_example
 
 __all__ = [
     "BlockLayout",
@@ -81,5 +81,6 @@ __all__ = [
     "split_shader_name",
     "stage_for_path",
     "stage_from_text",
+    "toml_example",
     "std140_layout",
 ]
