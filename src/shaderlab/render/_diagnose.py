@@ -28,7 +28,7 @@ def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterato
     if prog.sources is None:
         return
     nodes = [n for n in scene.all_nodes() if n.program == prog.name and n.visible]
-    names = names_shown = ", ".join(f"'{n.name}'" for n in nodes) or "none"
+    names = ", ".join(f"'{n.name}'" for n in nodes) or "none"
     textures: dict[str, str] = {}
     set_names: set[str] = set()
     for node in nodes:
@@ -55,14 +55,14 @@ def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterato
         for name, member in block.names.items():
             by_member.setdefault(id(member), []).append(name)
         for member in block.layout.members:
-            names = by_member.get(id(member), [member.name])
-            if id(member) in filled or any(n in set_names for n in names):
+            spellings = by_member.get(id(member), [member.name])
+            if id(member) in filled or any(n in set_names for n in spellings):
                 continue
             size = f"{member.type}[{member.count}]" if member.count > 1 else member.type
             yield (f"{block.where}: warning: program '{prog.name}': uniform block '{block.name}' member "
-                   f"'{names[0]}' ({size}) is never set, so it stays 0: name it as shaderlab's conventions do or "
-                   f"give it a value in the scene (uniforms = {{ {toml_example(names[0], size)} }}) "
-                   f"[nodes {names_shown}]")
+                   f"'{spellings[0]}' ({size}) is never set, so it stays 0: name it as shaderlab's conventions do or "
+                   f"give it a value in the scene (uniforms = {{ {toml_example(spellings[0], size)} }}) "
+                   f"[nodes {names}]")
     for problem in b.problems:
         yield f"{prog.vertex_path}: warning: program '{prog.name}': {problem} [nodes {names}]"
 
