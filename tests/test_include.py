@@ -372,7 +372,8 @@ print(prog.format_warnings())
 
 @pytest.mark.gpu
 def test_warnings_through_glx_in_a_window(display, tmp_path: Path) -> None:
-    """A window's context is GLX here, not EGL: the info logs come through glXGetProcAddress."""
+    """A window's context is GLX here, not EGL: the info logs come through that context's own
+    loader (the portable route: the same code fetches through WGL or CGL elsewhere)."""
     import subprocess
     import sys
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import ctypes
 import logging
 import os
+import sys
 import time
 from dataclasses import dataclass, field
 
@@ -18,7 +19,7 @@ import glfw  # isort: skip
 
 from shaderlab.errors import ShaderlabError
 
-__all__ = ["Window", "WindowEvents"]
+__all__ = ["Window", "WindowEvents", "is_command"]
 
 log = logging.getLogger(__name__)
 
@@ -34,6 +35,13 @@ def _init_glfw() -> bool:
         if glfw.init():
             return True
     return False
+
+
+def is_command(mods: int, platform: str | None = None) -> bool:
+    """Whether glfw modifier bits ``mods`` hold the shortcut key: Ctrl everywhere, and on macOS also
+    Cmd (glfw's SUPER), so Ctrl+S and Cmd+S both save there."""
+    wanted = glfw.MOD_CONTROL | (glfw.MOD_SUPER if (platform or sys.platform) == "darwin" else 0)
+    return bool(mods & wanted)
 
 
 @dataclass

@@ -1,45 +1,99 @@
-"""Creating OpenGL contexts: headless through EGL, with errors that say what to install."""
+"""Creating OpenGL contexts: headless, chosen per platform in one place, with errors that say
+what to install there.
+
+Linux uses EGL (no X server needed; Mesa's llvmpipe where there is no GPU). macOS and Windows use
+moderngl's platform standalone context (CGL, WGL). ``SHADERLAB_GL_BACKEND`` overrides the choice:
+``egl``, or ``native`` for the platform's own (GLX on Linux, which needs a display).
+"""
 
 from __future__ import annotations
 
 import logging
+import os
+import sys
+from collections.abc import Mapping
 
 import moderngl
 
 from shaderlab.errors import ContextError
 
-__all__ = ["GL_TEXTURE_CUBE_MAP_SEAMLESS", "create_headless_context", "describe_context"]
+__all__ = ["BACKEND_ENV", "GL_TEXTURE_CUBE_MAP_SEAMLESS", "create_headless_context", "describe_context",
+           "headless_backend", "install_hint"]
 
 log = logging.getLogger(__name__)
 
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
-
-_INSTALL_HINT = (
-    "On Debian or Ubuntu, install Mesa's EGL and its software rasterizer: "
-    "apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri. "
-    "Elsewhere, install your GPU driver's EGL library (libEGL) with OpenGL 4.1 support."
-)
+BACKEND_ENV = "SHADERLAB_GL_BACKEND"
+_BACKENDS = ("egl", "native")
 
 
-def create_headless_context(require: int = 410) -> moderngl.Context:
-    """A standalone OpenGL context with no window and no X server (EGL), of at least ``require``
-    (410 = OpenGL 4.1 core). Raises ContextError naming what to install when none can be made."""
+def _platform_name(platform: str) -> str:
+    if platform.startswith("win"):
+        return "windows"
+    if platform == "darwin":
+        return "macos"
+    return "linux"
+
+
+def headless_backend(platform: str | None = None, environ: Mapping[str, str] | None = None) -> str:
+    """``"egl"`` or ``"native"`` (moderngl's standalone context of the platform): EGL on Linux and
+    other Unixes, native on macOS and Windows, unless SHADERLAB_GL_BACKEND says otherwise."""
+    env = os.environ if environ is None else environ
+    chosen = env.get(BACKEND_ENV, "").strip().lower()
+    if chosen:
+        if chosen not in _BACKENDS:
+            raise ContextError(f"{BACKEND_ENV}={env[BACKEND_ENV]!r} is not a headless backend; "
+                               f"use one of: {', '.join(_BACKENDS)} (or unset it for the platform's default)")
+        return chosen
+    return "egl" if _platform_name(platform or sys.platform) == "linux" else "native"
+
+
+def install_hint(backend: str, platform: str | None = None) -> str:
+    """What to install (or check) for a headless context of ``backend`` on ``platform``."""
+    name = _platform_name(platform or sys.platform)
+    if name == "macos":
+        return ("macOS has OpenGL 4.1 built in (CGL); a context that cannot be made usually means no "
+                "graphics session (a login over ssh without a GUI); run from a logged-in desktop session.")
+    if name == "windows":
+        return ("Install your GPU vendor's driver with OpenGL 4.1 or newer (Windows' own Basic Display "
+                "Adapter offers only OpenGL 1.1); in a virtual machine without a GPU, Mesa's llvmpipe "
+                "build for Windows (its opengl32.dll beside python.exe) provides OpenGL 4.5.")
+    if backend == "native":
+        return ("The native Linux context is GLX and needs a display (DISPLAY set; Xvfb works): "
+                f"apt-get install -y libgl1-mesa-dri libglx-mesa0, or unset {BACKEND_ENV} to use EGL.")
+    return ("On Debian or Ubuntu, install Mesa's EGL and its software rasterizer: "
+            "apt-get install -y libegl1 libegl-mesa0 libgl1-mesa-dri (Fedora: dnf install mesa-libEGL "
+            "mesa-dri-drivers). Elsewhere, install your GPU driver's EGL library (libEGL) with OpenGL 4.1.")
+
+
+def create_headless_context(require: int = 410, backend: str | None = None) -> moderngl.Context:
+    """A standalone OpenGL context with no window, of at least ``require`` (410 = OpenGL 4.1 core),
+    through :func:`headless_backend` unless ``backend`` is given. Raises ContextError naming what
+    to install on this platform when none can be made."""
+    chosen = headless_backend() if backend is None else backend
+    if chosen not in _BACKENDS:
+        raise ContextError(f"backend {chosen!r}: use one of {', '.join(_BACKENDS)}")
+    label = "EGL" if chosen == "egl" else {"linux": "GLX", "macos": "CGL", "windows": "WGL"}[_platform_name(sys.platform)]
+    wanted = f"{require // 100}.{require % 100 // 10}"
     try:
-        ctx = moderngl.create_context(standalone=True, backend="egl", require=require)  # type: ignore[arg-type]
+        if chosen == "egl":
+            ctx = moderngl.create_context(standalone=True, backend="egl", require=require)  # type: ignore[arg-type]
+        else:
+            ctx = moderngl.create_context(standalone=True, require=require)
     except Exception as exc:  # glcontext raises plain Exception subclasses with the loader's reason
         raise ContextError(
-            f"cannot create a headless OpenGL {require // 100}.{require % 100 // 10} context through EGL: "
-            f"{str(exc).strip() or type(exc).__name__}. {_INSTALL_HINT}"
+            f"cannot create a headless OpenGL {wanted} context through {label}: "
+            f"{str(exc).strip() or type(exc).__name__}. {install_hint(chosen)}"
         ) from exc
     if ctx.version_code < require:
         version = ctx.version_code
         ctx.release()
         raise ContextError(
-            f"the EGL driver offers OpenGL {version // 100}.{version % 100 // 10}, shaderlab needs "
-            f"{require // 100}.{require % 100 // 10} or newer. {_INSTALL_HINT}"
+            f"the {label} driver offers OpenGL {version // 100}.{version % 100 // 10}, shaderlab needs "
+            f"{wanted} or newer. {install_hint(chosen)}"
         )
     ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
-    log.debug("headless context: %s", describe_context(ctx))
+    log.debug("headless context (%s): %s", label, describe_context(ctx))
     return ctx
 
 

@@ -9,24 +9,23 @@ every object deleted again. No binding is changed (no glUseProgram), so moderngl
 untouched. Each text gets a comment with a fresh nonce at its end: Mesa's shader cache would
 otherwise find the text moderngl just compiled, skip the compile and leave the log empty.
 
-Entry points come from ``eglGetProcAddress`` when an EGL context is current (the headless
-context), else ``glXGetProcAddressARB`` when a GLX one is (a window on X11). Only libraries the
-process has already loaded are asked, so nothing new is pulled in next to the window system in
-use. Whatever fails (no such library, no current context, a missing entry point) gives None:
-the logs are then unknown, and the caller shows no warnings rather than crashing.
+Entry points come from the context's own loader, the one moderngl made it with (glcontext:
+eglGetProcAddress for EGL, glXGetProcAddress for a GLX window, wglGetProcAddress on Windows, dlsym
+on macOS), so the same code runs on every platform and window system with nothing hand-bound to
+one of them. Whatever fails (a context without a loader, a missing entry point) gives None: the
+logs are then unknown, and the caller shows no warnings rather than crashing.
 """
 
 from __future__ import annotations
 
 import ctypes
 import logging
-import os
 import uuid
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["BuildLogs", "build_logs"]
+__all__ = ["BuildLogs", "build_logs", "context_loader"]
 
 log = logging.getLogger(__name__)
 
@@ -66,44 +65,21 @@ class BuildLogs:
     ok: bool
 
 
-def _already_loaded(names: Sequence[str]) -> ctypes.CDLL | None:
-    noload = getattr(os, "RTLD_NOLOAD", None)
-    if noload is None:
+def context_loader(ctx: Any) -> Callable[[bytes], int | None] | None:
+    """``name -> address`` of GL functions for ``ctx`` (a moderngl.Context), through the loader
+    moderngl made the context with; None when it has none."""
+    # glcontext's backends (standalone contexts) and moderngl's DefaultLoader (a window's context,
+    # detected) both have load_opengl_function; older glcontext backends only load.
+    backend = getattr(getattr(ctx, "mglo", None), "_context", None)
+    load = getattr(backend, "load_opengl_function", None) or getattr(backend, "load", None)
+    if load is None:
         return None
-    for name in names:
-        try:
-            return ctypes.CDLL(name, mode=noload | os.RTLD_LAZY)
-        except OSError:
-            continue
-    return None
 
+    def find(name: bytes) -> int | None:
+        address = load(name.decode())
+        return int(address) if address else None
 
-def _egl_loader() -> Callable[[bytes], int | None] | None:
-    egl = _already_loaded(("libEGL.so.1", "libEGL.so"))
-    if egl is None:
-        return None
-    egl.eglGetCurrentContext.restype = _p
-    egl.eglGetCurrentContext.argtypes = []
-    if not egl.eglGetCurrentContext():
-        return None
-    get = egl.eglGetProcAddress
-    get.restype = _p
-    get.argtypes = [ctypes.c_char_p]
-    return lambda name: get(name)
-
-
-def _glx_loader() -> Callable[[bytes], int | None] | None:
-    gl = _already_loaded(("libGL.so.1", "libGL.so"))
-    if gl is None:
-        return None
-    gl.glXGetCurrentContext.restype = _p
-    gl.glXGetCurrentContext.argtypes = []
-    if not gl.glXGetCurrentContext():
-        return None
-    get = getattr(gl, "glXGetProcAddressARB", None) or gl.glXGetProcAddress
-    get.restype = _p
-    get.argtypes = [ctypes.c_char_p]
-    return lambda name: get(name)
+    return find
 
 
 class _GL:
@@ -120,15 +96,15 @@ class _GL:
         raise AttributeError(name)
 
 
-def _current_gl() -> _GL | None:
-    for make in (_egl_loader, _glx_loader):
-        try:
-            loader = make()
-            if loader is not None:
-                return _GL(loader)
-        except (OSError, AttributeError, LookupError) as exc:
-            log.debug("GL entry points through %s unavailable: %s", make.__name__, exc)
-    return None
+def _gl_for(ctx: Any) -> _GL | None:
+    loader = context_loader(ctx)
+    if loader is None:
+        return None
+    try:
+        return _GL(loader)
+    except (OSError, AttributeError, LookupError, TypeError) as exc:
+        log.debug("GL entry points through the context's loader unavailable: %s", exc)
+        return None
 
 
 def _info_log(gl: _GL, get_iv: Any, get_log: Any, handle: int) -> str:
@@ -142,10 +118,10 @@ def _info_log(gl: _GL, get_iv: Any, get_log: Any, handle: int) -> str:
     return buffer.raw[: written.value].decode("utf-8", "replace")
 
 
-def build_logs(stages: Sequence[tuple[str, str]]) -> BuildLogs | None:
-    """Compile ``(stage, text)`` pairs and link them on the current context; None if GL entry
-    points cannot be had (then nothing is known about warnings)."""
-    gl = _current_gl()
+def build_logs(ctx: Any, stages: Sequence[tuple[str, str]]) -> BuildLogs | None:
+    """Compile ``(stage, text)`` pairs and link them on ``ctx`` (a moderngl.Context, current);
+    None if GL entry points cannot be had (then nothing is known about warnings)."""
+    gl = _gl_for(ctx)
     if gl is None:
         return None
     nonce = f"\n// shaderlab info log {uuid.uuid4().hex}\n"

@@ -226,7 +226,7 @@ class Program:
     def _warnings(self, vs: ShaderSource, fs: ShaderSource) -> list[Diagnostic]:
         """The driver's messages about a successful build, and the interface findings."""
         found: list[Diagnostic] = []
-        logs = build_logs([("vertex", _for_driver(vs.text)), ("fragment", _for_driver(fs.text))])
+        logs = build_logs(self.ctx, [("vertex", _for_driver(vs.text)), ("fragment", _for_driver(fs.text))])
         if logs is not None:
             for source in (vs, fs):
                 found += parse_log(logs.stages.get(source.stage, ""), source)

@@ -38,6 +38,7 @@ from shaderlab.scene._model import (
     ShapeSpec,
     TextureSpec,
 )
+from shaderlab.scene._paths import scene_path
 from shaderlab.scene._text import _did_you_mean, _Locator, _show, _toml_key, _vec, uniform_entries
 from shaderlab.scene._validate import validate_scene
 from shaderlab.shaders import define_text, stage_for_path
@@ -385,7 +386,10 @@ class _Parser:
                 return resolve_builtin(value)
             except AssetError as exc:
                 raise self.fail(line, where, str(exc)) from None
-        rel = Path(value).expanduser()
+        try:
+            rel = scene_path(value)  # "\\" separates folders on every system; C:\... only on Windows
+        except ValueError as exc:
+            raise self.fail(line, where, str(exc)) from None
         candidates = [rel] if rel.is_absolute() else [self.base / rel, *(d / rel for d in self.shader_dirs)]
         if not rel.is_absolute() and self.root is None:
             candidates.append(glsl_dir() / rel if shaders else _builtin_data_path(rel))
