@@ -33,6 +33,7 @@ __all__ = [
     "conventions_table",
     "renderer_uniforms",
     "uniform_convention",
+    "varying_meaning",
 ]
 
 
@@ -287,3 +288,37 @@ def conventions_table() -> str:
         names = ", ".join(f"`{r.name}`" for r in rows)
         lines.append(f"| {semantic.meaning} | {' or '.join(types)} | {names} |")
     return "\n".join(lines)
+
+
+# -- what a vertex output holds, by its name --------------------------------------------------------
+
+# Mesh array location -> what a vertex output of that name holds (a lone fragment shader's inputs
+# are fed by a vertex shader written for it).
+_VARYING_KINDS = ("position", "normal", "texcoord", "tangent", "binormal")
+VARYING_COLOURS = frozenset({"color", "colour", "col", "color0", "vertexcolor", "vertexcolour"})
+# Name parts that say where a value goes or which space it is in.
+_VARYING_PREFIXES = frozenset({"v", "vs", "fs", "frag", "fragment", "out", "in", "o", "f", "pass", "var",
+                               "interp", "vertex", "vert", "a", "i"})
+_SPACES = {"world": "world", "worldspace": "world", "ws": "world", "w": "world", "wor": "world",
+           "view": "view", "viewspace": "view", "eye": "view", "eyespace": "view", "camera": "view",
+           "cameraspace": "view", "cam": "view", "es": "view", "cs": "view",
+           "model": "model", "modelspace": "model", "object": "model", "objectspace": "model", "local": "model",
+           "os": "model", "ms": "model"}
+
+
+def varying_meaning(name: str) -> tuple[str, str] | None:
+    """What a vertex output called ``name`` holds and in which space: (``position``, ``normal``,
+    ``texcoord``, ``tangent``, ``binormal`` or ``colour``; ``world``, ``view`` or ``model``), or
+    None when the name says nothing. ``v_normal`` -> (normal, world), ``FragPos`` -> (position,
+    world), ``vUv`` -> (texcoord, world), ``position_eye`` -> (position, view), ``v_color`` -> colour."""
+    parts = [p.lower() for chunk in name.split("_") for p in _PARTS.findall(chunk)]
+    space = "world"
+    while len(parts) > 1 and (parts[0] in _VARYING_PREFIXES or parts[0] in _SPACES):
+        space = _SPACES.get(parts.pop(0), space)
+    while len(parts) > 1 and parts[-1] in _SPACES:
+        space = _SPACES[parts.pop()]
+    word = "".join(parts)
+    if word in VARYING_COLOURS:
+        return ("colour", space)
+    location = ATTRIBUTE_NAMES.get(word)
+    return None if location is None else (_VARYING_KINDS[location], space)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.cli._common import add_common_flags, shader_dir
+from shaderlab.cli._common import add_common_flags, include_dir, shader_dir
 from shaderlab.errors import ShaderError, ShaderlabError
 
 if TYPE_CHECKING:
@@ -55,6 +55,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="insert #define NAME VALUE after #version in every stage (NAME alone: 1; repeatable)")
     check.add_argument("--shader-dir", action="append", default=[], type=shader_dir, metavar="DIR",
                        help="also look for shader files and #include files here (repeatable)")
+    check.add_argument("-I", dest="include_dirs", action="append", default=[], type=include_dir, metavar="DIR",
+                       help="also look for #include files here (repeatable)")
     check.add_argument("--werror", action="store_true", help="exit with status 1 on warnings too")
     check.add_argument("--strict", action="store_true",
                        help="also compile each stage with glslangValidator, the Khronos reference compiler")
@@ -84,10 +86,12 @@ class _Job:
     defines: dict[str, str]
     setters: UniformSetters
     alone: str | None = None  # the stage checked on its own, linked with a stub
+    style: str = ""  # a file written for Shadertoy or The Book of Shaders (see shaders._styles)
+    vertex_mode: str = ""  # a vertex shader written for a lone fragment file
 
     def key(self) -> tuple[object, ...]:
         return (self.vertex.resolve(), self.fragment.resolve(), self.include_dirs,
-                tuple(sorted(self.defines.items())), self.alone)
+                tuple(sorted(self.defines.items())), self.alone, self.style, self.vertex_mode)
 
 
 @dataclass
@@ -175,8 +179,39 @@ def _files_job(files: dict[str, Path], run: _Run, shown: str) -> _Job:
     es = alone is not None and _is_es(files[alone])
     vertex = files.get("vertex", stub / ("stub_es.vert" if es else "stub.vert"))
     fragment = files.get("fragment", stub / ("stub_es.frag" if es else "stub.frag"))
-    return _Job(shown, vertex, fragment, tuple(Path(d) for d in run.args.shader_dir), dict(run.args.defines),
-                UniformSetters(program=shown), alone)
+    return _Job(shown, vertex, fragment, _include_dirs(run), dict(run.args.defines), UniformSetters(program=shown), alone)
+
+
+def _include_dirs(run: _Run) -> tuple[Path, ...]:
+    return tuple(Path(d) for d in [*run.args.include_dirs, *run.args.shader_dir])
+
+
+def _single_file_job(path: Path, run: _Run, *, shadertoy_only: bool = False) -> _Job | None:
+    """A lone fragment file checked as ``shaderlab render FILE`` draws it: a Shadertoy or Book of
+    Shaders file wrapped, a 2D or surface shader with the vertex shader written for it. None when
+    that vertex shader cannot feed its inputs (it is then checked alone, with a stub partner)."""
+    from shaderlab.scene._single import NODE, single_file_scene
+    from shaderlab.shaders import UniformSetters, declarations, load_source
+    from shaderlab.shaders._styles import default_vertex
+
+    try:
+        scene, found = single_file_scene([path], defines=run.args.defines, include_dirs=_include_dirs(run))
+        spec = scene.programs[next(iter(scene.programs))]
+        if shadertoy_only and found.style != "shadertoy":
+            return None
+        if not found.style:
+            source = load_source(path, "fragment", include_dirs=spec.include_dirs, defines=dict(spec.defines))
+            default_vertex(declarations(source), spec.vertex_mode)
+    except ShaderlabError:
+        return None
+    node = scene.find_node(NODE)
+    if node is None:
+        return None
+    textures = {sampler: scene.textures[tex].kind for sampler, tex in node.textures.items()}
+    setters = UniformSetters(program=spec.name, scene=scene.name, nodes=(NODE,), uniforms=frozenset(node.uniforms),
+                             textures=textures)
+    return _Job(str(path.with_name(_stem(path))), spec.vertex, spec.fragment, spec.include_dirs, dict(spec.defines),
+                setters, style=spec.style, vertex_mode=spec.vertex_mode)
 
 
 def _is_es(path: Path) -> bool:
@@ -205,6 +240,10 @@ def _folder_jobs(folder: Path, run: _Run) -> list[_Job]:
 
 def _file_job(path: Path, run: _Run) -> _Job:
     stage = _stage_of(path)
+    if stage is None:  # no main: a Shadertoy shader (mainImage) saved as .glsl is checked as render draws it
+        job = _single_file_job(path, run, shadertoy_only=True)
+        if job is not None:
+            return job
     if stage not in _SHADER_STAGES:
         if stage is None and path.suffix.lower() == ".glsl":
             raise _Usage(f"{path}: an include file has no stage of its own (it has no main); check the shaders that "
@@ -220,6 +259,10 @@ def _file_job(path: Path, run: _Run) -> _Job:
     partner = _pairs([path, *siblings]).get(_pair_key(path), {})
     if partner.get(stage) == path and len(partner) == 2:
         files = partner
+    if stage == "fragment" and len(files) == 1:
+        job = _single_file_job(path, run)
+        if job is not None:
+            return job
     return _files_job(files, run, str(path.with_name(_stem(path))))
 
 
@@ -242,8 +285,9 @@ def _scene_jobs(scene: Scene, run: _Run) -> list[_Job]:
         spec = specs[name]
         setters = UniformSetters(program=name, scene=scene.name, nodes=tuple(users.get(name, ())),
                                  uniforms=frozenset(uniforms.get(name, ())), textures=textures.get(name, {}))
-        jobs.append(_Job(name, spec.vertex, spec.fragment, spec.include_dirs,
-                         {**dict(spec.defines), **dict(run.args.defines)}, setters))
+        jobs.append(_Job(name, spec.vertex, spec.fragment, (*spec.include_dirs, *map(Path, run.args.include_dirs)),
+                         {**dict(spec.defines), **dict(run.args.defines)}, setters, style=spec.style,
+                         vertex_mode=spec.vertex_mode))
     return jobs
 
 
@@ -290,7 +334,8 @@ def _check_job(ctx: moderngl.Context, job: _Job, built: dict[tuple[object, ...],
     if program is None:
         program = built[key] = Program(ctx, job.vertex, job.fragment, job.program, strict=False,
                                        include_dirs=job.include_dirs, defines=job.defines,
-                                       check_interface=job.alone is None)
+                                       check_interface=job.alone is None, style=job.style,
+                                       vertex_mode=job.vertex_mode)
         run.programs += 1
         sources = program.sources or ()
         if program.error is not None:

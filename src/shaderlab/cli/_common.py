@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -12,10 +13,12 @@ from shaderlab.errors import ShaderlabError
 if TYPE_CHECKING:
     from shaderlab.scene import Scene
 
-__all__ = ["DEFAULT_OUT_DIR", "add_common_flags", "add_scene_arguments", "check_png", "load_scene_from_args", "positive_int",
-           "shader_dir", "size"]
+__all__ = ["DEFAULT_OUT_DIR", "add_common_flags", "add_scene_arguments", "check_png", "define_arg", "include_dir",
+           "load_scene_from_args", "positive_int", "shader_dir", "single_file_args", "size"]
 
 DEFAULT_OUT_DIR = Path("shaderlab-out")
+
+log = logging.getLogger(__name__)
 
 
 def size(text: str) -> tuple[int, int]:
@@ -47,6 +50,38 @@ def shader_dir(text: str) -> str:
     return text
 
 
+def include_dir(text: str) -> str:
+    """A -I folder for #include: one that exists."""
+    if not os.path.isdir(text):
+        what = "is a file, not a folder" if os.path.isfile(text) else "is no folder"
+        raise argparse.ArgumentTypeError(f"{text!r} {what} (from {Path.cwd()}); give a folder of #include files")
+    return text
+
+
+def define_arg(text: str) -> tuple[str, str]:
+    """A -D NAME[=VALUE]: ``#define NAME VALUE`` (NAME alone: 1)."""
+    from shaderlab.errors import ShaderError
+    from shaderlab.shaders import parse_define
+
+    try:
+        return parse_define(text)
+    except ShaderError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def texture_arg(text: str) -> tuple[str | None, str]:
+    """A --texture [NAME=]FILE."""
+    name, sep, file = text.partition("=")
+    if not sep:
+        return None, text
+    name = name.strip()
+    if not name.isidentifier():
+        raise argparse.ArgumentTypeError(f"write SAMPLER=FILE, like iChannel0=noise.png or u_tex0=photo.jpg; got {text!r}")
+    if not file:
+        raise argparse.ArgumentTypeError(f"{text!r} names no file; write {name}=FILE")
+    return name, file
+
+
 def add_common_flags(parser: argparse.ArgumentParser, *, top: bool) -> None:
     # Also accepted after the command (``shaderlab render x --debug``); there the default is
     # SUPPRESS so an absent flag leaves the value given before the command.
@@ -56,23 +91,86 @@ def add_common_flags(parser: argparse.ArgumentParser, *, top: bool) -> None:
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("scene", nargs="?", default="default",
-                        help="a scene .toml file or a built-in scene name (default: default)")
+    parser.add_argument("scene", nargs="*", default=["default"], metavar="SCENE | FILE.frag [FILE.vert]",
+                        help="a scene .toml file or a built-in scene name (default: default); or one shader with no "
+                             "scene: a Shadertoy or Book of Shaders fragment file, or a surface shader (and its vertex "
+                             "file), drawn full-screen or on a shape")
     parser.add_argument("--size", type=size, metavar="WxH", help="framebuffer size (default: the scene's)")
     parser.add_argument("--shader-dir", action="append", default=[], type=shader_dir, metavar="DIR",
                         help="also look for shader and texture files here (repeatable)")
     parser.add_argument("--program", action="append", default=[], metavar="NODE=PROGRAM",
                         help="draw NODE with PROGRAM instead (repeatable)")
     parser.add_argument("--set", action="append", default=[], metavar="NODE.UNIFORM=VALUE",
-                        help="set a uniform on a node, e.g. demo.use_normal_mapping=false (repeatable)")
+                        help="set a uniform on a node, e.g. demo.use_normal_mapping=false; with one shader and no "
+                             "scene, UNIFORM=VALUE (repeatable)")
+    parser.add_argument("-D", dest="defines", action="append", default=[], type=define_arg, metavar="NAME[=VALUE]",
+                        help="insert #define NAME VALUE after #version in every shader (NAME alone: 1; repeatable)")
+    parser.add_argument("-I", dest="include_dirs", action="append", default=[], type=include_dir, metavar="DIR",
+                        help="also look for #include files here (repeatable)")
+    single = parser.add_argument_group("one shader, no scene")
+    single.add_argument("--shape", metavar="sphere|torus|quad|FILE.obj",
+                        help="what a surface shader is drawn on (default: sphere)")
+    single.add_argument("--texture", action="append", default=[], type=texture_arg, metavar="[SAMPLER=]FILE",
+                        help="bind an image (a folder: a cube map) to a sampler, e.g. iChannel0=noise.png or "
+                             "u_tex0=photo.jpg; without SAMPLER the next iChannelN or u_texN (repeatable)")
+
+
+def single_file_args(args: argparse.Namespace) -> bool:
+    """Whether the command line names shader files rather than a scene: two files, or one that is
+    not a scene file (an existing file, or a name with a shader's extension)."""
+    from shaderlab.errors import ShaderError
+    from shaderlab.shaders import stage_for_path
+
+    targets = list(args.scene)
+    if len(targets) != 1:
+        return True
+    target = targets[0]
+    if target.lower().endswith(".toml"):
+        return False
+    if os.path.isfile(target):
+        return True
+    try:
+        stage_for_path(target)
+    except ShaderError:
+        return False
+    return True
 
 
 def load_scene_from_args(args: argparse.Namespace) -> Scene:
-    """The scene named on the command line, with --program, --set and --size applied."""
-    from shaderlab.scene import apply_overrides, load_scene
+    """The scene named on the command line (or one built around a lone shader file), with
+    --program, --set, -D, -I and --size applied."""
+    from dataclasses import replace
 
-    scene = load_scene(args.scene, args.shader_dir)
-    apply_overrides(scene, args.program, args.set)
+    from shaderlab.scene import apply_overrides, builtin_programs, load_scene
+    from shaderlab.scene._single import NODE, single_file_scene
+
+    defines = list(getattr(args, "defines", []))
+    include_dirs = [Path(d) for d in getattr(args, "include_dirs", [])]
+    if single_file_args(args):
+        if len(args.scene) > 2:
+            raise ShaderlabError(f"{' '.join(args.scene)}: give one scene, or one fragment shader and at most one "
+                                 "vertex shader")
+        if args.program:
+            raise ShaderlabError(f"--program {args.program[0]}: with one shader and no scene there is one program, the "
+                                 "shader itself; leave --program out")
+        scene, found = single_file_scene(args.scene, shape=args.shape, textures=args.texture, defines=defines,
+                                         include_dirs=[*include_dirs, *(Path(d) for d in args.shader_dir)])
+        log.info("%s", found.describe())
+        apply_overrides(scene, (), [f"{NODE}.{text}" for text in args.set])
+    else:
+        if args.shape is not None or args.texture:
+            flag = "--shape" if args.shape is not None else "--texture"
+            raise ShaderlabError(f"{flag} is for one shader with no scene (shaderlab render FILE.frag {flag} ...); in a "
+                                 "scene file, give nodes their shape and textures")
+        scene = load_scene(args.scene[0], args.shader_dir)
+        apply_overrides(scene, args.program, args.set)
+        if defines or include_dirs:
+            specs = {**builtin_programs(), **scene.programs}
+            for name in {*scene.programs, *(n.program for n in scene.all_nodes())}:
+                if name in specs:
+                    spec = specs[name]
+                    scene.programs[name] = replace(spec, defines=(*spec.defines, *defines),
+                                                   include_dirs=(*spec.include_dirs, *include_dirs))
     if args.size:
         scene.render.size = args.size
     return scene

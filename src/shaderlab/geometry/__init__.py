@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from shaderlab.geometry._creases import CREASE_DEGREES, crease_normals
+from shaderlab.geometry._fullscreen import fullscreen_triangle
 from shaderlab.geometry._mesh import MeshData
 from shaderlab.geometry._shapes import circle_ring, parametric, quad, sphere, torus
 from shaderlab.geometry._tangents import generate_tangents, orthonormal_basis, vertex_normals
@@ -12,6 +13,7 @@ __all__ = [
     "MeshData",
     "circle_ring",
     "crease_normals",
+    "fullscreen_triangle",
     "generate_tangents",
     "orthonormal_basis",
     "parametric",

@@ -22,11 +22,14 @@ from shaderlab.shaders import (
     IncludeError,
     ShaderSource,
     check_interface,
+    declarations,
     format_diagnostics,
     load_source,
     parse_log,
+    preprocess,
 )
 from shaderlab.shaders._source import blank_comments, parse_version, version_of
+from shaderlab.shaders._styles import DEFAULT_VERTEX_NAME, default_vertex, fragment_version
 
 __all__ = ["ATTRIBUTE_SLOTS", "Program"]
 
@@ -55,6 +58,11 @@ class Program:
     ``sources`` the prepared stages (None where a file could not be read), and after a success
     ``warnings`` the driver's warnings plus the link-interface findings of
     :func:`~shaderlab.shaders.check_interface` (``check_interface=False`` leaves those out).
+
+    ``style`` adapts files written for another host (``"shadertoy"``, ``"legacy"``: see
+    :mod:`shaderlab.shaders._styles`). ``vertex_mode`` ``"fullscreen"`` or ``"surface"`` ignores
+    ``vertex`` and writes a vertex shader for the fragment file at each compile, feeding its inputs
+    by their names (on the full-screen triangle, or on a shape in a scene).
     """
 
     def __init__(
@@ -69,6 +77,8 @@ class Program:
         defines: Mapping[str, DefineValue] | None = None,
         check_interface: bool = True,
         root: os.PathLike[str] | str | None = None,
+        style: str = "",
+        vertex_mode: str = "",
     ) -> None:
         self.ctx = ctx
         self.vertex_path = Path(vertex)
@@ -78,6 +88,8 @@ class Program:
         self.root = Path(root) if root is not None else None
         self.defines: dict[str, DefineValue] = dict(defines or {})
         self.check_interface = check_interface
+        self.style = style
+        self.vertex_mode = vertex_mode
         self.generation = 0
         self.error: ShaderError | None = None
         self.uniforms: dict[str, UniformInfo] = {}
@@ -88,7 +100,7 @@ class Program:
         self.warnings: list[Diagnostic] = []
         self.sources: tuple[ShaderSource, ShaderSource] | None = None
         self._warning_sources: tuple[ShaderSource, ...] = ()
-        self._source_files: tuple[Path, ...] = (self.vertex_path, self.fragment_path)
+        self._source_files: tuple[Path, ...] = tuple(dict.fromkeys(self.files))
         self._gl: moderngl.Program | None = None
         self._texts: tuple[str, str] | None = None
         if strict:
@@ -110,8 +122,9 @@ class Program:
         return self._gl is not None
 
     @property
-    def files(self) -> tuple[Path, Path]:
-        return (self.vertex_path, self.fragment_path)
+    def files(self) -> tuple[Path, ...]:
+        """The main files: vertex and fragment (only the fragment with a written vertex shader)."""
+        return (self.fragment_path,) if self.vertex_mode else (self.vertex_path, self.fragment_path)
 
     @property
     def source_files(self) -> tuple[Path, ...]:
@@ -183,22 +196,28 @@ class Program:
 
     def _load(self) -> tuple[ShaderSource, ShaderSource]:
         """Both stages prepared; ``source_files`` and ``sources`` follow what was read."""
-        read: list[Path] = [self.vertex_path, self.fragment_path]
+        read: list[Path] = list(self.files)
         self.sources = None
         try:
-            loaded = []
-            for path, stage in ((self.vertex_path, "vertex"), (self.fragment_path, "fragment")):
+            loaded = {}
+            stages = ((self.fragment_path, "fragment"),) if self.vertex_mode else \
+                ((self.vertex_path, "vertex"), (self.fragment_path, "fragment"))
+            for path, stage in stages:
                 try:
                     source = load_source(path, stage, include_dirs=self.include_dirs, defines=self.defines,
-                                         root=self.root)
+                                         root=self.root, style=self.style)
                 except IncludeError as exc:
                     read.extend(exc.paths)
                     raise
                 read.extend(source.paths)
-                loaded.append(source)
+                loaded[stage] = source
         finally:
             self._source_files = tuple(dict.fromkeys(read))
-        vs, fs = loaded
+        fs = loaded["fragment"]
+        if self.vertex_mode:
+            text = default_vertex(declarations(fs), self.vertex_mode, fragment_version(fs.originals[0]))
+            loaded["vertex"] = preprocess(text, DEFAULT_VERTEX_NAME, "vertex", defines=self.defines)
+        vs = loaded["vertex"]
         self.sources = (vs, fs)
         return vs, fs
 

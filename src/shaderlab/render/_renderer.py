@@ -122,7 +122,8 @@ class Renderer:
                 known = ", ".join(sorted(self.program_specs()))
                 raise SceneError(f"program '{name}' is not defined; known programs: {known}")
             prog = Program(self.ctx, spec.vertex, spec.fragment, name, strict=self.strict,
-                           include_dirs=spec.include_dirs, defines=dict(spec.defines), root=spec.root)
+                           include_dirs=spec.include_dirs, defines=dict(spec.defines), root=spec.root,
+                           style=spec.style, vertex_mode=spec.vertex_mode)
             self.programs[name] = prog
         return prog
 

@@ -51,6 +51,7 @@ SHAPES: dict[str, Callable[..., geometry.MeshData]] = {
     "torus": geometry.torus,
     "quad": geometry.quad,
     "circle_ring": geometry.circle_ring,
+    "fullscreen_triangle": geometry.fullscreen_triangle,
 }
 
 _TOP_KEYS = ("name", "camera", "light", "render", "programs", "textures", "nodes")

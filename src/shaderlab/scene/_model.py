@@ -136,6 +136,11 @@ class ProgramSpec:
     after the including file's folder and before the built-in library: for a scene file, its
     folder and then every shader folder it was loaded with. ``root``, where set, confines every
     ``#include`` to that folder (and shaderlab's library): a scene loaded with ``root``.
+
+    ``style`` adapts files written for another host (``"shadertoy"``, ``"legacy"`` for The Book of
+    Shaders; ``""`` as written) and ``vertex_mode`` (``"fullscreen"``, ``"surface"``) writes the
+    vertex shader for a lone fragment file, ``vertex`` then being the fragment file too: see
+    :mod:`shaderlab.shaders._styles`. Both are what single-file mode (``shaderlab render x.frag``) sets.
     """
 
     name: str
@@ -145,6 +150,8 @@ class ProgramSpec:
     defines: tuple[tuple[str, str], ...] = ()
     include_dirs: tuple[Path, ...] = ()
     root: Path | None = None
+    style: str = ""
+    vertex_mode: str = ""
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,7 @@ from shaderlab.shaders._source import (
     stage_for_path,
     version_of,
 )
+from shaderlab.shaders._styles import Wrapping, wrapping
 
 __all__ = ["MAX_INCLUDE_DEPTH", "load_source", "preprocess"]
 
@@ -65,7 +66,7 @@ class _Walker:
     """Writes one stage's text file by file, numbering each file and following its includes."""
 
     def __init__(self, stage: str, version: str, resolver: IncludeResolver, defines: list[tuple[str, str]],
-                 stride: int = LINE_STRIDE) -> None:
+                 stride: int = LINE_STRIDE, wrap: Wrapping | None = None) -> None:
         number, profile = parse_version(version)
         self.stage = stage
         self.new_rule = line_after_directive_is_n(version)
@@ -79,6 +80,8 @@ class _Walker:
         # The include chain being expanded: (resolved path, name as written), main file first.
         self.stack: list[tuple[Path, str]] = []
         self.stride = stride
+        self.rewrite = wrap.rewrite if wrap is not None and wrap.rewrites else None
+        self.wrappers: set[int] = set()  # file numbers of a style's library files
 
     def add_file(self, display: str, text: str, path: Path) -> int:
         check_nul(text, display)
@@ -104,6 +107,8 @@ class _Walker:
         codes = blank_comments(text).split("\n")
         if number and lines[-1] == "":
             lines.pop()  # an included file's last new-line ends its last line; it adds none
+        if self.rewrite is not None and number not in self.wrappers:
+            lines = [self.rewrite(line) for line in lines]  # same length: columns hold
         i = 0
         while i < len(lines):
             first = i
@@ -181,6 +186,19 @@ class _Walker:
         self.stack.pop()
         self.out.append(self.line_directive(number, line + 1))
 
+    def wrapper_lines(self, paths: Sequence[Path]) -> list[str]:
+        """A style's library files as source strings of their own: ``#line`` and their text."""
+        out: list[str] = []
+        for path in paths:
+            text = read_shader_text(path, "shaderlab library file")
+            number = self.add_file(f"shaderlab/{path.name}", text, path)
+            self.wrappers.add(number)
+            lines = text.split("\n")
+            if lines[-1] == "":
+                lines.pop()
+            out += [self.line_directive(number, 1), *lines]
+        return out
+
 
 def preprocess(
     text: str,
@@ -191,6 +209,7 @@ def preprocess(
     include_dirs: Sequence[os.PathLike[str] | str] = (),
     defines: Defines | None = None,
     root: os.PathLike[str] | str | None = None,
+    style: str = "",
 ) -> ShaderSource:
     """Prepare one shader file's text for the driver.
 
@@ -203,8 +222,14 @@ def preprocess(
     line endings become LF. Raises :class:`~shaderlab.shaders.IncludeError` (a ShaderError) for an
     include that is missing, unreadable or closes a cycle, or, with ``root``, that leaves that
     folder (shaderlab's own library excepted).
+
+    ``style`` (:data:`~shaderlab.shaders._styles.STYLES`) adapts a file written for another host:
+    Shadertoy's ``mainImage``, or GLSL ES 1.00 as The Book of Shaders writes it. The library files
+    it wraps around the code are source strings of their own (the ones before the code numbered 1..,
+    then the includes, then the ones after), so the file's lines keep their numbers (see :mod:`shaderlab.shaders._styles`).
     """
     _check_stage(stage)
+    wrap = wrapping(style, stage) if style else None
     text = normalize_text(text)
     injected = [(name, define_text(name, value)) for name, value in (defines or {}).items()]
     inject = [f"#define {name} {value}".rstrip() for name, value in injected]
@@ -212,19 +237,23 @@ def preprocess(
     version = found[1] if found is not None and found[1] is not None else default_version
     stride = LINE_STRIDE
     while True:  # once, unless a file turns out to have LINE_STRIDE lines or more
-        walker = _Walker(stage, version, IncludeResolver(include_dirs, root), injected, stride)
+        walker = _Walker(stage, version, IncludeResolver(include_dirs, root), injected, stride, wrap)
         main = Path(path)
         number = walker.add_file(path, text, main)
         walker.stack.append((main.resolve(), main.name))
         walker.included.add(main.resolve())
+        before = walker.wrapper_lines(wrap.before) if wrap is not None else []
         if found is None:
             walker.out.append(f"#version {default_version.strip()}")
             walker.out.extend(inject)
+            walker.out.extend(before)
             walker.out.append(walker.line_directive(number, 1))
             walker.emit_file(number)
         else:
-            after = [*inject, walker.line_directive(number, found[0] + 1)] if inject else []
+            after = [*inject, *before, walker.line_directive(number, found[0] + 1)] if inject or before else []
             walker.emit_file(number, found[0], after)
+        if wrap is not None and wrap.after:
+            walker.out.extend(walker.wrapper_lines(wrap.after))
         if walker.stride == stride:
             break
         stride = walker.stride
@@ -246,8 +275,9 @@ def load_source(
     include_dirs: Sequence[os.PathLike[str] | str] = (),
     defines: Defines | None = None,
     root: os.PathLike[str] | str | None = None,
+    style: str = "",
 ) -> ShaderSource:
-    """Read a shader file as UTF-8 and :func:`preprocess` it.
+    """Read a shader file as UTF-8 and :func:`preprocess` it (``style``: see there).
 
     ``stage`` defaults to the one :func:`stage_for_path` reads from the extension. Raises
     :class:`~shaderlab.errors.ShaderError` naming the path when the file is missing, unreadable or
@@ -260,4 +290,5 @@ def load_source(
     if not blank_comments(text).strip():  # else the driver says "0:10: syntax error, unexpected end of file"
         raise ShaderError(f"{p}: the {stage} shader file is empty; write a #version line and a void main() in it "
                           f"(start from a built-in one: shaderlab init writes copies)")
-    return preprocess(text, str(p), stage, default_version, include_dirs=include_dirs, defines=defines, root=root)
+    return preprocess(text, str(p), stage, default_version, include_dirs=include_dirs, defines=defines, root=root,
+                      style=style)

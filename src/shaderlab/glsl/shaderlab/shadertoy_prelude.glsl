@@ -1,0 +1,18 @@
+// shaderlab: what Shadertoy declares before a shader's code. The clock and the mouse are
+// shaderlab's one clock (render --at, the viewer's Time panel); iChannel0..3 are the textures
+// given with --texture iChannel0=FILE (black when none).
+uniform vec3 iResolution;           // viewport in pixels (width, height, 1)
+uniform float iTime;                // seconds
+uniform float iTimeDelta;           // seconds since the previous frame
+uniform float iFrameRate;           // frames per second
+uniform int iFrame;                 // frame number
+uniform float iChannelTime[4];      // seconds each channel has played (the clock)
+uniform vec3 iChannelResolution[4]; // each channel's size in pixels
+uniform vec4 iMouse;                // xy: pointer while a button is down; zw: click (negative once released)
+uniform vec4 iDate;                 // year, month (0-11), day, seconds since midnight
+uniform float iSampleRate;          // sound sample rate (44100)
+uniform sampler2D iChannel0;
+uniform sampler2D iChannel1;
+uniform sampler2D iChannel2;
+uniform sampler2D iChannel3;
+out vec4 shaderlab_fragColor;

@@ -1,0 +1,209 @@
+"""One shader, no scene: a :class:`Scene` built around a lone fragment file (and its vertex file).
+
+``shaderlab render toy.frag`` needs no scene file. What the fragment file was written for picks
+how it is drawn (:mod:`shaderlab.shaders._styles`):
+
+- a Shadertoy shader (``mainImage``), or a 2D one (The Book of Shaders' ``gl_FragColor`` files,
+  or any fragment shader that reads no vertex outputs but a texture coordinate): over the whole
+  frame, on the full-screen triangle, with a vertex shader written for it;
+- a surface shader (one that reads vertex outputs such as ``v_normal`` or ``FragPos``, or a vertex +
+  fragment pair): on a shape (``sphere``, ``torus``, ``quad`` or a model file) with the default
+  scene's camera and light, inside its sky; its cube-map samplers get the sky.
+
+The drawn node is called :data:`NODE`; ``--set NAME=VALUE`` sets a uniform on it. Textures are
+bound by sampler name (``iChannel0=noise.png``, ``u_tex0=photo.jpg``); a Shadertoy shader also gets
+``iChannelResolution`` from the images it is given.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from shaderlab.assets import load_image
+from shaderlab.errors import AssetError, SceneError, ShaderError
+from shaderlab.scene._loader import load_scene
+from shaderlab.scene._model import Material, Node, ProgramSpec, Scene, ShapeSpec, TextureSpec
+from shaderlab.shaders import declarations, load_source, shader_stage, stage_for_path
+from shaderlab.shaders._source import read_shader_text
+from shaderlab.shaders._styles import detect_style, is_fullscreen
+
+__all__ = ["NODE", "SHAPE_CHOICES", "SingleFile", "single_file_scene"]
+
+#: The node a single-file scene draws the user's shader on.
+NODE = "shader"
+#: ``--shape`` values besides a model file.
+SHAPE_CHOICES = ("sphere", "torus", "quad")
+
+_SHAPES = {
+    "sphere": ShapeSpec("sphere", (("radius", 1.5), ("longitude_splits", 100), ("latitude_splits", 100))),
+    "torus": ShapeSpec("torus", (("major_radius", 1.2), ("minor_radius", 0.45), ("major_splits", 96),
+                                 ("minor_splits", 48))),
+    "quad": ShapeSpec("quad", (("width", 3.0), ("height", 3.0))),
+}
+_MODEL_SUFFIXES = (".obj", ".gltf", ".glb", ".ply", ".stl", ".off")
+
+
+@dataclass(frozen=True)
+class SingleFile:
+    """What was decided about the files: their ``style``, ``fullscreen`` or not, the sampler names
+    the fragment shader declares (name -> GLSL type; empty when it could not be read)."""
+
+    fragment: Path
+    vertex: Path | None
+    style: str
+    fullscreen: bool
+    samplers: dict[str, str] = field(default_factory=dict)
+
+    def describe(self) -> str:
+        what = {"shadertoy": "a Shadertoy shader", "legacy": "a Book of Shaders / glslViewer shader",
+                "": "a GLSL shader"}[self.style]
+        files = ", ".join(str(p) for p in (self.fragment, self.vertex) if p is not None)
+        return f"{files}: {what}, drawn {'full-screen' if self.fullscreen else 'on a shape'}"
+
+
+def _split_files(files: Sequence[Path]) -> tuple[Path, Path | None]:
+    stages: dict[str, Path] = {}
+    for path in files:
+        stage = shader_stage(path)
+        if stage is None and os.path.isfile(path):
+            # No main: an include file, unless it is a Shadertoy shader (mainImage, saved as .glsl).
+            if detect_style(read_shader_text(path)) == "shadertoy":
+                stage = "fragment"
+        if stage is None:
+            stage = stage_for_path(path)  # raises, saying how to name the file
+        if stage not in ("vertex", "fragment"):
+            raise SceneError(f"{path}: a {stage} shader; give a fragment shader (.frag), optionally with a vertex "
+                             "shader (.vert)")
+        if stage in stages:
+            raise SceneError(f"{path}: a second {stage} shader (after {stages[stage]}); give one fragment shader "
+                             "and at most one vertex shader")
+        stages[stage] = path
+    if "fragment" not in stages:
+        raise SceneError(f"{files[0]}: a vertex shader alone draws nothing; give its fragment shader too "
+                         f"(shaderlab render FILE.frag {files[0]})")
+    return stages["fragment"], stages.get("vertex")
+
+
+def classify(files: Sequence[Path], *, shape: str | None = None, include_dirs: Sequence[Path] = (),
+             defines: Sequence[tuple[str, str]] = ()) -> SingleFile:
+    """Read the files and decide their style and framing (raises ShaderError for an unreadable file)."""
+    fragment, vertex = _split_files(files)
+    text = read_shader_text(fragment)
+    style = detect_style(text)
+    if vertex is not None and style != "shadertoy" and detect_style(read_shader_text(vertex)) == "legacy":
+        style = "legacy"
+    if style == "shadertoy" and vertex is not None:
+        raise SceneError(f"{vertex}: {fragment} is a Shadertoy shader (it defines mainImage), drawn over the whole "
+                         "frame; it takes no vertex shader: leave the vertex file out")
+    if style == "shadertoy" and shape is not None:
+        raise SceneError(f"--shape {shape}: {fragment} is a Shadertoy shader (it defines mainImage), drawn over the "
+                         "whole frame; leave --shape out")
+    samplers: dict[str, str] = {}
+    fullscreen = vertex is None and shape is None
+    try:
+        source = load_source(fragment, "fragment", include_dirs=include_dirs, defines=dict(defines), style=style)
+    except ShaderError:
+        pass  # the compile says what is wrong, at its line; the framing follows what could be read
+    else:
+        found = declarations(source)
+        samplers = {d.name: d.type for d in found.named("uniform") if d.type.startswith(("sampler", "isampler",
+                                                                                          "usampler"))}
+        fullscreen = fullscreen and is_fullscreen(style, found)
+    return SingleFile(fragment, vertex, style, fullscreen, samplers)
+
+
+def _shape(shape: str | None) -> ShapeSpec:
+    if shape is None:
+        return _SHAPES["sphere"]
+    if shape in _SHAPES:
+        return _SHAPES[shape]
+    path = Path(shape)
+    if path.suffix.lower() in _MODEL_SUFFIXES or os.path.isfile(path):
+        if not os.path.isfile(path):
+            raise SceneError(f"--shape {shape}: no such model file (from {Path.cwd()})")
+        return ShapeSpec("model", (("file", str(path.resolve())),))
+    raise SceneError(f"--shape {shape}: not a shape; give one of {', '.join(SHAPE_CHOICES)} or a model file "
+                     f"({', '.join(_MODEL_SUFFIXES)})")
+
+
+def _texture_spec(name: str, path: Path) -> tuple[TextureSpec, tuple[float, float, float]]:
+    if os.path.isdir(path):
+        return TextureSpec(f"texture:{name}", "cube", cube_folder=path.resolve()), (0.0, 0.0, 0.0)
+    try:
+        image = load_image(path)
+    except AssetError as exc:
+        raise SceneError(f"--texture {name}={path}: {exc}") from None
+    return (TextureSpec(f"texture:{name}", "2d", file=path.resolve(), image=image),
+            (float(image.width), float(image.height), 1.0))
+
+
+def single_file_scene(
+    files: Sequence[str | os.PathLike[str]],
+    *,
+    shape: str | None = None,
+    textures: Sequence[tuple[str | None, str | os.PathLike[str]]] = (),
+    defines: Sequence[tuple[str, str]] = (),
+    include_dirs: Sequence[str | os.PathLike[str]] = (),
+) -> tuple[Scene, SingleFile]:
+    """A scene that draws ``files`` (a fragment file, optionally its vertex file) on their own.
+
+    ``textures`` are (sampler name, file) pairs; a name of None takes the next of ``iChannel0``..
+    (Shadertoy) or ``u_tex0``.. (glslViewer) that the shader declares. A folder is a cube map.
+    ``defines`` are ``#define`` pairs (GLSL text values) and ``include_dirs`` folders for
+    ``#include``, for both stages. Raises SceneError or ShaderError naming the file or flag.
+    """
+    paths = [Path(f) for f in files]
+    dirs = tuple(Path(d) for d in include_dirs)
+    found = classify(paths, shape=shape, include_dirs=dirs, defines=defines)
+    name = found.fragment.name.split(".")[0] or "shader"
+    program = ProgramSpec(
+        name, found.vertex or found.fragment, found.fragment, defines=tuple(defines), include_dirs=dirs,
+        style=found.style, vertex_mode="" if found.vertex is not None else ("fullscreen" if found.fullscreen else "surface"),
+    )
+    if found.fullscreen:
+        scene = Scene(name=name, programs={name: program})
+        node = Node(NODE, ShapeSpec("fullscreen_triangle"), program=name)
+        scene.nodes.append(node)
+    else:
+        base = load_scene("default")
+        demo = base.find_node("demo")
+        sky = base.find_node("skybox")
+        node = Node(NODE, _shape(shape), program=name, material=demo.material if demo else Material(),
+                    cull="none", rotate=(40.0, 0.0, 0.0) if shape == "torus" else (0.0, 0.0, 0.0))
+        scene = replace(base, name=name, programs={name: program}, textures=dict(base.textures),
+                        nodes=[n for n in (sky, node) if n is not None], path=None)
+        for sampler, kind in found.samplers.items():
+            if kind == "samplerCube" and "sky" in scene.textures:
+                node.textures[sampler] = "sky"
+        if demo is not None:  # the default sphere's textures, for the course's sampler names
+            for sampler, texture in demo.textures.items():
+                if sampler in found.samplers:
+                    node.textures[sampler] = texture
+    resolutions: dict[int, tuple[float, float, float]] = {}
+    for given, file in textures:
+        sampler = given or _next_sampler(found, node)
+        if found.samplers and sampler not in found.samplers:
+            known = ", ".join(sorted(found.samplers)) or "none"
+            raise SceneError(f"--texture {sampler}={file}: {found.fragment} has no sampler '{sampler}'; "
+                             f"its samplers: {known}")
+        spec, size = _texture_spec(sampler, Path(file))
+        scene.textures[spec.name] = spec
+        node.textures[sampler] = spec.name
+        if sampler.startswith("iChannel") and sampler[8:].isdigit() and int(sampler[8:]) < 4:
+            resolutions[int(sampler[8:])] = size
+    if found.style == "shadertoy":
+        node.uniforms["iChannelResolution"] = tuple(resolutions.get(i, (0.0, 0.0, 0.0)) for i in range(4))
+        node.uniforms["iSampleRate"] = 44100.0
+    return scene, found
+
+
+def _next_sampler(found: SingleFile, node: Node) -> str:
+    prefix = "iChannel" if found.style == "shadertoy" else "u_tex"
+    for i in range(16):
+        if f"{prefix}{i}" not in node.textures and (not found.samplers or f"{prefix}{i}" in found.samplers):
+            return f"{prefix}{i}"
+    raise SceneError(f"--texture: every {prefix}N sampler of {found.fragment} has a texture already; name the "
+                     "sampler: --texture NAME=FILE")
