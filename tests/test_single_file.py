@@ -287,3 +287,12 @@ def test_defines_includes_and_set_in_single_file_mode(tmp_path: Path):
 def test_single_file_flags_are_refused_with_a_scene(capsys):
     assert main(["render", "default", "--shape", "torus"]) == 1
     assert "--shape is for one shader with no scene" in capsys.readouterr().err
+
+
+@gpu
+def test_a_shadertoy_file_saved_as_glsl_renders_and_checks(tmp_path: Path, capsys):
+    toy = _write(tmp_path, "toy.glsl", SHADERTOY)
+    pixels = _render([str(toy), "--size", "8x4", "--at", "0.25"], tmp_path / "g.png")
+    assert_close("shadertoy_glsl", pixels, _gradient((8, 4), 0.25), atol=1)
+    assert main(["check", str(toy)]) == 0
+    assert "checked 1 program: 0 errors, 0 warnings" in capsys.readouterr().out
