@@ -295,7 +295,7 @@ def test_every_verdict_of_the_class_is_right(graded):
     error = only("leaves_folder", "normal_mapping", "error")
     assert '#include "../../secret.glsl"' in error and f"outside the folder {subs['leaves_folder']}" in error
     error = only("missing_file", "skybox", "error")
-    assert "file 'shaders/skybox.frag' not found" in error
+    assert error.startswith(f"{subs['missing_file'] / 'shaders' / 'skybox.frag'} is missing: the grader draws skybox with ")
 
 
 @pytest.mark.gpu
@@ -392,3 +392,42 @@ def test_the_class_page_in_chromium(graded, browser):  # noqa: F811
     names = [c.get_attribute("data-sort") for c in browser.find_elements(By.CSS_SELECTOR, "td.student")]
     assert names == sorted(names, reverse=True)
     browser.save_screenshot(str(out / "class.png"))
+
+
+@pytest.mark.gpu
+def test_stopping_the_grader_kills_its_workers(graded, tmp_path: Path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    subs, _, _, teacher, _ = graded
+    loop = subs["endless_loop"]
+    proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "grade", str(loop), str(subs["good"]), "--references",
+                             str(teacher / "references"), "--timeout", "600", "--jobs", "2"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        # Wait (on the condition, however long a busy machine takes) until a worker of it runs.
+        while "skybox" not in _worker_techniques(loop):
+            assert proc.poll() is None, proc.stderr.read().decode() if proc.stderr else ""
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=120) == 130
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert _worker_techniques(loop) == [], "a worker outlived the grader"
+
+
+def _worker_techniques(folder: Path) -> list[str]:
+    """The techniques of the live worker processes grading ``folder``."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            args = Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace").split("\0")
+            state = Path(f"/proc/{pid}/stat").read_text().split()[2]
+        except OSError:
+            continue
+        if "shaderlab.course._worker" in args and str(folder) in args and state != "Z":
+            found += [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--technique"]
+    return found

@@ -113,7 +113,14 @@ def cmd_grade(args: argparse.Namespace) -> int:
         results = [grade_submission(subs_in[0], references, limits, diff_dir=args.diff)]
         results[0].path = str(subs_in[0])
     else:
-        results = grade_batch(subs_in, references, jobs=args.jobs, limits=limits, diff_dir=args.diff)
+        count = [0]
+
+        def progress(sub: SubmissionResult) -> None:  # a class takes a while: say how far it is
+            count[0] += 1
+            passed = sum(1 for r in sub.results if r.status == "pass")
+            print(f"graded {count[0]}/{len(subs_in)}: {sub.path}: {passed} of {len(sub.results)} pass", file=sys.stderr)
+
+        results = grade_batch(subs_in, references, jobs=args.jobs, limits=limits, diff_dir=args.diff, on_done=progress)
     return _finish(results, args)
 
 

@@ -7,7 +7,8 @@ shader with an endless loop does on a software rasterizer, has its process group
 graded ``timed out``. A worker that dies (a crash in the driver, the memory limit) grades the
 technique it was on ``error`` with the end of its messages. Either way the techniques left are
 graded by a fresh worker, so one bad shader costs only its own technique. Workers run ``jobs`` at
-a time; nothing one submission does stops the batch.
+a time; nothing one submission does stops the batch. Stopping the batch itself (Ctrl-C, an
+exception) kills every worker still running: none outlives the command.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -81,6 +83,22 @@ class _Lines:
         self.selector.close()
 
 
+class _Live:
+    """The workers running now, so that stopping the batch can kill them all."""
+
+    def __init__(self) -> None:
+        self.lock = threading.Lock()
+        self.procs: set[subprocess.Popen[bytes]] = set()
+        self.cancelled = False
+
+    def cancel(self) -> None:
+        with self.lock:
+            self.cancelled = True
+            procs = list(self.procs)
+        for proc in procs:
+            _kill(proc)
+
+
 def _tail(path: Path, limit: int = 600) -> str:
     try:
         text = path.read_text(encoding="utf-8", errors="replace").strip()
@@ -104,7 +122,7 @@ def _exit_text(code: int | None) -> str:
 
 
 def _run_worker(folder: Path, references: Path, techniques: list[str], limits: Limits, diff_dir: Path | None,
-                results: dict[str, TechniqueResult]) -> list[str]:
+                results: dict[str, TechniqueResult], live: _Live) -> list[str]:
     """One worker over ``techniques``; fills ``results``; returns the techniques still to grade."""
     cmd = [sys.executable, "-m", "shaderlab.course._worker", str(folder), "--references", str(references)]
     for t in techniques:
@@ -117,64 +135,81 @@ def _run_worker(folder: Path, references: Path, techniques: list[str], limits: L
     env.setdefault("LP_NUM_THREADS", "1")  # one worker per core: each rasterizes on one thread
     with tempfile.TemporaryDirectory(prefix="shaderlab-grade-") as tmp:
         err_path = Path(tmp) / "stderr"
-        with err_path.open("wb") as err:
-            proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=err,
-                                    start_new_session=True, env=env)
-        assert proc.stdout is not None
-        lines = _Lines(proc.stdout)
-        current: str | None = None
-        started = False
-        deadline = time.monotonic() + STARTUP_SECONDS
+        with live.lock:
+            if live.cancelled:
+                return []
+            with err_path.open("wb") as err:
+                proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=err,
+                                        start_new_session=True, env=env)
+            live.procs.add(proc)
         try:
-            while True:
-                line = lines.next(deadline)
-                if line is None:  # past the deadline: kill the whole process group
-                    _kill(proc)
-                    if current is None:
-                        why = f"the grader did not start within {STARTUP_SECONDS:g} s"
-                        for t in techniques:
-                            results[t] = TechniqueResult(t, "error", error=why)
-                        return []
-                    results[current] = TechniqueResult(current, "timed out",
-                                                       error=f"timed out: still drawing after {limits.timeout:g} s "
-                                                             "(an endless loop in a shader?); the process was killed")
-                    return [t for t in techniques if t not in results]
-                if line == "":
-                    break
-                try:
-                    event = json.loads(line)
-                except json.JSONDecodeError:
-                    continue
-                kind = event.get("event") if isinstance(event, dict) else None
-                if kind == "start":
-                    current = str(event.get("technique"))
-                    started = True
-                    deadline = time.monotonic() + limits.timeout
-                elif kind == "result":
-                    result = TechniqueResult.from_json(event.get("result"), "worker")
-                    results[result.technique] = result
-                    current = None
-                    deadline = time.monotonic() + limits.timeout
+            return _follow(proc, techniques, limits, results, err_path)
+        except BaseException:  # Ctrl-C, or anything else: the worker must not outlive this
+            _kill(proc)
+            raise
         finally:
-            lines.close()
-            proc.stdout.close()
-        code = proc.wait()
-        left = [t for t in techniques if t not in results]
-        if not left:
-            return []
-        limit = f"; its memory limit is {limits.memory_mb} MiB (--memory)" if limits.memory_mb else ""
-        why = f"the grader crashed ({_exit_text(code)}{limit})"
-        tail = _tail(err_path)
-        if tail:
-            why += f": {tail}"
-        if current is not None:
-            results[current] = TechniqueResult(current, "error", error=why)
-            return [t for t in left if t != current]
-        if not started:  # it died before grading anything: a fresh worker would too
-            for t in left:
-                results[t] = TechniqueResult(t, "error", error=why)
-            return []
-        return left
+            with live.lock:
+                live.procs.discard(proc)
+
+
+def _follow(proc: subprocess.Popen[bytes], techniques: list[str], limits: Limits, results: dict[str, TechniqueResult],
+            err_path: Path) -> list[str]:
+    """Read ``proc``'s events until it ends or a technique runs out of time (see _run_worker)."""
+    assert proc.stdout is not None
+    lines = _Lines(proc.stdout)
+    current: str | None = None
+    started = False
+    deadline = time.monotonic() + STARTUP_SECONDS
+    try:
+        while True:
+            line = lines.next(deadline)
+            if line is None:  # past the deadline: kill the whole process group
+                _kill(proc)
+                if current is None:
+                    why = f"the grader did not start within {STARTUP_SECONDS:g} s"
+                    for t in techniques:
+                        results[t] = TechniqueResult(t, "error", error=why)
+                    return []
+                results[current] = TechniqueResult(current, "timed out",
+                                                   error=f"timed out: still drawing after {limits.timeout:g} s "
+                                                         "(an endless loop in a shader?); the process was killed")
+                return [t for t in techniques if t not in results]
+            if line == "":
+                break
+            try:
+                event = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            kind = event.get("event") if isinstance(event, dict) else None
+            if kind == "start":
+                current = str(event.get("technique"))
+                started = True
+                deadline = time.monotonic() + limits.timeout
+            elif kind == "result":
+                result = TechniqueResult.from_json(event.get("result"), "worker")
+                results[result.technique] = result
+                current = None
+                deadline = time.monotonic() + limits.timeout
+    finally:
+        lines.close()
+        proc.stdout.close()
+    code = proc.wait()
+    left = [t for t in techniques if t not in results]
+    if not left:
+        return []
+    limit = f"; its memory limit is {limits.memory_mb} MiB (--memory)" if limits.memory_mb else ""
+    why = f"the grader crashed ({_exit_text(code)}{limit})"
+    tail = _tail(err_path)
+    if tail:
+        why += f": {tail}"
+    if current is not None:
+        results[current] = TechniqueResult(current, "error", error=why)
+        return [t for t in left if t != current]
+    if not started:  # it died before grading anything: a fresh worker would too
+        for t in left:
+            results[t] = TechniqueResult(t, "error", error=why)
+        return []
+    return left
 
 
 def _kill(proc: subprocess.Popen[bytes]) -> None:
@@ -186,8 +221,10 @@ def _kill(proc: subprocess.Popen[bytes]) -> None:
 
 
 def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), *,
-                     techniques: Sequence[str] = TECHNIQUES, diff_dir: Path | None = None) -> SubmissionResult:
+                     techniques: Sequence[str] = TECHNIQUES, diff_dir: Path | None = None,
+                     _live: _Live | None = None) -> SubmissionResult:
     """Grade one submission folder in worker processes (see the module docstring)."""
+    live = _live or _Live()
     result = SubmissionResult(str(folder))
     if not folder.is_dir():
         why = (f"{folder}: no such folder" if not folder.exists() else
@@ -196,9 +233,10 @@ def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), 
         return result
     done: dict[str, TechniqueResult] = {}
     left = list(techniques)
-    while left:
-        left = _run_worker(folder.resolve(), references.resolve(), left, limits, diff_dir, done)
-    result.results = [done[t] for t in techniques]
+    while left and not live.cancelled:
+        left = _run_worker(folder.resolve(), references.resolve(), left, limits, diff_dir, done, live)
+    result.results = [done.get(t) or TechniqueResult(t, "error", error="not graded: the batch was stopped")
+                      for t in techniques]
     return result
 
 
@@ -207,19 +245,33 @@ def grade_batch(submissions: Sequence[Path], references: Path, *, jobs: int | No
                 ) -> list[SubmissionResult]:
     """Grade every submission, ``jobs`` at a time (default: one per core); results in input order.
 
-    With ``diff_dir``, each submission's heat maps go to ``diff_dir/<its folder name>/`` (its
+    ``on_done`` is called with each submission's result as it finishes, one call at a time. With
+    ``diff_dir``, each submission's heat maps go to ``diff_dir/<its folder name>/`` (its
     number in the list is put in front where two share a name).
     """
     names = [s.resolve().name or str(i) for i, s in enumerate(submissions)]
     clash = {n for n in names if names.count(n) > 1}
     dirs = [None if diff_dir is None else diff_dir / (f"{i + 1}-{n}" if n in clash else n) for i, n in enumerate(names)]
 
+    live = _Live()
+    done_lock = threading.Lock()
+
     def one(i: int) -> SubmissionResult:
-        sub = grade_submission(submissions[i], references, limits, diff_dir=dirs[i])
+        sub = grade_submission(submissions[i], references, limits, diff_dir=dirs[i], _live=live)
         sub.path = str(submissions[i])
-        if on_done is not None:
-            on_done(sub)
+        if on_done is not None and not live.cancelled:
+            with done_lock:  # one call at a time, whichever thread finished
+                on_done(sub)
         return sub
 
-    with ThreadPoolExecutor(max_workers=jobs or default_jobs()) as pool:
-        return list(pool.map(one, range(len(submissions))))
+    pool = ThreadPoolExecutor(max_workers=jobs or default_jobs())
+    futures = [pool.submit(one, i) for i in range(len(submissions))]
+    try:
+        return [f.result() for f in futures]
+    except BaseException:  # Ctrl-C: kill the workers running, start no more
+        live.cancel()
+        for f in futures:
+            f.cancel()
+        raise
+    finally:
+        pool.shutdown(wait=True)

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from shaderlab.errors import SceneError
 from shaderlab.scene import Camera, Scene, UniformValue, parse_scene
 
 __all__ = ["DEMO", "MAX_OFF_SHARE", "OFF_LEVELS", "SKYBOX", "TECHNIQUES", "VIEWS", "View", "exercise_scene_text",
@@ -134,6 +135,12 @@ def view_scene(folder: Path, view: View, size: tuple[int, int]) -> Scene:
     broken file of another technique does not stop this one. Raises SceneError (a missing file,
     a path that leaves the folder).
     """
+    for stage in ("vert", "frag"):
+        rel = f"shaders/{view.technique}.{stage}"
+        if not (folder / rel).is_file():
+            what = "is a folder, not a file" if (folder / rel).is_dir() else "is missing"
+            raise SceneError(f"{folder / rel} {what}: the grader draws {view.technique} with shaders/{view.technique}.vert "
+                             f"and shaders/{view.technique}.frag (shaderlab init DIR --exercise writes the starter ones)")
     label = folder / f"<grading scene: {view.name}>"
     scene = parse_scene(exercise_scene_text([view.technique]), label, root=folder, base=folder)
     for node in scene.all_nodes():
