@@ -358,6 +358,8 @@ def test_tutorial_file_names_load_as_programs(tmp_path: Path, ctx) -> None:
     ("vp", 0), ("vn", 1), ("vt", 2), ("a_position", 0), ("a_normal", 1), ("a_texcoord", 2),
     ("in_Position", 0), ("inNormal", 1), ("position", 0), ("uv", 2), ("vertex", 0), ("binormal", 4),
     ("vertex_position", 0), ("texcoord", 2), ("aColor", None), ("weights", None),
+    ("aVertexPosition", 0), ("aVertexNormal", 1), ("aTextureCoord", 2), ("vertex_points", 0),
+    ("vertexTangent_modelspace", 3), ("vertexBitangent_modelspace", 4),
 ])
 def test_attribute_names(name: str, array: int | None) -> None:
     assert attribute_array(name) == array
@@ -494,3 +496,19 @@ def test_shared_blocks_and_instance_names(tmp_path: Path, ctx) -> None:
     assert warnings == []
     _, inside, closest = _expected()
     np.testing.assert_array_equal(np.unique(pixels[closest < 0.9], axis=0), [[102, 51, 0]])
+
+
+def test_learnopengl_multiple_lights_take_the_scene_light_and_a_camera_flashlight(tmp_path: Path, ctx) -> None:
+    _write(tmp_path, "m.vert", FAMILIES["learnopengl"][0])
+    _write(tmp_path, "m.frag", """
+        #version 330 core
+        struct DirLight { vec3 direction; vec3 ambient; vec3 diffuse; vec3 specular; };
+        struct SpotLight { vec3 position; vec3 direction; };
+        uniform DirLight dirLight;
+        uniform SpotLight spotLight;
+        out vec4 FragColor;
+        void main() { FragColor = vec4(-spotLight.direction * 0.5 + dirLight.diffuse * 0.0 + spotLight.position * 0.0, 1.0); }
+        """)
+    pixels, warnings = _render(_scene(tmp_path, "m.vert", "m.frag"))
+    assert warnings == []
+    assert tuple(pixels[SIZE[1] // 2, SIZE[0] // 2]) == (0, 0, 128)  # the camera looks down -z

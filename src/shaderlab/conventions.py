@@ -60,6 +60,7 @@ SEMANTICS: dict[str, Semantic] = {s.name: s for s in (
     Semantic("projection", "frame", "mat4", "view to clip"),
     Semantic("view_projection", "frame", "mat4", "world to clip: projection x view"),
     Semantic("camera_position", "frame", "vec3", "camera position, world space"),
+    Semantic("camera_direction", "frame", "vec3", "direction the camera looks, world space"),
     Semantic("light_position", "frame", "vec3", "light position, world space"),
     Semantic("light_direction", "frame", "vec3", "direction the light shines, world space ([light] direction)"),
     Semantic("light_colour", "frame", "vec3", "light colour ([light] colour)"),
@@ -105,6 +106,7 @@ CONVENTION_FAMILIES: dict[str, str] = {
     "threejs": "three.js ShaderMaterial",
     "glslviewer": "glslViewer and The Book of Shaders",
     "shadertoy": "Shadertoy",
+    "webgl": "WebGL tutorials (MDN)",
     "common": "common spellings",
 }
 
@@ -148,6 +150,18 @@ UNIFORM_CONVENTIONS: tuple[UniformConvention, ...] = (
     *_rows("learnopengl", "material_emissive", _VEC3, "material.emission", "material.emissive"),
     *_rows("learnopengl", "material_shininess", ("float",), "material.shininess"),
     *_rows("learnopengl", "time", ("float",), "time"),
+    # LearnOpenGL's "Multiple lights": the scene's light is the directional light, the first point
+    # light, and a flashlight at the camera.
+    *_rows("learnopengl", "light_direction", _VEC3, "dirLight.direction"),
+    *_rows("learnopengl", "light_ambient", _VEC3, "dirLight.ambient", "pointLights[0].ambient"),
+    *_rows("learnopengl", "light_diffuse", _VEC3, "dirLight.diffuse", "pointLights[0].diffuse"),
+    *_rows("learnopengl", "light_specular", _VEC3, "dirLight.specular", "pointLights[0].specular", "spotLight.specular"),
+    *_rows("learnopengl", "light_position", _VEC3, "pointLights[0].position"),
+    *_rows("learnopengl", "light_constant", ("float",), "pointLights[0].constant", "spotLight.constant"),
+    *_rows("learnopengl", "light_linear", ("float",), "pointLights[0].linear", "spotLight.linear"),
+    *_rows("learnopengl", "light_quadratic", ("float",), "pointLights[0].quadratic", "spotLight.quadratic"),
+    *_rows("learnopengl", "camera_position", _VEC3, "spotLight.position"),
+    *_rows("learnopengl", "camera_direction", _VEC3, "spotLight.direction"),
     # opengl-tutorial.org.
     *_rows("opengl-tutorial", "model", _MATRIX, "M"),
     *_rows("opengl-tutorial", "view", _MATRIX, "V"),
@@ -159,7 +173,7 @@ UNIFORM_CONVENTIONS: tuple[UniformConvention, ...] = (
     # Anton Gerdelan.
     *_rows("gerdelan", "model", _MATRIX, "model_mat", "model_matrix"),
     *_rows("gerdelan", "view", _MATRIX, "view_mat", "view_matrix"),
-    *_rows("gerdelan", "projection", ("mat4",), "proj_mat", "projection_mat", "proj_matrix", "projection_matrix"),
+    *_rows("gerdelan", "projection", ("mat4",), "proj_mat", "projection_mat", "proj_matrix", "projection_matrix", "proj"),
     *_rows("gerdelan", "light_position", _VEC3, "light_position_world", "light_position_wor"),
     # three.js.
     *_rows("threejs", "model", _MATRIX, "modelMatrix"),
@@ -192,10 +206,19 @@ UNIFORM_CONVENTIONS: tuple[UniformConvention, ...] = (
     *_rows("shadertoy", "date", ("vec4",), "iDate"),
     *_rows("shadertoy", "resolution", ("vec3", "vec2"), "iResolution"),
     *_rows("shadertoy", "mouse", ("vec4", "vec2"), "iMouse"),
+    # WebGL tutorials (MDN's, and the "learning WebGL" lessons).
+    *_rows("webgl", "model", _MATRIX, "uModelMatrix", "uModel", "u_model", "u_Model"),
+    *_rows("webgl", "view", _MATRIX, "uViewMatrix", "uView", "u_view", "u_View"),
+    *_rows("webgl", "projection", ("mat4",), "uProjectionMatrix", "uPMatrix", "uProjection", "u_projection",
+           "u_Projection"),
+    *_rows("webgl", "model_view", _MATRIX, "uModelViewMatrix", "uMVMatrix", "u_modelView"),
+    *_rows("webgl", "model_view_projection", ("mat4",), "uMVP", "u_MVP", "u_mvp", "mvp", "uModelViewProjectionMatrix"),
+    *_rows("webgl", "normal_view", _MATRIX, "uNormalMatrix"),
     # Spellings common across tutorials.
     *_rows("common", "camera_position", _VEC3, "cameraPos", "eye", "eyePos", "camPos"),
     *_rows("common", "light_colour", _VEC3, "light_colour", "light_color", "lightColour"),
     *_rows("common", "resolution", ("vec2", "vec3"), "resolution"),
+    *_rows("common", "time", ("float",), "fGlobalTime"),
 )
 
 _BY_NAME: dict[str, UniformConvention] = {}
@@ -228,6 +251,13 @@ SAMPLER_ALIASES: dict[str, str] = {
     "texture_diffuse1": "diffuse_texture",
     "texture_specular1": "specular_texture",
     "texture_normal1": "normals_texture",
+    "diffuseMap": "diffuse_texture",
+    "specularMap": "specular_texture",
+    "normalMap": "normals_texture",
+    "DiffuseTextureSampler": "diffuse_texture",
+    "SpecularTextureSampler": "specular_texture",
+    "NormalTextureSampler": "normals_texture",
+    "skybox": "cube_map",
 }
 
 
@@ -248,7 +278,7 @@ ATTRIBUTE_LOCATIONS = ("positions", "normals", "texcoords", "tangents", "binorma
 # Words (an input's name with its prefixes and space suffixes taken off, lower case, joined) ->
 # the mesh array's location.
 ATTRIBUTE_NAMES: dict[str, int] = {
-    **dict.fromkeys(("vertex", "vertices", "position", "positions", "pos", "vp", "p", "point"), 0),
+    **dict.fromkeys(("vertex", "vertices", "position", "positions", "pos", "vp", "p", "point", "points"), 0),
     **dict.fromkeys(("normal", "normals", "norm", "vn", "n"), 1),
     **dict.fromkeys(("texcoord", "texcoords", "texcoord0", "texcoords0", "texcoordinate", "texcoordinates",
                      "uv", "uvs", "uv0", "uv1", "vt", "st", "tex", "texturecoord", "texturecoords",

@@ -32,6 +32,7 @@ def frame_values(camera: Camera, light: Light, size: tuple[int, int], inputs: Fr
         "projection": projection,
         "view_projection": projection @ view,
         "camera_position": np.asarray(camera.position, dtype=np.float64),
+        "camera_direction": -view[2, :3],  # the view's -z axis in world space
         "light_position": np.asarray(light.position, dtype=np.float64),
         "light_direction": np.asarray(light.shine_direction(), dtype=np.float64),
         "light_colour": colour,
