@@ -103,15 +103,19 @@ class Session:
     def key(self, *keys: str) -> None:
         self.display.key(self.window, *keys)
 
+    def _pngs(self) -> set[Path]:
+        # Not the hidden temporary file a screenshot is written to before it is renamed into place.
+        return {p for p in self.shots.glob("*.png") if not p.name.startswith(".")} if self.shots.exists() else set()
+
     def screenshot(self, timeout: float = 60.0) -> np.ndarray:
-        before = set(self.shots.glob("*.png")) if self.shots.exists() else set()
+        before = self._pngs()
         deadline = time.monotonic() + timeout
         pressed = 0.0
         while time.monotonic() < deadline:
             if time.monotonic() - pressed > 5.0:  # again, if the window was not mapped yet
                 self.key("F12")
                 pressed = time.monotonic()
-            new = (set(self.shots.glob("*.png")) if self.shots.exists() else set()) - before
+            new = self._pngs() - before
             if new:
                 path = min(new, key=lambda p: p.stat().st_mtime_ns)  # the first one saved
                 self.wait_stderr(re.escape(f"screenshot saved: {path.resolve()}"))
