@@ -20,7 +20,7 @@ import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager, suppress
 from pathlib import Path
-from typing import IO
+from typing import IO, Any
 
 from shaderlab.errors import cannot_write
 
@@ -102,7 +102,7 @@ def atomic_path(path: str | os.PathLike[str], *, exclusive: bool = False) -> Ite
 
 @contextmanager
 def atomic_file(path: str | os.PathLike[str], mode: str = "wb", *, encoding: str | None = None,
-                newline: str | None = None, exclusive: bool = False) -> Iterator[IO]:
+                newline: str | None = None, exclusive: bool = False) -> Iterator[IO[Any]]:
     """An open temporary file (``mode`` ``"wb"`` or ``"w"``) whose content replaces ``path`` when
     the block ends normally; see :func:`atomic_path` for what happens otherwise."""
     if mode not in ("wb", "w"):

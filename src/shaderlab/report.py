@@ -13,6 +13,7 @@ import base64
 import html
 import io
 import math
+import os
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -105,7 +106,7 @@ def render_report(rows: Sequence[ReportRow], *, title: str = "shaderlab report",
     return "\n".join(parts) + "\n"
 
 
-def write_report(rows: Sequence[ReportRow], path: str | Path, *, title: str = "shaderlab report",
+def write_report(rows: Sequence[ReportRow], path: str | os.PathLike[str], *, title: str = "shaderlab report",
                  tolerance: Tolerance | None = None, notes: Sequence[str] = ()) -> Path:
     """Write :func:`render_report`'s page to ``path`` (UTF-8), creating its folder; returns it."""
     out = Path(path)

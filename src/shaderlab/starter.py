@@ -158,12 +158,12 @@ def starter_files() -> dict[str, str]:
     return {"scene.toml": _SCENE, **files, "README.md": _README.format(library=note)}
 
 
-def init_folder(folder: str | Path) -> InitResult:
+def init_folder(folder: str | os.PathLike[str]) -> InitResult:
     """Write the starter folder into ``folder`` (made if needed), never overwriting a file."""
     return write_files(folder, starter_files())
 
 
-def write_files(folder: str | Path, files: dict[str, str]) -> InitResult:
+def write_files(folder: str | os.PathLike[str], files: dict[str, str]) -> InitResult:
     """Write ``files`` (relative path -> text) into ``folder`` (made if needed), never overwriting."""
     dest = Path(folder)
     if os.path.exists(dest) and not os.path.isdir(dest):  # os.path: no exception for a name too long

@@ -77,12 +77,14 @@ class CameraController:
         """Unit view direction in world space."""
         cp = math.cos(self.pitch)
         local = np.array([math.sin(self.yaw) * cp, math.sin(self.pitch), -math.cos(self.yaw) * cp])
-        return self._basis.T @ local
+        out: np.ndarray = self._basis.T @ local
+        return out
 
     @property
     def right(self) -> np.ndarray:
         r = np.cross(self.forward, self._up)
-        return r / np.linalg.norm(r)
+        out: np.ndarray = r / np.linalg.norm(r)
+        return out
 
     @property
     def target(self) -> np.ndarray:

@@ -231,7 +231,7 @@ def _face_normal_fallback(pos: np.ndarray, idx: np.ndarray, bad: np.ndarray) -> 
     acc = np.zeros_like(pos)
     for corner in range(3):
         np.add.at(acc, idx[:, corner], face)
-    out = acc[bad]
+    out: np.ndarray = acc[bad]
     length = np.linalg.norm(out, axis=1)
     ok = length > 1e-300
     out[ok] /= length[ok, None]

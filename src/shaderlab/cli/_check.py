@@ -44,7 +44,7 @@ class _Usage(Exception):
     """The command cannot run as asked: exit status 2."""
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     check = sub.add_parser(
         "check", help="compile and link shaders headless; report errors, warnings, interface and uniform problems",
         description="Compile and link every program of the scenes, or every NAME.vert + NAME.frag pair in the "

@@ -26,7 +26,7 @@ EXIT_DIFFERENT = 1
 EXIT_BAD_INPUT = 2
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser(
         "compare", help="compare two images: difference figures, a heat map, exit 0 when within tolerance",
         description="Compare two images. Exit status 0 within tolerance, 1 not, 2 on bad input.",

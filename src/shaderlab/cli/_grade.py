@@ -29,7 +29,7 @@ EXIT_USAGE = 2
 _OUTPUTS = {".html": "html", ".htm": "html", ".json": "json", ".csv": "csv"}
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser(
         "grade", help="grade course submissions against reference pictures (self-check or a whole class)",
         description="Render each technique (phong, skybox, normal_mapping) of each submission from the reference "

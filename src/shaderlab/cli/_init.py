@@ -14,7 +14,7 @@ from shaderlab.cli._common import add_common_flags, size
 __all__ = ["register"]
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser(
         "init", help="write a starter folder: scene.toml, editable phong/normal_mapping/skybox shaders, README",
         description="Write a folder to start from: scene.toml using the shipped assets, copies of the technique "

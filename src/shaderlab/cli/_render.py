@@ -35,7 +35,7 @@ DEFAULT_FRAMES = 60
 _T = TypeVar("_T")
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     render = sub.add_parser("render", help="render a scene to PNG with no display")
     add_scene_arguments(render)
     add_common_flags(render, top=False)

@@ -31,7 +31,7 @@ __all__ = ["EXIT_MISSING", "register"]
 EXIT_MISSING = 3
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser(
         "report", help="render scenes, compare them with reference images, write one HTML page",
         description="Render each scene (or, with --programs, each built-in program on a scene), compare it "

@@ -10,7 +10,7 @@ from shaderlab.errors import ShaderlabError
 __all__ = ["register"]
 
 
-def register(sub: argparse._SubParsersAction) -> None:
+def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     view = sub.add_parser("view", help="open the interactive viewer (live reload, Log, uniform controls)")
     add_scene_arguments(view)
     add_common_flags(view, top=False)

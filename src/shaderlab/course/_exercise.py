@@ -11,6 +11,7 @@ Nothing is ever overwritten: a file that exists is skipped and reported.
 
 from __future__ import annotations
 
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -44,7 +45,7 @@ def exercise_files() -> dict[str, str]:
     return {"scene.toml": exercise_scene_text(), **shaders, "README.md": _README.format(views=views)}
 
 
-def write_exercise_files(folder: str | Path) -> InitResult:
+def write_exercise_files(folder: str | os.PathLike[str]) -> InitResult:
     """Write :func:`exercise_files` into ``folder``, never overwriting a file."""
     return write_files(folder, exercise_files())
 

@@ -8,6 +8,7 @@ over draws the references exactly.
 
 from __future__ import annotations
 
+import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
@@ -47,7 +48,7 @@ def render_technique(ctx: moderngl.Context, folder: Path, technique: str, size: 
             for view in (views if views is not None else views_of(technique))]
 
 
-def write_references(folder: str | Path, ctx: moderngl.Context, size: tuple[int, int] = DEFAULT_REFERENCE_SIZE
+def write_references(folder: str | os.PathLike[str], ctx: moderngl.Context, size: tuple[int, int] = DEFAULT_REFERENCE_SIZE
                      ) -> InitResult:
     """Render the reference solution's views into ``folder/references/`` and each known mistake's
     into ``references/mistakes/``, never overwriting a picture that is there."""

@@ -415,7 +415,8 @@ def _orthogonal_unit(a: _F64, axis: _F64) -> _F64:
 
 
 def _length(a: _F64) -> _F64:
-    return np.sqrt(np.einsum("...i,...i->...", a, a))
+    out: np.ndarray = np.sqrt(np.einsum("...i,...i->...", a, a))
+    return out
 
 
 def _unit(a: _F64, length: _F64, ok: NDArray[np.bool_]) -> _F64:

@@ -68,8 +68,8 @@ class Program:
     def __init__(
         self,
         ctx: moderngl.Context,
-        vertex: Path,
-        fragment: Path,
+        vertex: str | os.PathLike[str],
+        fragment: str | os.PathLike[str],
         name: str | None = None,
         *,
         strict: bool = True,

@@ -41,12 +41,14 @@ def rotation(degrees: Vec3) -> np.ndarray:
     rx = np.array([[1, 0, 0, 0], [0, cx, -sx, 0], [0, sx, cx, 0], [0, 0, 0, 1]])
     ry = np.array([[cy, 0, sy, 0], [0, 1, 0, 0], [-sy, 0, cy, 0], [0, 0, 0, 1]])
     rz = np.array([[cz, -sz, 0, 0], [sz, cz, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
-    return rz @ ry @ rx
+    out: np.ndarray = rz @ ry @ rx
+    return out
 
 
 def compose(translate: Vec3, rotate: Vec3, scale: Vec3) -> np.ndarray:
     """Model matrix ``T @ R @ S``: scale first, then rotate, then translate."""
-    return translation(translate) @ rotation(rotate) @ scaling(scale)
+    out: np.ndarray = translation(translate) @ rotation(rotate) @ scaling(scale)
+    return out
 
 
 def normal_matrix(model: np.ndarray) -> np.ndarray:

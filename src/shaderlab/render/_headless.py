@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from numbers import Integral
 from pathlib import Path
@@ -105,7 +106,7 @@ def render_image(
             context.release()
 
 
-def save_png(pixels: np.ndarray, path: str | Path) -> Path:
+def save_png(pixels: np.ndarray, path: str | os.PathLike[str]) -> Path:
     """Write (H, W, 3|4) uint8 pixels as a PNG, creating the folder; returns the path.
 
     The PNG is written whole beside ``path`` and renamed over it (:mod:`shaderlab._atomic`), so an
@@ -118,7 +119,7 @@ def save_png(pixels: np.ndarray, path: str | Path) -> Path:
     return out
 
 
-def render_to_png(scene: Scene, path: str | Path, *, size: tuple[int, int] | None = None,
+def render_to_png(scene: Scene, path: str | os.PathLike[str], *, size: tuple[int, int] | None = None,
                   ctx: moderngl.Context | None = None) -> Path:
     """Render ``scene`` headless and write it to ``path`` as a PNG; returns the path."""
     return save_png(render_image(scene, size=size, ctx=ctx), path)

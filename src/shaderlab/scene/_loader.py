@@ -16,6 +16,7 @@ from __future__ import annotations
 import functools
 import inspect
 import math
+import os
 import re
 import tomllib
 from collections.abc import Callable, Mapping, Sequence
@@ -71,7 +72,7 @@ _LIGHT_NUMBERS = ("constant", "linear", "quadratic")
 _MAX_INSTANCES = 1_000_000
 
 
-def resolve_scene_source(source: str | Path) -> Path:
+def resolve_scene_source(source: str | os.PathLike[str]) -> Path:
     """A scene file path, or the file of a built-in scene name (``default``, ``shapes``...)."""
     path = Path(source)
     if path.is_file():
@@ -90,7 +91,7 @@ def resolve_scene_source(source: str | Path) -> Path:
     raise SceneError(f"scene file not found: {path.resolve()}")
 
 
-def load_scene(source: str | Path, shader_dirs: Sequence[str | Path] = (), *, root: str | Path | None = None) -> Scene:
+def load_scene(source: str | os.PathLike[str], shader_dirs: Sequence[str | os.PathLike[str]] = (), *, root: str | os.PathLike[str] | None = None) -> Scene:
     """Read and validate a scene file (or built-in scene name); paths resolve relative to the
     file, then each of ``shader_dirs``, then the built-ins. ``root`` confines every path to that
     folder (see the module docstring)."""
@@ -104,8 +105,8 @@ def load_scene(source: str | Path, shader_dirs: Sequence[str | Path] = (), *, ro
     return parse_scene(raw, path, shader_dirs, root=root)
 
 
-def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | Path] = (), *, root: str | Path | None = None,
-                base: str | Path | None = None) -> Scene:
+def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | os.PathLike[str]] = (), *, root: str | os.PathLike[str] | None = None,
+                base: str | os.PathLike[str] | None = None) -> Scene:
     """Validate TOML ``text`` as a scene; ``path`` names it in errors and anchors relative paths
     (``base``, where given, anchors them instead); ``root`` confines them (module docstring)."""
     try:
@@ -143,8 +144,8 @@ _MAX_FAR_NEAR = 1e7
 
 
 class _Parser:
-    def __init__(self, text: str, path: Path, shader_dirs: Sequence[str | Path], *, root: str | Path | None = None,
-                 base: str | Path | None = None) -> None:
+    def __init__(self, text: str, path: Path, shader_dirs: Sequence[str | os.PathLike[str]], *, root: str | os.PathLike[str] | None = None,
+                 base: str | os.PathLike[str] | None = None) -> None:
         self.path = path
         self.base = Path(base) if base is not None else path.parent
         self.root = Path(root).resolve() if root is not None else None

@@ -60,7 +60,8 @@ class Camera:
 
     def world_to_clip(self, aspect: float) -> np.ndarray:
         """``vertex_world_to_clip``: projection times view."""
-        return self.projection_matrix(aspect) @ self.view_matrix()
+        out: np.ndarray = self.projection_matrix(aspect) @ self.view_matrix()
+        return out
 
 
 @dataclass
@@ -87,7 +88,7 @@ class Light:
         """``ambient``, ``diffuse`` or ``specular``: as given, else its share of the colour."""
         given = getattr(self, name)
         if given is not None:
-            return tuple(given)  # type: ignore[return-value]
+            return tuple(given)
         share = {"ambient": 0.2, "diffuse": 0.5, "specular": 1.0}[name]
         r, g, b = self.colour
         return (r * share, g * share, b * share)

@@ -181,7 +181,7 @@ def _write_edit(doc: Any, nodes: dict[str, Any], key: Key, value: Any) -> bool:
     return True
 
 
-def save_scene(scene: Scene, path: str | Path | None = None, *, base: Scene | None = None) -> Path:
+def save_scene(scene: Scene, path: str | os.PathLike[str] | None = None, *, base: Scene | None = None) -> Path:
     """Write ``scene`` to its file (or ``path``), changing only the values that differ from the
     file's own, and return the path written.
 

@@ -68,7 +68,7 @@ def _uniform_value(value: Any) -> UniformValue | None:
         return None
     if any(isinstance(x, float) for r in rows for x in _leaves(r)):  # one type for all: ints become floats
         rows = [_as_float(r) for r in rows]
-    return tuple(rows)  # type: ignore[return-value]
+    return tuple(rows)
 
 
 def _shape(value: Any) -> tuple[int, ...]:
