@@ -288,3 +288,48 @@ def test_shipped_scenes_render_without_warnings(ctx) -> None:
         warnings: list[str] = []
         render_image(load_scene(name), size=(64, 48), report=warnings.append)
         assert warnings == [], (name, warnings)
+
+
+def test_learnopengl_skybox_unchanged_with_view_translation_false(tmp_path: Path, ctx) -> None:
+    """LearnOpenGL's skybox shader uses `view` as is: its C++ strips the translation; the node
+    says so with view_translation = false, and the box stays centred on the camera."""
+    _files(tmp_path, flat_vert=VERT, flat_frag=FLAT, sky_vert="""
+        #version 330 core
+        layout (location = 0) in vec3 aPos;
+        out vec3 TexCoords;
+        uniform mat4 projection;
+        uniform mat4 view;
+        void main()
+        {
+            TexCoords = aPos;
+            vec4 pos = projection * view * vec4(aPos, 1.0);
+            gl_Position = pos.xyww;
+        }
+        """, sky_frag="""
+        #version 330 core
+        out vec4 FragColor;
+        in vec3 TexCoords;
+        void main() { FragColor = vec4(normalize(TexCoords) * 0.5 + 0.5, 1.0); }
+        """)
+    path = _scene(tmp_path, """
+        [programs.sky]
+        vertex = "sky.vert"
+        fragment = "sky.frag"
+        [[nodes]]
+        name = "ball"
+        shape = { type = "sphere", radius = 0.5 }
+        program = "flat"
+        translate = [1.0, 0.0, 0.0]
+        material = { diffuse = [1.0, 1.0, 1.0] }
+        [[nodes]]
+        name = "skybox"
+        shape = { type = "sphere", radius = 1.0, longitude_splits = 64, latitude_splits = 32 }
+        program = "sky"
+        view_translation = false
+        """)
+    pixels, warnings = _render(path)
+    assert warnings == []
+    centre = pixels[32, 32].astype(int)  # looking down -z: (0, 0, -1) * 0.5 + 0.5
+    assert np.abs(centre - (128, 128, 0)).max() <= 2, centre
+    assert (pixels.max(axis=-1) > 0).all()  # sky all around: the box is centred on the camera
+    assert tuple(pixels[32, 50]) == (255, 255, 255)  # the ball at x = 1 is in front of the sky

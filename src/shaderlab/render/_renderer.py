@@ -257,6 +257,7 @@ class Renderer:
         frame = frame_values(cam, scene.light, (width, height), inputs or FrameInputs())
         restore: dict[int, dict[str, tuple[moderngl.Uniform, bytes]]] = {}  # program -> its frame writes
         overridden: dict[int, frozenset[str]] = {}
+        fixed_frame: dict[str, np.ndarray] | None = None  # the frame seen from a view without translation
         silent: list[tuple[Node, str]] = []  # (node, program) that drew no samples
 
         cull: str | None = None
@@ -282,12 +283,24 @@ class Renderer:
             if draw_key != state.draw_key:
                 self._pack(node, state, prog, b)
                 state.draw_key = draw_key
-            # Frame uniforms an earlier node of this program set from its own uniforms come back.
-            if overridden[key] or state.frame_overrides:
-                for name in overridden[key] - state.frame_overrides:
+            # Frame uniforms an earlier node of this program set from its own uniforms (or from
+            # a view without translation) come back; this node's own take their place.
+            node_frame = frame
+            own = state.frame_overrides
+            if not node.view_translation:
+                if fixed_frame is None:
+                    fixed_frame = _without_translation(frame)
+                node_frame = fixed_frame
+                fixed = self._frame_writes(b, fixed_frame, only=_VIEW_SEMANTICS, skip=own)
+                own = own | frozenset(fixed)
+            if overridden[key] or own:
+                for name in overridden[key] - own:
                     member, data = writes[name]
                     member.write(data)
-                overridden[key] = state.frame_overrides
+                if not node.view_translation:
+                    for member, data in fixed.values():
+                        member.write(data)
+                overridden[key] = own
             if node.cull != cull:
                 if node.cull == "none":
                     ctx.disable(moderngl.CULL_FACE)
@@ -313,13 +326,13 @@ class Renderer:
             for member, data in state.writes:
                 member.write(data)
             if state.view_writes:
-                values = node_values(state.world, frame, frozenset(s for _, s in state.view_writes))
+                values = node_values(state.world, node_frame, frozenset(s for _, s in state.view_writes))
                 for info, semantic in state.view_writes:
                     view_data = uniform_bytes(values[semantic], info)
                     if view_data is not None:
                         info.member.write(view_data)
             for block in b.blocks:
-                self._write_block(block, state, frame)
+                self._write_block(block, state, node_frame)
             assert state.vao is not None
             if diagnose:
                 # One query, read after each draw: a one-off frame, so the wait costs nothing that matters.
@@ -351,9 +364,12 @@ class Renderer:
         blended.sort(key=lambda item: -float(np.linalg.norm(item[1].world[:3, 3] - eye)))
         return opaque + blended
 
-    def _frame_writes(self, b: ProgramBindings, frame: dict[str, np.ndarray]) -> dict[str, tuple[moderngl.Uniform, bytes]]:
+    def _frame_writes(self, b: ProgramBindings, frame: dict[str, np.ndarray], *, only: frozenset[str] | None = None,
+                      skip: frozenset[str] = frozenset()) -> dict[str, tuple[moderngl.Uniform, bytes]]:
         out: dict[str, tuple[moderngl.Uniform, bytes]] = {}
         for info, semantic in b.frame:
+            if (only is not None and semantic not in only) or info.name in skip:
+                continue
             data = uniform_bytes(frame[semantic], info)
             if data is not None:
                 out[info.name] = (info.member, data)
@@ -544,6 +560,18 @@ class Renderer:
         mesh = self.meshes.get(node.shape)
         return no_pixels_message(self.scene, node, prog_name, camera, aspect, state.world,
                                  mesh.bounds if mesh is not None else None)
+
+
+# Frame semantics that change when the view loses its translation.
+_VIEW_SEMANTICS = frozenset({"view", "view_projection"})
+
+
+def _without_translation(frame: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """``frame`` with the view's translation removed, as LearnOpenGL's skybox expects
+    (``glm::mat4(glm::mat3(view))``): what the node draws stays centred on the camera."""
+    view = frame["view"].copy()
+    view[:3, 3] = 0.0
+    return {**frame, "view": view, "view_projection": frame["projection"] @ view}
 
 
 def _material_key(node: Node) -> tuple[Any, ...]:

@@ -59,7 +59,8 @@ _TOP_KEYS = ("name", "camera", "light", "render", "programs", "textures", "nodes
 _CAMERA_KEYS = ("position", "target", "up", "fov_y", "near", "far")
 _NODE_KEYS = (
     "name", "shape", "program", "textures", "material", "uniforms",
-    "translate", "rotate", "scale", "cull", "instances", "blend", "depth_write", "visible", "children",
+    "translate", "rotate", "scale", "cull", "instances", "blend", "depth_write", "view_translation",
+    "visible", "children",
 )
 _MATERIAL_KEYS = ("ambient", "diffuse", "specular", "emissive", "shininess")
 # shape = { type = "model", file = "x.obj" }: a model file instead of a built-in shape.
@@ -484,6 +485,12 @@ class _Parser:
                 raise self.fail(self.loc.key("depth_write", anchor), f"{label} depth_write",
                                 f"must be true or false, got {_show(raw['depth_write'])}")
             node.depth_write = raw["depth_write"]
+        if "view_translation" in raw:
+            if not isinstance(raw["view_translation"], bool):
+                raise self.fail(self.loc.key("view_translation", anchor), f"{label} view_translation",
+                                f"must be true or false (false: a view matrix without translation, for a skybox "
+                                f"that stays centred on the camera), got {_show(raw['view_translation'])}")
+            node.view_translation = raw["view_translation"]
         if "visible" in raw:
             if not isinstance(raw["visible"], bool):
                 raise self.fail(self.loc.key("visible", anchor), f"{label} visible", f"must be true or false, got {_show(raw['visible'])}")

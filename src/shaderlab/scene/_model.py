@@ -179,7 +179,9 @@ class Node:
     with this node's transform composed before their own. ``cull`` is ``"none"`` by default, as in
     OpenGL. ``instances`` > 1 draws the mesh that many times in one call (``gl_InstanceID``);
     ``blend = "alpha"`` (or ``"additive"``) and ``depth_write = False`` are for transparent
-    things: such nodes are drawn after the opaque ones, farthest first.
+    things: such nodes are drawn after the opaque ones, farthest first. ``view_translation = False``
+    gives this node's program a view matrix without translation (LearnOpenGL's skybox: it stays
+    centred on the camera).
     """
 
     name: str
@@ -195,6 +197,7 @@ class Node:
     instances: int = 1
     blend: BlendMode = "none"
     depth_write: bool = True
+    view_translation: bool = True
     visible: bool = True
     children: list[Node] = field(default_factory=list)
 
