@@ -65,7 +65,7 @@ def test_init_never_overwrites(tmp_path: Path, capsys):
 
 def test_init_into_a_file_is_an_error(tmp_path: Path):
     (tmp_path / "taken").write_text("x")
-    with pytest.raises(ShaderlabError, match="is a file; give a folder"):
+    with pytest.raises(ShaderlabError, match="is a file, not a folder; give a folder"):
         init_folder(tmp_path / "taken")
 
 

@@ -7,7 +7,9 @@ it is flushed to disk before ``os.replace`` puts it in place in one step. Whatev
 (Ctrl-C, a full disk, a crash of the encoder, an exception) removes the temporary file and leaves
 the previous file, if any, as it was: a reader never sees half a file, and two renders to one path
 leave one whole result, the later one. A file that already exists keeps its permission bits; a
-new one gets the ones the user's umask gives, as a plain ``open`` would.
+new one gets the ones the user's umask gives, as a plain ``open`` would. A symbolic link is
+followed (the file it names is replaced, the link stays); a device, pipe or socket
+(``/dev/stdout``, a FIFO) is written directly, having no previous content to keep.
 
 Failures raise :func:`shaderlab.errors.cannot_write`'s error, which names a full disk as such.
 """
@@ -85,6 +87,13 @@ def atomic_path(path: str | os.PathLike[str], *, exclusive: bool = False) -> Ite
     """
     target = Path(path)
     try:
+        if os.path.islink(target):
+            target = Path(os.path.realpath(target))  # replace what the link points at, not the link
+        if os.path.exists(target) and not os.path.isfile(target) and not os.path.isdir(target):
+            # A device, a pipe, a socket (/dev/null, /dev/stdout, a FIFO): nothing to replace, and
+            # nothing a reader could find half-written later: the bytes go straight to it.
+            yield target
+            return
         target.parent.mkdir(parents=True, exist_ok=True)
         temporary = _temporary(target)
     except (OSError, ValueError) as exc:

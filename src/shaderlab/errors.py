@@ -23,6 +23,7 @@ __all__ = [
     "ShaderlabError",
     "UniformError",
     "cannot_write",
+    "what_is",
 ]
 
 
@@ -56,6 +57,18 @@ class ShaderError(ShaderlabError):
     def __init__(self, message: str, diagnostics: list[Diagnostic] | None = None) -> None:
         super().__init__(message)
         self.diagnostics: list[Diagnostic] = list(diagnostics or [])
+
+
+def what_is(path: str | os.PathLike[str]) -> str:
+    """What is at ``path``, for a message that expected something else: ``"a file"``, ``"a folder"``,
+    ``"a device, pipe or socket"``, ``"a broken link"`` or ``"nothing"``."""
+    if os.path.isdir(path):
+        return "a folder"
+    if os.path.isfile(path):
+        return "a file"
+    if os.path.exists(path):
+        return "a device, pipe or socket"
+    return "a broken link" if os.path.islink(path) else "nothing"
 
 
 def cannot_write(path: str | os.PathLike[str], exc: OSError | ValueError) -> ShaderlabError:

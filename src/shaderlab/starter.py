@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from shaderlab._atomic import atomic_file
-from shaderlab.errors import ShaderlabError
+from shaderlab.errors import ShaderlabError, what_is
 from shaderlab.scene import glsl_dir
 
 __all__ = ["STARTER_PROGRAMS", "InitResult", "init_folder", "starter_files", "write_files"]
@@ -167,7 +167,8 @@ def write_files(folder: str | os.PathLike[str], files: dict[str, str]) -> InitRe
     """Write ``files`` (relative path -> text) into ``folder`` (made if needed), never overwriting."""
     dest = Path(folder)
     if os.path.exists(dest) and not os.path.isdir(dest):  # os.path: no exception for a name too long
-        raise ShaderlabError(f"{dest} is a file; give a folder for the starter scene (it may exist already)")
+        raise ShaderlabError(f"{dest} is {what_is(dest)}, not a folder; give a folder for the starter scene "
+                             "(it may exist already)")
     result = InitResult(dest)
     for rel, text in files.items():
         path = dest / rel

@@ -17,11 +17,14 @@ cloud, lines, faces with fewer than three corners).
 from __future__ import annotations
 
 import functools
+import json
 import logging
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+from urllib.parse import unquote
 
 import numpy as np
 
@@ -134,8 +137,13 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
     if skipped:
         log.warning("%s: skipped %d part(s) without triangles (%s)", path, len(skipped), ", ".join(sorted(set(skipped))))
 
+    if fmt == "OBJ":
+        _check_obj_zero_index(path)
     mesh, has_uv = _concatenate(path, parts)
     material, textures = _material(path, fmt, parts)
+    if fmt.startswith("glTF"):  # trimesh drops an image it cannot find (or decode the name of) without a word
+        have = {t.sampler for t in textures}
+        textures += tuple(t for t in _gltf_missing_images(path) if t.sampler not in have)
     return ModelData(path=path, format=fmt, mesh=mesh, has_texcoords=has_uv, material=material,
                      textures=textures, parts=len(parts))
 
@@ -147,6 +155,10 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     for geom, transform in parts:
         p = np.asarray(geom.vertices, dtype=np.float64)
         f = np.asarray(geom.faces, dtype=np.int64)
+        if f.size and (int(f.min()) < 0 or int(f.max()) >= len(p)):
+            bad = int(f.min()) if int(f.min()) < 0 else int(f.max())
+            raise AssetError(f"model {path}: a face refers to vertex {bad}, but its mesh has {len(p)} vertices "
+                             f"(numbered 0 to {len(p) - 1}); the file is broken: re-export it")
         n = _file_normals(geom)
         source = None
         if n is None:
@@ -185,6 +197,11 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     if np.abs(pos).max(initial=0.0) > 3.4028234663852886e38 or np.abs(tex).max(initial=0.0) > 3.4028234663852886e38:
         raise AssetError(f"model {path}: vertex positions or texture coordinates beyond 3.4e38, which 32-bit floats "
                          f"cannot hold; scale the model down in a modeller and re-export it")
+    corners = pos[idx]
+    doubled_area = np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
+    if not (doubled_area > 0.0).any():
+        raise AssetError(f"model {path}: all of its {len(idx)} triangle(s) have zero area (their corners lie on one "
+                         "line or point), so nothing of it would be drawn; re-export it with real faces")
     length = np.linalg.norm(nrm, axis=1)
     bad = ~np.isfinite(length) | (length < 1e-12)
     nrm = np.where(bad[:, None], 0.0, nrm / np.where(bad, 1.0, length)[:, None])
@@ -205,6 +222,65 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     except GeometryError as exc:
         raise AssetError(f"model {path}: {exc}") from None
     return mesh, has_uv
+
+
+_OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t][^\n#]*?(?<![^ \t/])0(?![^/ \t\r\n])", re.MULTILINE)
+
+
+def _check_obj_zero_index(path: Path) -> None:
+    """OBJ numbers vertices from 1 (negative numbers count back from the last); 0 means nothing,
+    and trimesh would read it as "the last vertex", drawing a wrong triangle without a word."""
+    data = path.read_bytes()
+    found = _OBJ_ZERO_INDEX.search(data)
+    if found is not None:
+        line = data.count(b"\n", 0, found.start()) + 1
+        raise AssetError(f"model {path}:{line}: a face uses index 0, but OBJ numbers vertices, texture coordinates "
+                         "and normals from 1; the file is broken or 0-based: re-export it (or add 1 to each index)")
+
+
+def _gltf_json(path: Path) -> dict[str, Any] | None:
+    """The JSON part of a .gltf or .glb file; None when it cannot be read (trimesh has read it already)."""
+    try:
+        data = path.read_bytes()
+        if data[:4] == b"glTF":  # GLB: 12-byte header, then the JSON chunk (length, type, bytes)
+            length = int.from_bytes(data[12:16], "little")
+            data = data[20:20 + length]
+        found = json.loads(data)
+    except (OSError, ValueError):
+        return None
+    return found if isinstance(found, dict) else None
+
+
+def _gltf_missing_images(path: Path) -> list[ModelTexture]:
+    """The material images of a glTF file that trimesh did not load (the caller keeps those it did):
+    a texture with an error for a file that is not there, the file itself for one trimesh missed."""
+    doc = _gltf_json(path)
+    if doc is None:
+        return []
+    out: list[ModelTexture] = []
+    try:
+        for material in doc.get("materials", []):
+            name = str(material.get("name", ""))
+            pbr = material.get("pbrMetallicRoughness", {})
+            for attr, ref, sampler in (("baseColorTexture", pbr.get("baseColorTexture"), "diffuse_texture"),
+                                       ("normalTexture", material.get("normalTexture"), "normals_texture")):
+                if not isinstance(ref, dict):
+                    continue
+                image = doc["images"][doc["textures"][ref["index"]]["source"]]
+                uri = image.get("uri")
+                if not isinstance(uri, str) or uri.startswith("data:"):
+                    continue
+                file = path.parent / unquote(uri)
+                where = f"{path} material '{name}' {attr}"
+                if file.is_file():  # there, under a name trimesh did not decode: loaded as a scene texture is
+                    out.append(ModelTexture(sampler, where, file=file))
+                else:
+                    out.append(ModelTexture(sampler, where, error=(
+                        f"{where} names the image '{uri}', which is not there ({file}); put the image there, or "
+                        f"bind your own {sampler} to the node in the scene")))
+    except (KeyError, IndexError, TypeError, AttributeError, OSError, ValueError):
+        return out  # a malformed reference: trimesh read what it could, and so do we
+    return out
 
 
 def _file_normals(geom: Any) -> np.ndarray | None:

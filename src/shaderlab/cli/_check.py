@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import difflib
 import json
+import os
 import re
 import sys
 from collections.abc import Sequence
@@ -25,7 +26,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from shaderlab.cli._common import add_common_flags, include_dir, shader_dir
-from shaderlab.errors import ShaderError, ShaderlabError
+from shaderlab.errors import ShaderError, ShaderlabError, what_is
 
 if TYPE_CHECKING:
     import moderngl
@@ -107,6 +108,7 @@ class _Run:
     glslang: str | None
     findings: list[_Finding] = field(default_factory=list)
     programs: int = 0
+    scenes: list[tuple[Scene, Path]] = field(default_factory=list)
 
     def add(self, diagnostics: Sequence[Diagnostic], program: str | None, sources: Sequence[ShaderSource] = ()) -> None:
         self.findings.extend(_Finding(d, program, tuple(sources)) for d in diagnostics)
@@ -310,9 +312,13 @@ def _jobs(run: _Run) -> list[_Job]:
         elif path.is_file() or ("/" not in target and target in builtin_scenes()):
             scene_path = resolve_scene_source(target)
             try:
-                jobs += _scene_jobs(load_scene(target, run.args.shader_dir), run)
+                scene = load_scene(target, run.args.shader_dir)
+                jobs += _scene_jobs(scene, run)
+                run.scenes.append((scene, scene_path))
             except ShaderlabError as exc:  # a broken scene file is an error found, not bad usage
                 run.add([_error_diagnostic(exc, [scene_path])], None)
+        elif os.path.exists(path):
+            raise _Usage(f"{target}: is {what_is(path)}; name a scene .toml file, a folder of shaders or a shader file")
         else:
             scenes = builtin_scenes()
             close = difflib.get_close_matches(target, scenes, n=1, cutoff=0.6)
@@ -352,6 +358,29 @@ def _check_job(ctx: moderngl.Context, job: _Job, built: dict[tuple[object, ...],
     if program.ok and program.error is None and program.sources is not None:
         active = {name: info.type_name for name, info in program.uniforms.items()}
         run.add(check_uniforms(program.sources, active, job.setters), job.program, program.sources)
+
+
+def _check_scene(ctx: moderngl.Context, scene: Scene, path: Path, run: _Run) -> None:
+    """What ``render`` refuses, found by the renderer itself: it loads the scene's textures and
+    meshes, binds each node's textures to its samplers and packs its uniforms for one 1x1 frame.
+    One validation for both commands, so a scene ``check`` passes is one ``render`` draws."""
+    from shaderlab.render import Offscreen, Renderer
+
+    renderer: Renderer | None = None
+    target: Offscreen | None = None
+    try:
+        renderer = Renderer(ctx, scene)
+        target = Offscreen(ctx, (1, 1))
+        renderer.draw(target.framebuffer)
+    except ShaderError:
+        pass  # a program that does not build: reported above with every diagnostic
+    except ShaderlabError as exc:
+        run.add([_error_diagnostic(exc, [path])], None)
+    finally:
+        if target is not None:
+            target.release()
+        if renderer is not None:
+            renderer.release()
 
 
 # -- output -------------------------------------------------------------------------------------
@@ -426,6 +455,8 @@ def cmd_check(args: argparse.Namespace) -> int:
         try:
             for job in jobs:
                 _check_job(ctx, job, built, run)
+            for scene, path in run.scenes:
+                _check_scene(ctx, scene, path, run)
         finally:
             for program in built.values():
                 program.release()

@@ -8,7 +8,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.errors import ShaderlabError
+from shaderlab.errors import ShaderlabError, what_is
 
 if TYPE_CHECKING:
     from shaderlab.scene import Scene
@@ -45,7 +45,8 @@ def positive_int(text: str) -> int:
 def shader_dir(text: str) -> str:
     """A --shader-dir: a folder that exists (a typo would otherwise be searched silently, in vain)."""
     if not os.path.isdir(text):
-        what = "is a file, not a folder" if os.path.isfile(text) else "is no folder"
+        found = what_is(text)
+        what = "is no folder" if found == "nothing" else f"is {found}, not a folder"
         raise argparse.ArgumentTypeError(f"{text!r} {what} (from {Path.cwd()}); give a folder of shaders and textures")
     return text
 

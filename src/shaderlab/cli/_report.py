@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 
 from shaderlab.cli._common import add_common_flags, shader_dir, size
 from shaderlab.cli._compare import add_tolerance_flags, tolerance
-from shaderlab.errors import ShaderlabError, cannot_write
+from shaderlab.errors import ShaderlabError, cannot_write, what_is
 
 if TYPE_CHECKING:
     import moderngl
@@ -67,7 +67,8 @@ def cmd_report(args: argparse.Namespace) -> int:
     if args.output.suffix.lower() not in (".html", ".htm"):
         raise ShaderlabError(f"--output {args.output}: the report is an HTML page; give a name ending in .html")
     if os.path.exists(args.references) and not os.path.isdir(args.references):
-        raise ShaderlabError(f"--references {args.references} is a file; give the folder of reference PNGs")
+        raise ShaderlabError(f"--references {args.references} is {what_is(args.references)}, not a folder; give the "
+                             "folder of reference PNGs")
     if args.diff is not None:
         raise ShaderlabError("--diff writes one heat map; the report shows a heat map in every row instead")
     if args.node and not args.programs:

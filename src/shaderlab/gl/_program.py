@@ -22,6 +22,7 @@ from shaderlab.shaders import (
     IncludeError,
     ShaderSource,
     check_interface,
+    check_position,
     declarations,
     format_diagnostics,
     load_source,
@@ -141,6 +142,13 @@ class Program:
             vs, fs = self._load()
             self._texts = (vs.text, fs.text)
             glprog = self._build(vs, fs)
+            warnings = self._warnings(vs, fs)
+            if any(d.severity == "error" for d in warnings):
+                # Linked, but it would draw garbage (a fragment input nothing writes, no
+                # gl_Position): refused like a failed link, so render, check and the viewer agree.
+                glprog.release()
+                text = format_diagnostics(warnings, (vs, fs))
+                raise ShaderError(f"program '{self.name}' failed to link:\n{text}", warnings)
         except ShaderError as exc:
             self.error = exc
             raise
@@ -150,7 +158,7 @@ class Program:
         self.error = None
         self.generation += 1
         self._introspect(vs)
-        self.warnings = self._warnings(vs, fs)
+        self.warnings = warnings
         self._warning_sources = (vs, fs)
         log.debug("compiled program '%s' (generation %d, %d warnings)", self.name, self.generation, len(self.warnings))
 
@@ -252,6 +260,7 @@ class Program:
             found += parse_log(logs.link, None, "link")
         if self.check_interface:
             found += check_interface(vs, fs)
+        found += check_position(vs)
         # Mesa's linker repeats some warnings once per pass; one of each is enough.
         unique = {(d.severity, d.message, d.file, d.line, d.column, d.stage): d for d in reversed(found)}
         return [d for d in found if unique[(d.severity, d.message, d.file, d.line, d.column, d.stage)] is d]

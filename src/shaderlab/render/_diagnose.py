@@ -15,20 +15,27 @@ import numpy as np
 from shaderlab.gl import Program
 from shaderlab.render._bindings import ProgramBindings
 from shaderlab.scene import Camera, Node, Scene
-from shaderlab.shaders import UniformSetters, check_uniforms, declarations, toml_example
+from shaderlab.shaders import Diagnostic, UniformSetters, check_uniforms, declarations, toml_example
 
-__all__ = ["blank_frame_message", "no_pixels_message", "program_warnings"]
+__all__ = ["blank_frame_message", "no_pixels_message", "program_errors", "program_warnings"]
 
 _SLOTS = "0 vertex, 1 normal, 2 texcoord, 3 tangent, 4 binormal"
 
 
-def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterator[str]:
-    """Uniforms nothing sets, uniforms of a convention's name with another type, vertex inputs
-    nothing feeds, and uniform blocks that cannot be filled, for ``prog`` as ``scene`` uses it."""
+def program_errors(scene: Scene, prog: Program) -> list[str]:
+    """What makes ``prog`` refused as ``scene`` uses it: a uniform of the renderer's name declared
+    with another type (``uniform mat4 light_position;``), as ``shaderlab check`` finds it."""
     if prog.sources is None:
-        return
+        return []
     nodes = [n for n in scene.all_nodes() if n.program == prog.name and n.visible]
     names = ", ".join(f"'{n.name}'" for n in nodes) or "none"
+    return [f"{d.format()} [program '{prog.name}', nodes {names}]"
+            for d in _uniform_findings(scene, prog, nodes) if d.severity == "error"]
+
+
+def _uniform_findings(scene: Scene, prog: Program, nodes: list[Node]) -> list[Diagnostic]:
+    if prog.sources is None:
+        return []
     textures: dict[str, str] = {}
     set_names: set[str] = set()
     for node in nodes:
@@ -38,7 +45,18 @@ def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterato
             textures[sampler] = "cube" if spec is not None and spec.kind == "cube" else "2d"
     active = {name: info.type_name.split("[", 1)[0] for name, info in prog.uniforms.items()}
     setters = UniformSetters(prog.name, scene.name, tuple(n.name for n in nodes), frozenset(set_names), textures)
-    for d in check_uniforms(prog.sources, active, setters):
+    return check_uniforms(prog.sources, active, setters)
+
+
+def program_warnings(scene: Scene, prog: Program, b: ProgramBindings) -> Iterator[str]:
+    """Uniforms nothing sets, uniforms of a convention's name with another type, vertex inputs
+    nothing feeds, and uniform blocks that cannot be filled, for ``prog`` as ``scene`` uses it."""
+    if prog.sources is None:
+        return
+    nodes = [n for n in scene.all_nodes() if n.program == prog.name and n.visible]
+    names = ", ".join(f"'{n.name}'" for n in nodes) or "none"
+    set_names = {name for node in nodes for name in node.uniforms}
+    for d in _uniform_findings(scene, prog, nodes):
         yield f"{d.format()} [program '{prog.name}', nodes {names}]"
     if prog.unfed_inputs:
         declared = {d.name: d for d in declarations(prog.sources[0]).named("in")}

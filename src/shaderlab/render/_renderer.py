@@ -280,6 +280,8 @@ class Renderer:
                     self._diagnose_program(prog, b)
             draw_key = (prog.generation, prog.name, node.shape, _material_key(node),
                         tuple(node.uniforms.items()), tuple(node.textures.items()), state.version)
+            if draw_key != state.draw_key and self.strict and b.wrong_type:
+                self._refuse_wrong_types(prog)
             if draw_key != state.draw_key:
                 self._pack(node, state, prog, b)
                 state.draw_key = draw_key
@@ -488,6 +490,16 @@ class Renderer:
                 continue
             texture = self.texture(tex_name)
             is_cube = isinstance(texture, moderngl.TextureCube)
+            if not (info.is_2d_sampler or info.is_cube_sampler):
+                problem = (
+                    f"{self.scene.path or self.scene.name}: node '{node.name}': sampler '{sampler}' is declared "
+                    f"{info.type_name} in program '{prog.name}', and texture '{tex_name}' is bound to it, but shaderlab "
+                    f"binds 2D textures and cube maps only: declare it {'samplerCube' if is_cube else 'sampler2D'}"
+                )
+                if self.strict:
+                    raise SceneError(problem)
+                self.report_once(problem + " (left unbound)")
+                continue
             if (is_cube and not info.is_cube_sampler) or (not is_cube and not info.is_2d_sampler):
                 kind = "a cube map" if is_cube else "a 2D texture"
                 problem = (
@@ -546,6 +558,15 @@ class Renderer:
             prog = self.programs.get(name)
             if prog is not None and prog.ok:
                 self._diagnose_program(prog, self.bindings(prog))
+
+    def _refuse_wrong_types(self, prog: Program) -> None:
+        """Strict mode: a uniform of the renderer's name declared with another type is an error,
+        as in ``check`` (the viewer reports it among the diagnoses and draws on)."""
+        from shaderlab.render._diagnose import program_errors
+
+        errors = program_errors(self.scene, prog)
+        if errors:
+            raise ShaderError(f"program '{prog.name}' cannot be drawn:\n" + "\n".join(errors))
 
     def _diagnose_program(self, prog: Program, b: ProgramBindings) -> None:
         from shaderlab.render._diagnose import program_warnings

@@ -511,6 +511,9 @@ class _Parser:
         if "type" not in spec:
             raise self.fail(line, where, f"needs a type, one of {', '.join([*SHAPES, _MODEL])}, "
                                          "e.g. shape = { type = \"sphere\", radius = 1.0 }")
+        if not isinstance(kind, str):
+            raise self.fail(line, where, f"type must be a string, one of {', '.join([*SHAPES, _MODEL])}; got "
+                                         f"{_show(kind)} (write type = \"sphere\", not a list or table)")
         if kind == _MODEL:
             return self.model_shape(spec, where, line)
         if kind not in SHAPES:

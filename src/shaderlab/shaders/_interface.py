@@ -19,13 +19,14 @@ driver's message counts, ours adds the places). Limits: see :mod:`shaderlab.shad
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Collection, Sequence
 
 from shaderlab.shaders._declarations import Declaration, InterfaceBlock, StageDeclarations, declarations
 from shaderlab.shaders._diagnostics import Diagnostic
-from shaderlab.shaders._source import ShaderSource
+from shaderlab.shaders._source import ShaderSource, blank_comments
 
-__all__ = ["check_interface"]
+__all__ = ["check_interface", "check_position"]
 
 
 def _diagnostic(severity: str, message: str, at: Declaration | InterfaceBlock, stage: str) -> Diagnostic:
@@ -166,3 +167,26 @@ def check_interface(
     checker.variables()
     checker.blocks()
     return checker.found
+
+
+_POSITION = re.compile(r"\bgl_Position\b")
+_MAIN = re.compile(r"\bvoid\s+main\s*\(")
+
+
+def check_position(vs: ShaderSource) -> list[Diagnostic]:
+    """An error when a vertex shader never mentions ``gl_Position``: every vertex then lands at an
+    undefined place and nothing, or garbage, is drawn, yet drivers compile and link it silently.
+
+    Any mention outside comments counts (a macro, a redeclared ``gl_PerVertex``), so the check
+    never refuses a shader that writes it some way; the error points at ``main``.
+    """
+    if vs.stage != "vertex" or _POSITION.search(blank_comments(vs.text)):
+        return []
+    code = blank_comments(vs.originals[0])
+    found = _MAIN.search(code)
+    line = code.count("\n", 0, found.start()) + 1 if found else None
+    column = found.start() - (code.rfind("\n", 0, found.start()) + 1) + 1 if found else None
+    message = ("the vertex shader never writes gl_Position, so where its vertices land is undefined and nothing (or "
+               "garbage) is drawn; set it in main(), e.g. gl_Position = vertex_world_to_clip * "
+               "vertex_model_to_world * vec4(vertex, 1.0);")
+    return [Diagnostic("error", message, vs.files[0], line, column, 0, message, "vertex")]

@@ -139,13 +139,13 @@ class _Check:
             return f"no node of scene '{s.scene}' draws with program '{s.program}'"
         return f"nodes of scene '{s.scene}' drawing with it: {', '.join(s.nodes)}"
 
-    def add(self, name: str, message: str) -> None:
+    def add(self, name: str, message: str, severity: str = "warning") -> None:
         at = self.declared.get(_base(name))
         if at is None:
-            self.found.append(Diagnostic("warning", message, None, None, None, None, message, None))
+            self.found.append(Diagnostic(severity, message, None, None, None, None, message, None))
         else:
             stage = self.stages[at.name]
-            self.found.append(Diagnostic("warning", message, at.file, at.line, at.column, at.source, message, stage))
+            self.found.append(Diagnostic(severity, message, at.file, at.line, at.column, at.source, message, stage))
 
     def order(self, name: str) -> tuple[int, int, int, str]:
         """Stages in program order, then files by number, then lines."""
@@ -160,9 +160,11 @@ class _Check:
         declared_type = self.active.get(name, "")
         if row is not None and declared_type and declared_type not in row.types and name not in s.uniforms:
             meaning = SEMANTICS[row.semantic]
-            self.add(name, f"uniform '{name}' is declared {declared_type}, but shaderlab sets '{name}' to the "
-                           f"{meaning.meaning} as {' or '.join(row.types)}, so it is not set and stays 0: declare it "
-                           f"{row.types[0]}, or rename it if it means something else")
+            # An error, in check and render alike: the name is the renderer's, and a value of
+            # another type would be garbage, so it would stay 0 while the shader reads it as meant.
+            self.add(name, f"uniform '{name}' is declared {declared_type}, but '{name}' is shaderlab's name for the "
+                           f"{meaning.meaning}, a {' or '.join(row.types)}, so it would never be set: declare it "
+                           f"{row.types[0]}, or rename it if it means something else", "error")
             return
         framework = set(renderer_uniforms())
         if name in framework or name in s.uniforms or _base(name) in s.uniforms:
