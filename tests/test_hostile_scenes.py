@@ -148,8 +148,10 @@ def test_a_shape_type_that_is_a_list_is_a_scene_error(tmp_path: Path) -> None:
     path = scene(tmp_path, 'shape = { type = ["sphere"] }')
     with pytest.raises(SceneError) as info:
         load_scene(path)
-    assert str(info.value) == (f"{path}:9: node 'n' shape: type must be a string, one of sphere, torus, quad, "
-                               "circle_ring, model; got ['sphere'] (write type = \"sphere\", not a list or table)")
+    from shaderlab.scene import SHAPES
+
+    assert str(info.value) == (f"{path}:9: node 'n' shape: type must be a string, one of {', '.join(SHAPES)}, "
+                               "model; got ['sphere'] (write type = \"sphere\", not a list or table)")
 
 
 # -- shaders that link but would draw garbage -----------------------------------------------------
