@@ -190,3 +190,51 @@ def test_watcher_sees_writes_renames_and_recreation(tmp_path):
         assert watcher.poll() == set()
     finally:
         watcher.stop()
+
+
+# -- the Log's messages and the editor (issue 10) ----------------------------------------------
+
+
+def test_log_messages_split_at_each_located_line_and_name_their_place():
+    from shaderlab.app._log import line_location, split_messages
+
+    text = ("program 'mine' failed to compile:\n"
+            "/p/inc.glsl:2:48: error: syntax error, unexpected '}'\n"
+            "    vec3 base_colour() { return vec3(0.1) }\n"
+            "                                               ^\n"
+            "/p/mine.frag:9:5: error: 'base_colour' undeclared\n"
+            "(program 'mine' keeps drawing its last good version)")
+    blocks = split_messages(text)
+    assert [b[0] for b in blocks] == ["program 'mine' failed to compile:", "/p/inc.glsl:2:48: error: syntax error, unexpected '}'",
+                                      "/p/mine.frag:9:5: error: 'base_colour' undeclared"]
+    assert len(blocks[1]) == 3 and blocks[2][-1].startswith("(program")
+    assert line_location(blocks[1][0]) == ("/p/inc.glsl", 2)
+    assert line_location("/p/scene.toml:12: node 'ball': cull: must be one of none, back, front") == ("/p/scene.toml", 12)
+    assert line_location("OpenGL: llvmpipe 4.5") is None and line_location("    source line") is None
+
+
+def test_log_groups_follow_compiles():
+    log = LogBuffer(io.StringIO())
+    log.add("info", "OpenGL")
+    g = log.begin_group("reload: mine")
+    log.add("error", "x:1: error: y")
+    assert [e.group for e in log.entries] == [0, g] and log.groups[g].title == "reload: mine"
+    log.clear()
+    log.add("info", "after")
+    assert log.entries[0].group == 0 and len(log.groups) == 1
+
+
+def test_editor_command_from_the_config_visual_or_editor(tmp_path: Path):
+    from shaderlab.app._editor import editor_command, read_editor_setting
+
+    assert editor_command("/p/a.frag", 7, {"VISUAL": "gvim -f", "EDITOR": "nano"}) == ["gvim", "-f", "+7", "/p/a.frag"]
+    assert editor_command("/p/a.frag", 7, {"EDITOR": "nano"}) == ["nano", "+7", "/p/a.frag"]
+    assert editor_command("/p/a b.frag", 7, {"EDITOR": "nano"}, "code -g {file}:{line}") == ["code", "-g", "/p/a b.frag:7"]
+    assert editor_command("/p/a.frag", 7, {}) is None
+    config = tmp_path / "config.toml"
+    assert read_editor_setting(config) == (None, None)
+    config.write_text('editor = "subl {file}:{line}"\n')
+    assert read_editor_setting(config) == ("subl {file}:{line}", None)
+    config.write_text('editor = "subl"\n')
+    setting, problem = read_editor_setting(config)
+    assert setting is None and "config.toml: editor must be a command with {file}" in (problem or "")

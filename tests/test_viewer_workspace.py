@@ -422,3 +422,79 @@ def test_a_builtin_scene_is_saved_as_a_new_file_and_the_camera_copies_as_toml(di
     table = tomllib.loads(r["clipboard"])["camera"]
     assert table["position"] == pytest.approx(r["camera"], abs=1e-5)
     assert set(table) == {"position", "target", "up", "fov_y", "near", "far"}
+
+
+VERT = """#version 410
+layout (location = 0) in vec3 vertex;
+uniform mat4 vertex_model_to_world;
+uniform mat4 vertex_world_to_clip;
+void main() { gl_Position = vertex_world_to_clip * vertex_model_to_world * vec4(vertex, 1.0); }
+"""
+FRAG = """#version 410
+#include "colour.glsl"
+out vec4 frag_color;
+void main() { frag_color = vec4(base_colour(), 1.0); }
+"""
+LOG_SCENE = """name = "logtest"
+[render]
+size = [320, 240]
+[programs.mine]
+vertex = "mine.vert"
+fragment = "mine.frag"
+[[nodes]]
+name = "ball"
+shape = { type = "sphere", radius = 1.5 }
+program = "mine"
+"""
+# A typo in the include (a missing semicolon) and a few dozen follow-on errors after it.
+BROKEN_INCLUDE = "vec3 base_colour() { return vec3(0.1, 0.9, 0.1) }\n" + "".join(
+    f"float f{i}() {{ return undefined_{i}; }}\n" for i in range(40))
+
+LOG = r"""
+viewer = open_viewer("scene.toml")
+frames(viewer, 3)
+Path("colour.glsl").write_text(sys.argv[1])
+until(viewer, lambda: "mine" in viewer.state.errors, "the failed compile")
+frames(viewer, 4)
+rect = viewer.state.widget_rects.get("log first error")
+log_window = imgui.internal.find_window_by_name("Log")
+child = [w for w in imgui.get_current_context().windows if w.name.startswith("Log/##log lines")][0]
+visible = [child.pos.x, child.pos.y, child.pos.x + child.size.x, child.pos.y + child.size.y]
+banner = viewer.banner()
+banner_window = imgui.internal.find_window_by_name("##error banner")
+banner_rect = [banner_window.pos.x, banner_window.pos.y, banner_window.pos.x + banner_window.size.x,
+               banner_window.pos.y + banner_window.size.y]
+viewer.capture_window = True
+frames(viewer, 1)
+Image.fromarray(viewer.window_image).save(sys.argv[2])
+# A click on the first error opens the file at its line in $VISUAL.
+click(viewer, rect[0] + 20, centre(rect)[1])
+until(viewer, lambda: Path("editor-args.txt").exists() and Path("editor-args.txt").read_text().endswith("\n"),
+      "the editor to start")
+done(viewer, {"rect": rect, "visible": visible, "banner": banner, "banner_rect": banner_rect, "view": view_of(viewer),
+              "args": Path("editor-args.txt").read_text().split("\n")[0],
+              "groups": [g.title for g in viewer.log.groups]})
+"""
+
+
+def test_the_log_shows_the_first_error_of_the_newest_compile_and_opens_it_in_the_editor(display, tmp_path, config):
+    for name, text in (("scene.toml", LOG_SCENE), ("mine.vert", VERT), ("mine.frag", FRAG),
+                       ("colour.glsl", "vec3 base_colour() { return vec3(0.9, 0.3, 0.2); }\n")):
+        (tmp_path / name).write_text(text)
+    editor = tmp_path / "fake-editor"
+    editor.write_text('#!/bin/sh\necho "$@" > editor-args.txt.tmp && mv editor-args.txt.tmp editor-args.txt\n')
+    editor.chmod(0o755)
+    shot = tmp_path / "log.png"
+    env_script = f"import os\nos.environ['VISUAL'] = {str(editor)!r}\n" + LOG
+    r = _run(display, env_script, BROKEN_INCLUDE, str(shot), cwd=tmp_path, config=config)
+    assert r["groups"][-1] == "reload: mine"
+    rect, visible = r["rect"], r["visible"]
+    assert rect is not None, "no first error was drawn in the newest group"
+    assert visible[1] <= rect[1] and rect[3] <= visible[3], f"the first error {rect} is scrolled out of {visible}"
+    include = (tmp_path / "colour.glsl").resolve()
+    assert r["args"] == f"+1 {include}", "the editor should open the include at the typo's line"
+    # The banner names the include's line and says what draws meanwhile, inside the view.
+    assert f"{include}:1" in r["banner"] and "last good version is still drawing" in r["banner"]
+    x, y, w, h = r["view"]
+    b = r["banner_rect"]
+    assert x <= b[0] and b[2] <= x + w and y <= b[1] and b[3] <= y + h, f"banner {b} leaves the view {r['view']}"

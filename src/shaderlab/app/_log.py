@@ -14,10 +14,30 @@ from typing import TextIO
 
 from shaderlab.shaders import Diagnostic
 
-__all__ = ["SEVERITIES", "LogBuffer", "LogEntry", "line_severity"]
+__all__ = ["SEVERITIES", "LogBuffer", "LogEntry", "LogGroup", "line_location", "line_severity", "split_messages"]
 
 SEVERITIES = ("error", "warning", "info")
 _HEAD = re.compile(r"^(?:\S.*?:\d+(?::\d+)?: )?(error|warning|info)\b")
+# path:line: or path:line:col: at the start of a line (a shader message, a scene-file mistake).
+_LOCATION = re.compile(r"^(?P<file>[^\s:][^:]*?|[A-Za-z]:[\\/][^:]*?):(?P<line>\d+)(?::\d+)?: ")
+
+
+def line_location(line: str) -> tuple[str, int] | None:
+    """The (file, line) a ``path:line[:col]: ...`` message points at, None for other lines."""
+    m = _LOCATION.match(line)
+    return (m.group("file"), int(m.group("line"))) if m else None
+
+
+def split_messages(text: str) -> list[list[str]]:
+    """An entry's text as messages: each starts at a line that names a place or a severity
+    (``path:12:3: error: ...``) and holds the lines under it (the source line, the caret)."""
+    blocks: list[list[str]] = []
+    for line in text.split("\n"):
+        if not blocks or line_severity(line) is not None or line_location(line) is not None:
+            blocks.append([line])
+        else:
+            blocks[-1].append(line)
+    return blocks
 
 
 def line_severity(line: str) -> str | None:
@@ -29,10 +49,20 @@ def line_severity(line: str) -> str | None:
 
 @dataclass(frozen=True)
 class LogEntry:
-    """One message: its severity, its full text (message, source line, caret) and when."""
+    """One message: its severity, its full text (message, source line, caret), when, and the
+    group (one compile: the start, a reload, a scene reload) it belongs to."""
 
     severity: str
     text: str
+    time: float = field(default_factory=time.time)
+    group: int = 0
+
+
+@dataclass(frozen=True)
+class LogGroup:
+    """One compile's messages go under one title (``reload: phong``)."""
+
+    title: str
     time: float = field(default_factory=time.time)
 
 
@@ -42,12 +72,18 @@ class LogBuffer:
 
     def __init__(self, stream: TextIO | None = None) -> None:
         self.entries: list[LogEntry] = []
+        self.groups: list[LogGroup] = [LogGroup("start")]
         self._stream = stream if stream is not None else sys.stderr
+
+    def begin_group(self, title: str) -> int:
+        """Messages from now on go under ``title`` (the next compile); returns its number."""
+        self.groups.append(LogGroup(title))
+        return len(self.groups) - 1
 
     def add(self, severity: str, text: str) -> LogEntry:
         if severity not in SEVERITIES:
             raise ValueError(f"severity must be one of {SEVERITIES}, got {severity!r}")
-        entry = LogEntry(severity, text.rstrip("\n"))
+        entry = LogEntry(severity, text.rstrip("\n"), group=len(self.groups) - 1)
         self.entries.append(entry)
         try:
             self._stream.write(entry.text + "\n")
@@ -64,6 +100,7 @@ class LogBuffer:
 
     def clear(self) -> None:
         self.entries.clear()
+        self.groups = [self.groups[-1]]  # the messages still to come belong to the current one
 
     def counts(self) -> dict[str, int]:
         out = dict.fromkeys(SEVERITIES, 0)

@@ -6,12 +6,13 @@ value on the next frame. Only this module calls ImGui widgets.
 
 from __future__ import annotations
 
+import time
 from typing import TYPE_CHECKING, Any
 
 import moderngl
 from imgui_bundle import ImVec2, ImVec4, imgui
 
-from shaderlab.app._log import line_severity
+from shaderlab.app._log import LogEntry, line_location, line_severity, split_messages
 from shaderlab.app._uniform_widgets import default_value, describe_value, slider_range, widget_value
 from shaderlab.app._viewer import POLYGON_MODES
 from shaderlab.scene import Node
@@ -79,10 +80,7 @@ def _banner(viewer: Viewer) -> None:
              | imgui.WindowFlags_.no_docking | imgui.WindowFlags_.no_inputs)
     imgui.begin("##error banner", None, flags)
     imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width - 2 * imgui.get_style().window_padding.x)
-    if viewer.state.scene_error is not None:
-        imgui.text_unformatted(f"scene file not loaded, last good scene still showing - {text}")
-    else:
-        imgui.text_unformatted(f"compile failed, last good program still drawing - {text}")
+    imgui.text_unformatted(text)
     imgui.pop_text_wrap_pos()
     imgui.end()
     imgui.pop_style_color()
@@ -358,14 +356,92 @@ def _log_panel(viewer: Viewer) -> None:
         if imgui.button("clear"):
             viewer.log.clear()
             entries = []
-        imgui.begin_child("##log lines", ImVec2(0, 0), imgui.ChildFlags_.borders, imgui.WindowFlags_.horizontal_scrollbar)
-        for entry in entries:
-            for line in entry.text.split("\n"):
-                imgui.text_colored(_COLOURS.get(line_severity(line), _COLOURS[None]), line)
-        if len(viewer.log.entries) != state.log_seen:  # new messages: follow them
-            state.log_seen = len(viewer.log.entries)
-            imgui.set_scroll_here_y(1.0)
+        # No horizontal scrolling: messages wrap at the panel's edge (a source line under one may clip).
+        imgui.begin_child("##log lines", ImVec2(0, 0), imgui.ChildFlags_.borders)
+        _log_groups(viewer, entries)
         imgui.end_child()
     imgui.end()
     if keep is False:
         state.show_log = False
+
+
+def _log_groups(viewer: Viewer, entries: list[LogEntry]) -> None:
+    """One collapsible header per compile, the newest open (and scrolled to, when it arrives);
+    each error shows its first message, the follow-on ones folded under it."""
+    state = viewer.state
+    groups = viewer.log.groups
+    newest = len(groups) - 1
+    arrived = state.log_seen != newest or state.log_seen_count > len(viewer.log.entries)
+    by_group: dict[int, list[LogEntry]] = {}
+    for entry in entries:
+        by_group.setdefault(entry.group, []).append(entry)
+    state.widget_rects.pop("log first error", None)
+    for index, group in enumerate(groups):
+        items = by_group.get(index, [])
+        if not items and index != newest:
+            continue
+        errors = sum(e.severity == "error" for e in items)
+        warnings = sum(e.severity == "warning" for e in items)
+        counts = ", ".join(f"{n} {w}{'s' if n != 1 else ''}" for n, w in ((errors, "error"), (warnings, "warning")) if n)
+        stamp = time.strftime("%H:%M:%S", time.localtime(group.time))
+        if arrived:  # a new compile: it opens, the others close
+            imgui.set_next_item_open(index == newest, imgui.Cond_.always)
+        colour = _COLOURS["error"] if errors else _COLOURS["warning"] if warnings else _COLOURS[None]
+        imgui.push_style_color(imgui.Col_.text, colour)
+        opened = imgui.collapsing_header(f"{stamp}  {group.title}{'  (' + counts + ')' if counts else ''}###group{index}")
+        imgui.pop_style_color()
+        if index == newest and arrived:
+            imgui.set_scroll_here_y(0.0)  # the newest compile's header at the top: its first error under it
+        if opened:
+            for n, entry in enumerate(items):
+                imgui.push_id(f"{index}-{n}")
+                _log_entry(viewer, entry, first_error=index == newest and entry.severity == "error"
+                           and "log first error" not in state.widget_rects)
+                imgui.pop_id()
+    state.log_seen = newest
+    state.log_seen_count = len(viewer.log.entries)
+
+
+def _log_entry(viewer: Viewer, entry: LogEntry, *, first_error: bool) -> None:
+    blocks = split_messages(entry.text)
+    note = None  # "(program 'x' keeps drawing its last good version)": shown with the first message
+    if len(blocks) > 1 and blocks[-1][-1].startswith("(") and line_location(blocks[-1][-1]) is None:
+        note = blocks[-1].pop()
+    if entry.severity == "error":
+        # The header line ("program 'x' failed to compile:") and the first located message show;
+        # the follow-on messages (often caused by the first) fold under it.
+        head = 0
+        while head < len(blocks) - 1 and line_location(blocks[head][0]) is None:
+            head += 1
+        shown, folded = blocks[: head + 1], blocks[head + 1:]
+    else:
+        shown, folded = blocks, []
+    for i, block in enumerate(shown):
+        _log_block(viewer, block, entry.severity, mark=first_error and i == len(shown) - 1)
+    if note is not None:
+        _wrapped(_COLOURS[None], note)
+    if folded:
+        label = f"{len(folded)} follow-on message{'s' if len(folded) != 1 else ''}"
+        if imgui.tree_node(label):
+            for block in folded:
+                _log_block(viewer, block, entry.severity, mark=False)
+            imgui.tree_pop()
+
+
+def _log_block(viewer: Viewer, block: list[str], severity: str, *, mark: bool) -> None:
+    """A message: its first line wrapped and coloured (clickable when it names a file and line),
+    the source line and caret under it as they are."""
+    head, rest = block[0], block[1:]
+    colour = _COLOURS.get(line_severity(head) or severity, _COLOURS[None])
+    _wrapped(colour, head)
+    where = line_location(head)
+    if where is not None:
+        if imgui.is_item_hovered():
+            imgui.set_mouse_cursor(imgui.MouseCursor_.hand)
+            imgui.set_tooltip(f"click: open {where[0]} at line {where[1]} in your editor")
+        if imgui.is_item_clicked():
+            viewer.open_in_editor(*where)
+        if mark:
+            _mark(viewer, "log first error")
+    for line in rest:
+        imgui.text_colored(_COLOURS[None], line)

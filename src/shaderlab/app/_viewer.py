@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import logging
+import os
 import time
 import traceback
 from collections.abc import Callable, Sequence
@@ -59,7 +60,8 @@ class ViewerState:
     stats: FrameStats = field(default_factory=FrameStats)
     log_filter: str = ""
     log_severities: dict[str, bool] = field(default_factory=lambda: {"error": True, "warning": True, "info": True})
-    log_seen: int = 0
+    log_seen: int = -1  # the Log group last drawn as the newest
+    log_seen_count: int = 0
     # Where named widgets were last drawn (x0, y0, x1, y1 in window coordinates), for tests.
     widget_rects: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
 
@@ -163,6 +165,7 @@ class Viewer:
         if self._load_scene is None:
             return False
         edits = {k: v for k, v in self.unsaved_edits().items() if k[0] != "camera"}
+        self.log.begin_group(f"scene file: {self.scene.path.name if self.scene.path else self.scene.name}")
         try:
             scene = self._load_scene()
             file_scene = copy.deepcopy(scene)
@@ -215,6 +218,7 @@ class Viewer:
             self.log.add("error", str(exc))
             return False
         node.program = name
+        self.log.begin_group(f"program '{name}' for node '{node.name}'")
         self._log_compile(name, prog, None)
         self._reconcile_widgets(node, prog)
         self._watch_program_files()
@@ -242,15 +246,24 @@ class Viewer:
         if prog.warnings:  # the driver's warnings and the interface checks, with source lines
             self.log.add_diagnostics(prog.warnings, prog.format_warnings())
 
-    def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False) -> None:
-        """Recompile programs (all, or ``names``); failures keep their last good version."""
+    def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False,
+               group: str | None = None) -> None:
+        """Recompile programs (all, or ``names``); failures keep their last good version. What
+        the compile says goes under a new Log group (``group``, or one named after the programs)."""
+        if group is not None:
+            self.log.begin_group(group)
+        done: list[tuple[str, Program, int]] = []
         for name in list(names if names is not None else self.renderer.programs):
             prog = self.renderer.programs[name]
             before = prog.generation
             had_error = prog.error is not None
             prog.reload(only_if_changed=only_if_changed)
             if prog.generation != before or prog.error is not None or had_error or not only_if_changed:
-                self._log_compile(name, prog, before)
+                done.append((name, prog, before))
+        if done and group is None:
+            self.log.begin_group(f"reload: {', '.join(n for n, _, _ in done)}")
+        for name, prog, before in done:
+            self._log_compile(name, prog, before)
             if prog.generation != before:
                 for node in self.scene.all_nodes():
                     if node.program == name:
@@ -273,15 +286,22 @@ class Viewer:
         return True
 
     def banner(self) -> str | None:
-        """The red banner's text: the first error's file:line, or None when everything compiles."""
+        """The red banner's text: the first error's place and message and what draws meanwhile,
+        or None when everything compiles."""
         if self.state.scene_error is not None:
-            return f"scene: {self.state.scene_error}"
+            return f"scene: {self.state.scene_error} (not loaded: the last good scene is still showing)"
         for name, err in self.state.errors.items():
+            prog = self.renderer.programs.get(name)
+            meanwhile = ("compile failed: the last good version is still drawing" if prog is not None and prog.ok
+                         else "never compiled: its nodes draw with 'fallback' until it compiles")
             first = next((d for d in err.diagnostics if d.severity == "error"), None)
             if first is not None and first.file:
                 where = f"{first.file}:{first.line}" if first.line else first.file
-                return f"{name}: {where}: {first.message.splitlines()[0]}"
-            return f"{name}: {str(err).splitlines()[0]}"
+                return f"{name}: {where}: {first.message.splitlines()[0]} ({meanwhile})"
+            if first is not None:  # a link error names no file: its message is the reason
+                return f"{name}: {first.stage or 'link'}: {first.message.splitlines()[0]} ({meanwhile})"
+            lines = [ln for ln in str(err).splitlines() if ln.strip() and not ln.rstrip().endswith(":")]
+            return f"{name}: {lines[0] if lines else str(err).strip()} ({meanwhile})"
         return None
 
     # -- input --------------------------------------------------------------------------------
@@ -311,8 +331,8 @@ class Viewer:
             elif key == glfw.KEY_S and mods & glfw.MOD_CONTROL:
                 self.save()
             elif key == glfw.KEY_R:
+                self.reload(group="R: reload every program")
                 self.log.add("info", "reloading every program (R)")
-                self.reload()
             elif key == glfw.KEY_HOME:
                 self.camera.reset()
             elif key == glfw.KEY_O:
@@ -363,6 +383,26 @@ class Viewer:
         self.state.notice = None
         self.log.add("info", f"saved {changed} edit(s) to {written}")
         return written
+
+    def open_in_editor(self, file: str, line: int) -> None:
+        """A click on a Log message: open its file at its line in the user's editor."""
+        from shaderlab.app import _editor
+        from shaderlab.app._layout import config_dir
+
+        config = config_dir() / _editor.CONFIG_NAME
+        setting, problem = _editor.read_editor_setting(config)
+        if problem is not None:
+            self.log.add("error", problem)
+        command = _editor.editor_command(file, line, os.environ, setting)
+        if command is None:
+            self.log.add("info", f"no editor to open {file}:{line} in: set $VISUAL or $EDITOR, or put "
+                                 f"editor = \"code -g {{file}}:{{line}}\" in {config}")
+            return
+        failure = _editor.open_in_editor(command)
+        if failure is not None:
+            self.log.add("error", failure)
+        else:
+            self.log.add("info", f"opened {file}:{line} in {command[0]}")
 
     def request_quit(self) -> None:
         """Esc: quit; with unsaved edits, only at the second Esc."""
