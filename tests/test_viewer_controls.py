@@ -316,7 +316,9 @@ viewer.reload(["every"])
 frames(viewer, 3)
 deleted = {"banner": viewer.banner(), "ok": prog.ok, "log": log_of(viewer, "error")[-1:]}
 frag.write_text(good)
-viewer.reload(["every"])
+# Both programs read every.frag: the watcher may have reloaded 'other' after the delete (an error
+# now), so restore both rather than race the watcher.
+viewer.reload(["every", "other"])
 frames(viewer, 3)
 restored = {"banner": viewer.banner(), "generation": prog.generation}
 # The scene file made invalid, then valid again.

@@ -14,8 +14,6 @@ edits when the file changes under it: an edit survives unless the file changed t
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -23,6 +21,7 @@ from typing import Any
 import tomlkit
 from tomlkit.items import InlineTable, Table
 
+from shaderlab._atomic import atomic_file
 from shaderlab.errors import SceneError
 from shaderlab.scene._model import Camera, Node, Scene
 
@@ -189,7 +188,8 @@ def save_scene(scene: Scene, path: str | os.PathLike[str] | None = None, *, base
     ``base`` is the scene the file describes (as loaded, with any command-line overrides, so an
     override is not mistaken for an edit); by default the file is read again for it. A path with
     no file yet starts from an empty document. Raises SceneError when the file cannot be read or
-    written, or when the result would not load (the file is left as it was).
+    when the result would not load, ShaderlabError when it cannot be written (the file is left as
+    it was either way).
     """
     from shaderlab.scene._loader import parse_scene
 
@@ -239,20 +239,5 @@ def save_scene(scene: Scene, path: str | os.PathLike[str] | None = None, *, base
 
 
 def _replace_atomically(target: Path, text: str, *, bom: bool) -> None:
-    data = ("\ufeff" if bom else "").encode() + text.encode("utf-8")
-    folder = target.parent if str(target.parent) else Path(".")
-    try:
-        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{target.name}.", suffix=".tmp")
-    except OSError as exc:
-        raise SceneError(f"{target}: cannot write in {folder}: {exc.strerror}") from None
-    try:
-        with os.fdopen(fd, "wb") as out:
-            out.write(data)
-            out.flush()
-            os.fsync(out.fileno())
-        if target.exists():
-            os.chmod(tmp, target.stat().st_mode & 0o7777)
-        os.replace(tmp, target)
-    except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
-        raise SceneError(f"{target}: cannot write: {exc.strerror}") from None
+    with atomic_file(target, "wb") as out:  # a temporary file beside it, renamed over it
+        out.write(("\ufeff" if bom else "").encode() + text.encode("utf-8"))
