@@ -14,6 +14,7 @@ edits when the file changes under it: an edit survives unless the file changed t
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
