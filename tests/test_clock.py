@@ -60,13 +60,14 @@ def test_headless_inputs_and_dates():
 
 
 def test_shadertoy_mouse_convention():
-    down = shadertoy_mouse((10.0, 20.0), True, (10.0, 20.0), (0.0, 0.0, 0.0, 0.0))
-    assert down == (10.0, 20.0, 10.0, 20.0)
-    drag = shadertoy_mouse((30.0, 5.0), True, None, down)
-    assert drag == (30.0, 5.0, 10.0, 20.0)  # the click stays where the button went down
-    up = shadertoy_mouse((50.0, 50.0), False, None, drag)
+    click = shadertoy_mouse((10.0, 20.0), True, False, (0.0, 0.0, 0.0, 0.0))
+    assert click == (10.0, 20.0, 10.0, 20.0)  # the click's frame: all positive
+    drag = shadertoy_mouse((30.0, 5.0), True, True, click)
+    assert drag == (30.0, 5.0, 10.0, -20.0)  # held: the click stays, w negative
+    up = shadertoy_mouse((50.0, 50.0), False, True, drag)
     assert up == (30.0, 5.0, -10.0, -20.0)  # released: xy stay, zw negative
-    assert shadertoy_mouse(None, False, None, up) == up
+    assert shadertoy_mouse(None, False, False, up) == up
+    assert shadertoy_mouse(None, True, True, up) == up  # held outside the view: nothing moves
 
 
 # -- headless renders --------------------------------------------------------------------------

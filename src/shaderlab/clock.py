@@ -64,19 +64,22 @@ def date_of(moment: _dt.datetime) -> tuple[float, float, float, float]:
     return (float(moment.year), float(moment.month - 1), float(moment.day), (moment - midnight).total_seconds())
 
 
-def shadertoy_mouse(position: tuple[float, float] | None, pressed: bool,
-                    click: tuple[float, float] | None, last: tuple[float, float, float, float]
-                    ) -> tuple[float, float, float, float]:
-    """``iMouse`` by Shadertoy's rule: while a button is down, xy follow the pointer and zw hold
-    where it went down (positive); after release xy keep the last dragged position and zw turn
-    negative (their magnitudes still the click). ``position`` and ``click`` are pixels, origin at
-    the bottom left; ``last`` is the previous value."""
+def shadertoy_mouse(position: tuple[float, float] | None, down: bool, was_down: bool,
+                    last: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+    """``iMouse`` by Shadertoy's rule, from the pointer ``position`` (pixels, origin at the bottom
+    left of the view; None when it is not over the view), whether the button is ``down`` now and
+    ``was_down`` the frame before, and the ``last`` value:
+
+    - on the frame the button goes down: xy and zw are the pointer (all positive);
+    - while it is held: xy follow the pointer, zw stay at the click, w negative (z > 0: held);
+    - once released: xy stay where the drag ended, zw the click, both negative.
+    """
     x, y, cx, cy = last
-    if pressed and position is not None:
-        x, y = position
-        if click is not None:
-            cx, cy = abs(click[0]), abs(click[1])
-        return (x, y, cx, cy)
+    if down and position is not None:
+        px, py = position
+        if not was_down:
+            return (px, py, px, py)
+        return (px, py, abs(cx), -abs(cy))
     return (x, y, -abs(cx), -abs(cy))
 
 

@@ -1,4 +1,4 @@
-"""The viewer's docked layout: a side column (Scene, Uniforms, Stats), the Log along the bottom,
+"""The viewer's docked layout: a side column (Scene, Uniforms, Time, Stats), the Log along the bottom,
 and the 3D view in what is left, so no panel ever covers it.
 
 ImGui's docking splits the window; the splitters between the nodes resize them, and a panel's tab
@@ -20,7 +20,7 @@ __all__ = ["DOCKED_PANELS", "MIN_GUI_SIZE", "Layout", "ViewRect", "config_dir", 
 
 log = logging.getLogger(__name__)
 
-DOCKED_PANELS = ("Scene", "Uniforms", "Stats", "Log")
+DOCKED_PANELS = ("Scene", "Uniforms", "Stats", "Time", "Log")
 # Room the panels take around the 3D view when the window opens (ImGui units = window pixels at
 # scale 1): the window is the scene's render size plus this, so the view starts at that size.
 SIDE_COLUMN = 340.0
@@ -127,8 +127,10 @@ class Layout:
         sep = imgui.get_style().docking_separator_size
         side, rest = split(self.dock_id, imgui.Dir.left, min(0.6, (SIDE_COLUMN - sep) / max(width - sep, 1.0)))
         bottom, _view = split(rest, imgui.Dir.down, min(0.5, (LOG_HEIGHT - sep) / max(height - sep, 1.0)))
-        stats, column = split(side, imgui.Dir.down, 0.14)
+        lower, column = split(side, imgui.Dir.down, 0.3)
+        clock, stats = split(lower, imgui.Dir.up, 0.55)
         scene, uniforms = split(column, imgui.Dir.up, 0.55)
-        for name, where in (("Scene", scene), ("Uniforms", uniforms), ("Stats", stats), ("Log", bottom)):
+        for name, where in (("Scene", scene), ("Uniforms", uniforms), ("Stats", stats), ("Time", clock),
+                            ("Log", bottom)):
             internal.dock_builder_dock_window(name, where)
         internal.dock_builder_finish(self.dock_id)

@@ -1,4 +1,4 @@
-"""The ImGui panels: Scene, Uniforms, Log, Stats, the key help and the error banner.
+"""The ImGui panels: Scene, Uniforms, Log, Stats, Time, the key help and the error banner.
 
 Each panel reads and edits the viewer's scene and state directly; the renderer notices edits by
 value on the next frame. Only this module calls ImGui widgets.
@@ -13,6 +13,7 @@ import moderngl
 from imgui_bundle import ImVec2, ImVec4, imgui
 
 from shaderlab.app._log import LogEntry, line_location, line_severity, split_messages
+from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import default_value, describe_value, slider_range, widget_value
 from shaderlab.app._viewer import POLYGON_MODES
 from shaderlab.scene import Node
@@ -31,6 +32,7 @@ HELP = (
     ("O", "switch between fly and orbit camera"),
     ("Home", "back to the scene's camera"),
     ("R", "reload every program"),
+    ("P", "pause or resume the clock (time, iTime, u_time...; the Time panel)"),
     ("F1", "this help"),
     ("F2", "hide or show the panels (the 3D view takes the window)"),
     ("F3", "hide or show the Log"),
@@ -61,6 +63,7 @@ def draw(viewer: Viewer) -> None:
     _scene_panel(viewer)
     _uniforms_panel(viewer)
     _stats_panel(viewer)
+    draw_time_panel(viewer)
     if viewer.state.show_log:
         _log_panel(viewer)
 

@@ -30,6 +30,7 @@ from shaderlab.app._log import LogBuffer
 from shaderlab.app._uniform_widgets import UniformWidgets
 from shaderlab.app._watcher import FileWatcher
 from shaderlab.app._window import Window
+from shaderlab.clock import Clock, shadertoy_mouse
 from shaderlab.errors import ShaderError, ShaderlabError
 from shaderlab.gl import Presenter, Program, describe_context
 from shaderlab.render import FrameStats, Offscreen, Renderer, save_png
@@ -102,6 +103,10 @@ class Viewer:
             raise
         self.presenter = Presenter(self.ctx)
         self.camera = CameraController(scene.camera)
+        # One clock for every time uniform, by wall time; the mouse as Shadertoy's iMouse.
+        self.clock = Clock(time.monotonic())
+        self.mouse: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+        self._mouse_held = False
         self.widgets = UniformWidgets()
         self.watcher = FileWatcher()
         self._target: Offscreen | None = None
@@ -335,9 +340,34 @@ class Viewer:
                 self.log.add("info", "reloading every program (R)")
             elif key == glfw.KEY_HOME:
                 self.camera.reset()
+            elif key == glfw.KEY_P:
+                self.toggle_clock()
             elif key == glfw.KEY_O:
                 self.camera.orbit = not self.camera.orbit
                 self.log.add("info", f"camera: {'orbit' if self.camera.orbit else 'fly'} mode")
+
+    def toggle_clock(self) -> None:
+        """P and the Time panel's button: pause or resume the clock."""
+        running = self.clock.toggle(time.monotonic())
+        self.log.add("info", f"clock {'running' if running else 'paused'} at {self.clock.time:.3f} s")
+
+    def _track_mouse(self) -> None:
+        """``iMouse`` / ``u_mouse``: the left button's pointer in the 3D view's pixels, origin at
+        its bottom left, by Shadertoy's rule (:func:`shaderlab.clock.shadertoy_mouse`). A press
+        that starts over a panel is not the shader's."""
+        win = self.window
+        io = imgui.get_io()
+        cx, cy = win.cursor()
+        down = win.mouse_down(0)
+        if down and not self._mouse_held and (not self.layout.in_view(cx, cy) or io.want_capture_mouse):
+            return  # a click on a panel; not tracked until released
+        sx, sy = io.display_framebuffer_scale.x or 1.0, io.display_framebuffer_scale.y or 1.0
+        view = self.view
+        px, py = cx * sx - view.x, view.height - (cy * sy - view.y)
+        inside = 0.0 <= px <= view.width and 0.0 <= py <= view.height
+        self.mouse = shadertoy_mouse((px, py) if inside or self._mouse_held else None, down, self._mouse_held,
+                                     self.mouse)
+        self._mouse_held = down
 
     def edited_scene(self) -> Scene:
         """The scene as the GUI shows it, the camera where the user has taken it."""
@@ -465,7 +495,7 @@ class Viewer:
         try:
             diagnose, self._diagnose_next = self._diagnose_next, False
             self.state.stats = self.renderer.draw(target.framebuffer, self.camera.camera(), mode=mode,
-                                                  diagnose=diagnose)
+                                                  diagnose=diagnose, inputs=self.clock.inputs(self.mouse))
         except (ShaderlabError, moderngl.Error) as exc:  # e.g. a value the driver refuses
             message = f"{exc}" if isinstance(exc, ShaderlabError) else f"the 3D view could not be drawn: {exc}"
             if message != self._draw_error:  # once, not every frame
@@ -545,6 +575,8 @@ class Viewer:
         self._last_frame = start
         self.view = self.layout.frame(self.state.show_gui)
         self.camera.update(dt, self._move_input(events.scroll))
+        self.clock.tick(time.monotonic())
+        self._track_mouse()
         target = self.draw_scene(self.view.size)
         if self._screenshot_requested:
             self._screenshot_requested = False

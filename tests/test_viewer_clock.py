@@ -1,0 +1,131 @@
+"""The viewer's clock in a real window under Xvfb: it runs by wall time (two pictures a second
+apart differ), P pauses it (they do not), the Time panel's controls, and a lone Shadertoy file
+opened with no scene live-reloads like a scene program.
+
+As in tests/test_viewer_controls.py, the viewer runs in a fresh Python process (an EGL context
+made earlier in the same process aborts a GLX window) and prints one ``RESULT {json}`` line.
+Every wait is on a condition (wall time passed, a recompile seen), never a fixed sleep.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.gpu
+
+# Red rises 5 levels a second with the clock (no wrap for 50 s); green is 0.5.
+TOY = """\
+void mainImage(out vec4 fragColor, in vec2 fragCoord)
+{
+    fragColor = vec4(clamp(iTime / 50.0, 0.0, 1.0), 0.5, 0.0, 1.0);
+}
+"""
+
+SCRIPT = r"""
+import io, json, sys, time
+from pathlib import Path
+
+import glfw
+from shaderlab.app import Viewer
+from shaderlab.scene._single import single_file_scene
+
+path = Path(sys.argv[1])
+load = lambda: single_file_scene([path])[0]
+viewer = Viewer(load(), stream=io.StringIO(), load_scene=load)
+
+
+def frame():
+    assert viewer.frame()
+
+
+def shot():
+    frame()
+    return viewer._target.read()
+
+
+def wait_wall(seconds):
+    start = time.monotonic()
+    while time.monotonic() - start < seconds:
+        frame()
+
+
+def wait_for(what, probe, timeout=120.0):
+    start = time.monotonic()
+    while not probe():
+        if time.monotonic() - start > timeout:
+            raise SystemExit(f"timed out waiting for {what}")
+        frame()
+
+
+def press(key):
+    viewer.window.events.keys_pressed.append((key, 0))  # what glfw's key callback appends
+    frame()
+
+
+def red(pixels):
+    return float(pixels[..., 0].mean())
+
+
+result = {}
+for _ in range(3):
+    frame()
+a = shot(); ta = viewer.clock.time
+wait_wall(1.0)
+b = shot(); tb = viewer.clock.time
+result["running"] = [red(a), red(b), ta, tb]
+press(glfw.KEY_P)
+result["paused_flag"] = viewer.clock.paused
+c = shot(); tc = viewer.clock.time
+wait_wall(1.0)
+d = shot(); td = viewer.clock.time
+result["paused"] = [red(c), red(d), tc, td, bool((c == d).all())]
+press(glfw.KEY_P)
+wait_wall(0.2)
+result["resumed"] = [viewer.clock.paused, viewer.clock.time - td]
+viewer.clock.speed = 0.0
+viewer.clock.seek(25.0)
+e = shot()
+result["seek"] = red(e)
+viewer.clock.reset()
+f = shot()
+result["reset"] = [red(f), viewer.clock.time]
+result["panel"] = sorted(k for k in viewer.state.widget_rects if k.startswith("time "))
+# Live reload of the lone file: blue instead of red.
+name = next(iter(viewer.renderer.programs))
+generation = viewer.renderer.programs[name].generation
+path.write_text(path.read_text().replace("0.5, 0.0, 1.0)", "0.5, 1.0, 1.0)"))
+wait_for("the edited file to recompile", lambda: viewer.renderer.programs[name].generation > generation)
+g = shot()
+result["reloaded_blue"] = float(g[..., 2].mean())
+viewer.window.close()
+viewer.close()
+print("RESULT " + json.dumps(result))
+"""
+
+
+def test_viewer_clock_runs_pauses_scrubs_and_a_lone_file_reloads(display, tmp_path: Path):
+    toy = tmp_path / "toy.frag"
+    toy.write_text(TOY)
+    env = {**display.env, "XDG_CONFIG_HOME": str(tmp_path / "user-config")}
+    out = subprocess.run([sys.executable, "-c", SCRIPT, str(toy)], env=env, cwd=tmp_path, capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-6000:]
+    line = next(ln for ln in out.stdout.splitlines() if ln.startswith("RESULT "))
+    r = json.loads(line.removeprefix("RESULT "))
+    ra, rb, ta, tb = r["running"]
+    assert tb - ta >= 1.0 and rb > ra, r  # a second of wall time: the clock moved, the picture too
+    assert abs(rb - ra - (tb - ta) * 255 / 50) <= 1.0, r  # red is iTime / 50 of the clock shown
+    assert r["paused_flag"] is True
+    rc, rd, tc, td, same = r["paused"]
+    assert same and tc == td, r  # paused for a second: not one pixel changed
+    paused_again, advanced = r["resumed"]
+    assert paused_again is False and 0.0 < advanced < 5.0, r  # resumed from where it stopped, not by the pause
+    assert abs(r["seek"] - 25.0 / 50.0 * 255) <= 1.0, r
+    assert r["reset"][1] == 0.0 and r["reset"][0] <= 1.0, r
+    assert r["panel"] == ["time play", "time reset", "time scrub", "time speed"], r
+    assert r["reloaded_blue"] >= 254, r
