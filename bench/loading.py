@@ -8,7 +8,7 @@ the load other work puts on a shared machine hits both alike, and reports the be
 is downloaded:
 - scenes of N ``[[nodes]]`` (shape, program, transform, material each), loaded with
   ``load_scene`` (parse, validate, every line lookup) against ``tomllib.loads`` of the same text;
-- models: see ``bench/models.py``.
+- models: ``bench/models.py`` (run from here too).
 """
 
 from __future__ import annotations
@@ -107,6 +107,11 @@ def main(argv: list[str] | None = None) -> int:
     counts = (10, 100) if args.quick else (1000, 4000)
     results = {"scenes": scene_cases(counts, 2 if args.quick else 7)}
     print_scenes(results["scenes"])
+    import models
+
+    results["models"] = models.model_cases((2000,) if args.quick else (1_000_000,), 1 if args.quick else 3)
+    results["model_bounds"] = models.BOUNDS
+    models.print_models(results["models"])
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(json.dumps(results, indent=2) + "\n")
     print(f"wrote {args.out}")

@@ -48,3 +48,7 @@ def test_loading_benchmark_loads_what_it_generates(tmp_path):
         case = result["scenes"]["cases"][count]
         assert case["nodes"] == int(count) and case["lines"] > 6 * int(count)
         assert case["load_scene_ms"]["best"] > 0 and case["tomllib_ms"]["best"] > 0
+    for kind in ("obj", "glb"):  # generated, loaded by both, the same triangles
+        case = result["models"][f"{kind}_2000"]
+        assert 1900 <= case["triangles"] <= 2100 and case["load_model_ms"]["best"] > 0 and case["trimesh_ms"]["best"] > 0
+        assert case["peak_mib"]["shaderlab"] > 0 and case["peak_mib"]["trimesh"] > 0

@@ -166,14 +166,15 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
             n, f, source = crease_normals(p, f)
             p = p[source]
         m3 = transform[:3, :3]
-        p = p @ m3.T + transform[:3, 3]
-        # Normals go through the inverse transpose, as normal_model_to_world does on the GPU.
-        try:
-            n = n @ np.linalg.inv(m3)
-        except np.linalg.LinAlgError:
-            raise AssetError(f"model {path}: a part's transform squashes it flat (its matrix is singular)") from None
-        if np.linalg.det(m3) < 0.0:
-            f = f[:, ::-1]  # a mirroring transform turns counter-clockwise into clockwise
+        if not np.array_equal(transform, _IDENTITY):  # most parts sit where the file put them: no copies
+            p = p @ m3.T + transform[:3, 3]
+            # Normals go through the inverse transpose, as normal_model_to_world does on the GPU.
+            try:
+                n = n @ np.linalg.inv(m3)
+            except np.linalg.LinAlgError:
+                raise AssetError(f"model {path}: a part's transform squashes it flat (its matrix is singular)") from None
+            if np.linalg.det(m3) < 0.0:
+                f = f[:, ::-1]  # a mirroring transform turns counter-clockwise into clockwise
         t = np.zeros((len(p), 3))  # texcoords (u, v, 0), as the course framework passes them
         uv = getattr(geom.visual, "uv", None)
         if uv is not None and source is not None and len(uv) == len(geom.vertices):
@@ -281,6 +282,9 @@ def _gltf_missing_images(path: Path) -> list[ModelTexture]:
     except (KeyError, IndexError, TypeError, AttributeError, OSError, ValueError):
         return out  # a malformed reference: trimesh read what it could, and so do we
     return out
+
+
+_IDENTITY = np.eye(4)
 
 
 def _file_normals(geom: Any) -> np.ndarray | None:

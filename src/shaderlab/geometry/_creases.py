@@ -36,24 +36,51 @@ def crease_normals(
 
     corner_vertex = f.reshape(-1)
     corner_face = np.repeat(np.arange(len(f)), 3)
-    # Every ordered pair of corners at the same vertex, by grouping the corners by vertex.
+    # Group the corners by vertex. Each corner's normal sums the (area-weighted) normals of the faces
+    # at its vertex that lie within the crease angle of its own, in the corners' order: the j-th
+    # partner of every corner is handled in one step, so memory stays proportional to the corners
+    # (not to the ~6x as many corner pairs) and each sum adds its terms in the same order as ever.
     order = np.argsort(corner_vertex, kind="stable")
     grouped = corner_vertex[order]
     starts = np.flatnonzero(np.r_[True, grouped[1:] != grouped[:-1]])
     sizes = np.diff(np.r_[starts, len(grouped)])
-    size_of = np.repeat(sizes, sizes)
-    start_of = np.repeat(starts, sizes)
-    a = np.repeat(np.arange(len(grouped)), size_of)  # position in `order` of the corner
-    b = start_of[a] + (np.arange(len(a)) - np.repeat(np.cumsum(size_of) - size_of, size_of))
-    fa, fb = corner_face[order[a]], corner_face[order[b]]
-    near = (unit[fa] * unit[fb]).sum(axis=1) >= np.cos(np.radians(crease_degrees))
-    normals = np.zeros((len(corner_vertex), 3))
-    np.add.at(normals, order[a[near]], cross[fb[near]])
+    size_of = np.repeat(sizes, sizes)  # for each corner in `order`: how many corners share its vertex
+    start_of = np.repeat(starts, sizes)  # ... and where they begin in `order`
+    face_of = corner_face[order]
+    unit_of, cross_of = unit[face_of], cross[face_of]
+    by_size = np.argsort(-size_of, kind="stable")  # corners with at least j + 1 partners come first
+    partners_at_least = np.searchsorted(-size_of[by_size], -np.arange(1, int(sizes.max(initial=0)) + 1), side="right")
+    cos_crease = np.cos(np.radians(crease_degrees))
+    summed = np.zeros((len(corner_vertex), 3))
+    for j, count in enumerate(partners_at_least):
+        mine = by_size[:count]
+        other = start_of[mine] + j
+        near = (unit_of[mine] * unit_of[other]).sum(axis=1) >= cos_crease
+        summed[mine[near]] += cross_of[other[near]]
+    del unit_of, cross_of, face_of, size_of, start_of, by_size, grouped
+    normals = np.empty_like(summed)
+    normals[order] = summed
+    del summed, order
     norm = np.linalg.norm(normals, axis=1)
-    fallback = np.where(np.linalg.norm(unit[corner_face], axis=1)[:, None] > 0.0, unit[corner_face], (0.0, 0.0, 1.0))
+    own = unit[corner_face]
+    fallback = np.where(np.linalg.norm(own, axis=1)[:, None] > 0.0, own, (0.0, 0.0, 1.0))
+    del own
     normals = np.where(norm[:, None] > 0.0, normals / np.where(norm > 0.0, norm, 1.0)[:, None], fallback)
 
-    # Weld corners of one vertex whose normals agree (to 1e-6), so smooth regions stay shared.
-    key = np.column_stack([corner_vertex, np.round(normals * 1e6).astype(np.int64)])
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    return normals[first], inverse.reshape(-1, 3).astype(np.intp), corner_vertex[first]
+    # Weld corners of one vertex whose normals agree (to 1e-6), so smooth regions stay shared: the
+    # rows (vertex, rounded normal) in sorted order, the first corner of each distinct row kept.
+    rounded = np.round(normals * 1e6).astype(np.int64) + _OFFSET
+    packed = (rounded[:, 0] * _SPAN + rounded[:, 1]) * _SPAN + rounded[:, 2]  # orders as the three columns do
+    perm = np.lexsort((packed, corner_vertex))
+    sorted_vertex, sorted_packed = corner_vertex[perm], packed[perm]
+    new = np.r_[True, (sorted_vertex[1:] != sorted_vertex[:-1]) | (sorted_packed[1:] != sorted_packed[:-1])]
+    first = perm[new]
+    inverse = np.empty(len(perm), dtype=np.intp)
+    inverse[perm] = np.cumsum(new) - 1
+    return normals[first], inverse.reshape(-1, 3), corner_vertex[first]
+
+
+# Rounded unit-normal components lie in -1e6..1e6: shifted by _OFFSET into 0.._SPAN - 1, three pack
+# into one int64 (2000001 ** 3 < 2 ** 63) that sorts as the three columns would.
+_OFFSET = 1_000_000
+_SPAN = 2 * _OFFSET + 1

@@ -38,6 +38,8 @@ _F64 = NDArray[np.float64]
 _UV_PARALLEL = 1e-7
 # A summed direction shorter than this (relative to its unit contributions) has cancelled out.
 _CANCELLED = 1e-6
+# Triangles per block of the per-triangle steps: a few MiB of temporaries, in cache.
+_BLOCK = 1 << 14
 
 
 def generate_tangents(
@@ -66,16 +68,13 @@ def generate_tangents(
         raise GeometryError(f"indices must lie in 0..{p.shape[0] - 1}, got {int(idx.min())}..{int(idx.max())}")
     idx = idx.astype(np.intp)
 
-    tri_t, tri_b, usable = _triangle_directions(p, uv, idx)
-    weights = _corner_angles(p, idx) * usable[:, None]
-    t_sum = _accumulate(tri_t, weights, idx, p.shape[0])
-    b_sum = _accumulate(tri_b, weights, idx, p.shape[0])
+    t_sum, b_sum, weight_sum = _angle_weighted_sums(p, uv, idx)
 
     t = t_sum - n * np.einsum("ij,ij->i", n, t_sum)[:, None]
     t_len = np.linalg.norm(t, axis=1)
     b_perp = b_sum - n * np.einsum("ij,ij->i", n, b_sum)[:, None]
     b_len = np.linalg.norm(b_perp, axis=1)
-    weight_sum = np.maximum(np.bincount(idx.ravel(), weights.ravel(), minlength=p.shape[0]), 1e-300)
+    weight_sum = np.maximum(weight_sum, 1e-300)
     good_t = t_len > _CANCELLED * weight_sum
     # Where dp/du cancelled or lies along the normal but dp/dv is usable, t follows from b = n x t.
     from_b = ~good_t & (b_len > _CANCELLED * weight_sum)
@@ -99,10 +98,15 @@ def vertex_normals(positions: NDArray[np.floating], indices: NDArray[np.integer]
     """
     p = _as_rows(positions, "positions", 3)
     idx = np.asarray(indices).astype(np.intp)
-    face = np.cross(p[idx[:, 1]] - p[idx[:, 0]], p[idx[:, 2]] - p[idx[:, 0]])
-    length = np.linalg.norm(face, axis=1)
-    face = np.where(length[:, None] > 0.0, face / np.where(length > 0.0, length, 1.0)[:, None], 0.0)
-    return _unit_normals(_accumulate(face, _corner_angles(p, idx), idx, p.shape[0]))
+    sums = np.zeros((3, p.shape[0]))
+    for start in range(0, idx.shape[0], _BLOCK):
+        i = idx[start:start + _BLOCK]
+        p0, p1, p2 = p[i[:, 0]], p[i[:, 1]], p[i[:, 2]]
+        face = np.cross(p1 - p0, p2 - p0)
+        length = np.linalg.norm(face, axis=1)
+        face = np.where(length[:, None] > 0.0, face / np.where(length > 0.0, length, 1.0)[:, None], 0.0)
+        _add_weighted(sums, i, face, _corner_angles(p0, p1, p2))
+    return _unit_normals(np.ascontiguousarray(sums.T))
 
 
 def orthonormal_basis(normals: NDArray[np.floating]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -122,10 +126,39 @@ def orthonormal_basis(normals: NDArray[np.floating]) -> tuple[NDArray[np.float64
     return t, b
 
 
-def _triangle_directions(p: _F64, uv: _F64, idx: NDArray[np.intp]) -> tuple[_F64, _F64, NDArray[np.bool_]]:
-    """Unit dp/du and dp/dv per triangle (M, 3) each, and whether the triangle's UVs have area."""
-    p0, p1, p2 = p[idx[:, 0]], p[idx[:, 1]], p[idx[:, 2]]
-    w0, w1, w2 = uv[idx[:, 0]], uv[idx[:, 1]], uv[idx[:, 2]]
+def _angle_weighted_sums(p: _F64, uv: _F64, idx: NDArray[np.intp]) -> tuple[_F64, _F64, _F64]:
+    """Per vertex: the sums of the unit dp/du (N, 3) and dp/dv (N, 3) of its usable triangles, each
+    weighted by the triangle's angle there, and the sum of those weights (N,).
+
+    A block of triangles at a time, so the temporaries stay small (and in cache) however large the
+    mesh: each block's terms are added in triangle order onto the running sums (``np.add.at`` adds
+    one term at a time, in order), which gives bit for bit what one ``np.bincount`` over every
+    corner of the mesh gives."""
+    sums = np.zeros((7, p.shape[0]))
+    for start in range(0, idx.shape[0], _BLOCK):
+        i = idx[start:start + _BLOCK]
+        p0, p1, p2 = p[i[:, 0]], p[i[:, 1]], p[i[:, 2]]
+        tri_t, tri_b, usable = _triangle_directions(p0, p1, p2, uv[i[:, 0]], uv[i[:, 1]], uv[i[:, 2]])
+        weights = _corner_angles(p0, p1, p2) * usable[:, None]
+        _add_weighted(sums[0:3], i, tri_t, weights)
+        _add_weighted(sums[3:6], i, tri_b, weights)
+        np.add.at(sums[6], i.ravel(), weights.ravel())
+    return np.ascontiguousarray(sums[0:3].T), np.ascontiguousarray(sums[3:6].T), sums[6]
+
+
+def _add_weighted(sums: _F64, idx: NDArray[np.intp], per_triangle: _F64, weights: _F64) -> None:
+    """Add ``weights[f, c] * per_triangle[f]`` to vertex ``idx[f, c]`` of ``sums`` (3, N), in the
+    order of the corners (one column at a time)."""
+    flat = idx.ravel()
+    for k in range(3):
+        np.add.at(sums[k], flat, (weights * per_triangle[:, k, None]).ravel())
+
+
+def _triangle_directions(
+    p0: _F64, p1: _F64, p2: _F64, w0: _F64, w1: _F64, w2: _F64
+) -> tuple[_F64, _F64, NDArray[np.bool_]]:
+    """Unit dp/du and dp/dv per triangle (K, 3) each, and whether the triangle's UVs have area,
+    from its corners' positions and texcoords (K, 3) and (K, 2)."""
     e1, e2 = p1 - p0, p2 - p0
     d1, d2 = w1 - w0, w2 - w0
     det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
@@ -143,22 +176,17 @@ def _triangle_directions(p: _F64, uv: _F64, idx: NDArray[np.intp]) -> tuple[_F64
     return tri_t, tri_b, usable
 
 
-def _corner_angles(p: _F64, idx: NDArray[np.intp]) -> _F64:
-    """The interior angle (radians) of each triangle at each of its corners, (M, 3)."""
-    out = np.empty(idx.shape, dtype=np.float64)
+def _corner_angles(p0: _F64, p1: _F64, p2: _F64) -> _F64:
+    """The interior angle (radians) of each triangle at each of its corners, (K, 3), from the
+    corners' positions (K, 3) each."""
+    out = np.empty((p0.shape[0], 3), dtype=np.float64)
+    corners = (p0, p1, p2)
     for corner in range(3):
-        a = p[idx[:, (corner + 1) % 3]] - p[idx[:, corner]]
-        b = p[idx[:, (corner + 2) % 3]] - p[idx[:, corner]]
+        a = corners[(corner + 1) % 3] - corners[corner]
+        b = corners[(corner + 2) % 3] - corners[corner]
         # atan2 of |a x b| and a . b is accurate for angles near 0 and pi, unlike arccos.
         out[:, corner] = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
     return out
-
-
-def _accumulate(per_triangle: _F64, weights: _F64, idx: NDArray[np.intp], count: int) -> _F64:
-    """Sum ``weights[f, c] * per_triangle[f]`` into vertex ``idx[f, c]``, (count, 3)."""
-    flat = idx.ravel()
-    contrib = (per_triangle[:, None, :] * weights[:, :, None]).reshape(-1, 3)
-    return np.stack([np.bincount(flat, contrib[:, k], minlength=count) for k in range(3)], axis=1)
 
 
 def _unit_normals(n: _F64) -> _F64:
