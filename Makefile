@@ -43,11 +43,12 @@ lint: setup
 package-check: setup
 	bash .ci/package-check
 
-# Renderer against plain moderngl, scene loading against tomllib, and the viewer's save-to-frame
-# latency (Xvfb if no display).
+# Renderer against plain moderngl, loading against tomllib and trimesh, a cold `render default` against a
+# plain moderngl script, and the viewer's save-to-frame latency (Xvfb if no display).
 bench: setup
 	$(PY) bench/run.py
 	$(PY) bench/loading.py
+	$(PY) bench/cold_start.py
 	$(PY) bench/reload_latency.py
 
 # Rewrite the reference PNGs in tests/references/ from the current renders (then look at them).

@@ -20,25 +20,50 @@ the fix. The ``gl`` package uploads the arrays.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from shaderlab.assets._builtin import (
     BUILTIN_PREFIX,
     builtin_root,
     list_builtin_assets,
     resolve_builtin,
 )
-from shaderlab.assets._images import (
-    CUBE_FACE_EXTENSIONS,
-    CUBE_FACES,
-    MAX_IMAGE_SIDE,
-    CubeFaces,
-    ImageData,
-    decode_pixels,
-    image_size,
-    load_cube_faces,
-    load_image,
-)
-from shaderlab.assets._materials import ModelMaterial, ModelTexture
-from shaderlab.assets._models import MODEL_FORMATS, ModelData, load_model
+
+if TYPE_CHECKING:
+    from shaderlab.assets._images import (
+        CUBE_FACE_EXTENSIONS,
+        CUBE_FACES,
+        MAX_IMAGE_SIDE,
+        CubeFaces,
+        ImageData,
+        decode_pixels,
+        image_size,
+        load_cube_faces,
+        load_image,
+    )
+    from shaderlab.assets._materials import ModelMaterial, ModelTexture
+    from shaderlab.assets._models import MODEL_FORMATS, ModelData, load_model
+
+# Imported on first use: the decoders need numpy and Pillow, which `shaderlab list` (the names of
+# the shipped assets) and `--help` should not pay for.
+_LAZY = {
+    **dict.fromkeys(("CUBE_FACE_EXTENSIONS", "CUBE_FACES", "MAX_IMAGE_SIDE", "CubeFaces", "ImageData", "decode_pixels",
+                     "image_size", "load_cube_faces", "load_image"), "_images"),
+    **dict.fromkeys(("ModelMaterial", "ModelTexture"), "_materials"),
+    **dict.fromkeys(("MODEL_FORMATS", "ModelData", "load_model"), "_models"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'shaderlab.assets' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"shaderlab.assets.{module}"), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "BUILTIN_PREFIX",

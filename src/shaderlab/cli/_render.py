@@ -222,9 +222,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 def cmd_list(args: argparse.Namespace) -> int:
     from shaderlab.assets import list_builtin_assets
-    from shaderlab.scene import builtin_programs, builtin_scenes
+    from shaderlab.scene import builtin_program_names, builtin_scenes
 
-    print("programs: " + ", ".join(builtin_programs()))
+    print("programs: " + ", ".join(builtin_program_names()))
     print("scenes:   " + ", ".join(builtin_scenes()))
     print("assets:")
     for asset in list_builtin_assets():

@@ -6,24 +6,57 @@ that the renderer turns into GPU objects.
 
 from __future__ import annotations
 
-from shaderlab.scene._builtins import builtin_programs, builtin_scene_path, builtin_scenes, glsl_dir
-from shaderlab.scene._loader import SHAPES, load_scene, parse_scene, resolve_scene_source
-from shaderlab.scene._model import (
-    Camera,
-    CullMode,
-    Light,
-    Material,
-    Node,
-    ProgramSpec,
-    RenderSettings,
-    Scene,
-    ShapeSpec,
-    TextureSpec,
-    UniformValue,
+from typing import TYPE_CHECKING, Any
+
+from shaderlab.scene._builtins import (
+    builtin_program_names,
+    builtin_programs,
+    builtin_scene_path,
+    builtin_scenes,
+    glsl_dir,
 )
-from shaderlab.scene._save import apply_edits, kept_edits, save_scene, scene_edits
-from shaderlab.scene._text import parse_uniform_value
-from shaderlab.scene._validate import apply_overrides, validate_scene
+
+if TYPE_CHECKING:
+    from shaderlab.scene._loader import SHAPES, load_scene, parse_scene, resolve_scene_source
+    from shaderlab.scene._model import (
+        Camera,
+        CullMode,
+        Light,
+        Material,
+        Node,
+        ProgramSpec,
+        RenderSettings,
+        Scene,
+        ShapeSpec,
+        TextureSpec,
+        UniformValue,
+    )
+    from shaderlab.scene._save import apply_edits, kept_edits, save_scene, scene_edits
+    from shaderlab.scene._text import parse_uniform_value
+    from shaderlab.scene._validate import apply_overrides, validate_scene
+
+# Imported on first use: the model and the loader need numpy (and the geometry behind the shapes),
+# which `shaderlab list` (the names of the built-ins) should not pay for.
+_LAZY = {
+    **dict.fromkeys(("SHAPES", "load_scene", "parse_scene", "resolve_scene_source"), "_loader"),
+    **dict.fromkeys(("Camera", "CullMode", "Light", "Material", "Node", "ProgramSpec", "RenderSettings", "Scene",
+                     "ShapeSpec", "TextureSpec", "UniformValue"), "_model"),
+    **dict.fromkeys(("apply_edits", "kept_edits", "save_scene", "scene_edits"), "_save"),
+    "parse_uniform_value": "_text",
+    **dict.fromkeys(("apply_overrides", "validate_scene"), "_validate"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'shaderlab.scene' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(f"shaderlab.scene.{module}"), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "SHAPES",
@@ -40,6 +73,7 @@ __all__ = [
     "UniformValue",
     "apply_edits",
     "apply_overrides",
+    "builtin_program_names",
     "builtin_programs",
     "builtin_scene_path",
     "builtin_scenes",

@@ -5,11 +5,15 @@ from __future__ import annotations
 import functools
 from importlib import resources
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from shaderlab.scene._model import ProgramSpec
 from shaderlab.shaders import library_dir
 
-__all__ = ["builtin_program", "builtin_programs", "builtin_scene_path", "builtin_scenes", "glsl_dir"]
+if TYPE_CHECKING:
+    from shaderlab.scene._model import ProgramSpec
+
+__all__ = ["builtin_program", "builtin_program_names", "builtin_programs", "builtin_scene_path", "builtin_scenes",
+           "glsl_dir"]
 
 
 def glsl_dir() -> Path:
@@ -26,16 +30,24 @@ def builtin_programs() -> dict[str, ProgramSpec]:
     return dict(_builtin_programs())
 
 
+def builtin_program_names() -> list[str]:
+    """The names of the built-in programs, sorted (no numpy needed: for `shaderlab list`)."""
+    return [vert.stem for vert in _builtin_vertex_files()]
+
+
 @functools.cache
-def _builtin_programs() -> tuple[tuple[str, ProgramSpec], ...]:
+def _builtin_vertex_files() -> tuple[Path, ...]:
     # Read once: the package's files do not change while it runs, and the viewer's Scene panel
     # asks for the list every frame.
-    out = []
-    for vert in sorted(glsl_dir().glob("*.vert")):
-        frag = vert.with_suffix(".frag")
-        if frag.is_file():
-            out.append((vert.stem, ProgramSpec(vert.stem, vert, frag, builtin=True)))
-    return tuple(out)
+    return tuple(vert for vert in sorted(glsl_dir().glob("*.vert")) if vert.with_suffix(".frag").is_file())
+
+
+@functools.cache
+def _builtin_programs() -> tuple[tuple[str, ProgramSpec], ...]:
+    from shaderlab.scene._model import ProgramSpec
+
+    return tuple((vert.stem, ProgramSpec(vert.stem, vert, vert.with_suffix(".frag"), builtin=True))
+                 for vert in _builtin_vertex_files())
 
 
 def builtin_program(name: str) -> ProgramSpec | None:
