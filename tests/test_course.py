@@ -149,10 +149,7 @@ def test_class_page_is_self_contained_and_escapes_text():
 def test_shards_and_merge(tmp_path: Path, capsys):
     # Folders that do not exist are graded (as errors) without a worker: quick, and enough to
     # see which submissions a shard takes and that the merge joins them in order.
-    refs = tmp_path / "refs"
-    refs.mkdir()
-    for view in VIEWS:
-        (refs / view.file).write_bytes(b"")
+    refs = _pictures(tmp_path / "refs")
     subs = [str(tmp_path / f"s{i}") for i in range(1, 6)]
     parts = []
     for k in (1, 2):
@@ -166,6 +163,61 @@ def test_shards_and_merge(tmp_path: Path, capsys):
     rows = out.read_text().splitlines()[1:]
     assert len(rows) == 5 * len(TECHNIQUES) and all(",error,,,,," in r and "no such folder" in r for r in rows)
     assert (tmp_path / "class.html").read_text().count('class="student-row"') == 5
+
+
+def _pictures(folder: Path, size: tuple[int, int] = (8, 6)) -> Path:
+    from PIL import Image
+
+    folder.mkdir(parents=True)
+    for view in VIEWS:
+        Image.new("RGB", size).save(folder / view.file)
+    return folder
+
+
+def test_unusable_references_are_a_usage_error(tmp_path: Path, capsys):
+    refs = _pictures(tmp_path / "refs")
+    (refs / "skybox_negative.png").write_bytes(b"not a png")
+    assert main(["grade", str(tmp_path), "--references", str(refs)]) == 2
+    assert f"reference picture: cannot read image {refs / 'skybox_negative.png'}" in capsys.readouterr().err
+    from PIL import Image
+
+    Image.new("RGB", (9, 6)).save(refs / "skybox_negative.png")
+    assert main(["grade", str(tmp_path), "--references", str(refs)]) == 2
+    assert "differ in size (phong.png is 8x6, skybox_negative.png is 9x6)" in capsys.readouterr().err
+
+
+def _fake_worker(script: str, tmp_path: Path) -> tuple[list[str], dict[str, TechniqueResult]]:
+    """_follow over a stand-in worker running ``script`` (events on its standard output)."""
+    import subprocess
+    import sys
+
+    from shaderlab.course._batch import Limits, _follow
+
+    err = tmp_path / "stderr"
+    with err.open("wb") as fh:
+        proc = subprocess.Popen([sys.executable, "-c", "import json, os, sys\n" + script], stdout=subprocess.PIPE,
+                                stderr=fh, start_new_session=True)
+    results: dict[str, TechniqueResult] = {}
+    left = _follow(proc, list(TECHNIQUES), Limits(timeout=60), results, err)
+    return left, results
+
+
+def test_a_worker_that_cannot_render_grades_every_technique_error(tmp_path: Path):
+    left, results = _fake_worker('print(json.dumps({"event": "fatal", "error": "cannot render here: no EGL"}))', tmp_path)
+    why = "cannot render here: no EGL; its memory limit is 4096 MiB (--memory)"
+    assert left == [] and {t: r.error for t, r in results.items()} == {t: why for t in TECHNIQUES}
+
+
+def test_a_worker_crash_is_the_error_of_the_technique_it_was_on(tmp_path: Path):
+    script = ('print(json.dumps({"event": "ready"}), flush=True)\n'
+              'print(json.dumps({"event": "start", "technique": "phong"}), flush=True)\n'
+              'print("llvmpipe: out of cheese", file=sys.stderr, flush=True)\n'
+              "os.abort()\n")
+    left, results = _fake_worker(script, tmp_path)
+    assert left == ["skybox", "normal_mapping"]  # graded by a fresh worker
+    assert list(results) == ["phong"] and results["phong"].status == "error"
+    assert results["phong"].error == ("the grader crashed (killed by SIGABRT; its memory limit is 4096 MiB (--memory)): "
+                                      "llvmpipe: out of cheese")
 
 
 @pytest.mark.parametrize(("argv", "message"), [
@@ -357,7 +409,8 @@ def test_a_worker_over_its_memory_limit_is_that_submissions_error(tmp_path: Path
     assert [r["technique"] for r in results] == list(TECHNIQUES)
     for r in results:
         assert r["passed"] is None, r
-        assert r["error"].startswith("the grader crashed (exit status 1; its memory limit is 40 MiB (--memory)): "), r
+        # It dies importing, or fails to make its GL context: either way, the limit is named.
+        assert "its memory limit is 40 MiB (--memory)" in r["error"], r
 
 
 @pytest.mark.gpu
@@ -395,15 +448,20 @@ def test_the_class_page_in_chromium(graded, browser):  # noqa: F811
 
 
 @pytest.mark.gpu
-def test_stopping_the_grader_kills_its_workers(graded, tmp_path: Path):
+def test_stopping_the_grader_kills_its_workers(tmp_path: Path):
     import signal
     import subprocess
     import sys
     import time
 
-    subs, _, _, teacher, _ = graded
-    loop = subs["endless_loop"]
-    proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "grade", str(loop), str(subs["good"]), "--references",
+    teacher = tmp_path / "teacher"
+    assert main(["init", str(teacher), "--exercise", "--reference-size", "32x24"]) == 0
+    endless = _solution()
+    endless["skybox.frag"] = endless["skybox.frag"].replace(
+        "frag_color = vec4(texture(cube_map, normalize(direction)).rgb, 1.0);", _ENDLESS)
+    loop = _submission(tmp_path, "endless_loop", endless)
+    good = _submission(tmp_path, "good", _solution())
+    proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "grade", str(loop), str(good), "--references",
                              str(teacher / "references"), "--timeout", "600", "--jobs", "2"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:

@@ -89,17 +89,15 @@ def cmd_grade(args: argparse.Namespace) -> int:
         if len(args.submissions) > 1:
             return _usage("several submissions: give the teacher's reference pictures with --references REF")
         references = args.submissions[0] / "references"
-    from shaderlab.course._grade import missing_references
+    from shaderlab.course._grade import check_references
 
     if not references.is_dir():
         hint = ("run shaderlab init DIR --exercise to make a folder with references/" if args.references is None
                 else "give the references/ folder that shaderlab init --exercise wrote")
         return _usage(f"no reference pictures: {references} is not a folder; {hint}")
-    missing = missing_references(references)
-    if missing:
-        return _usage(f"{references}: missing reference picture{'s' if len(missing) > 1 else ''} "
-                      f"{', '.join(p.name for p in missing)}; make them with shaderlab init DIR --exercise "
-                      "(it never overwrites a file)")
+    problem = check_references(references)
+    if problem:
+        return _usage(problem)
     if args.diff is not None and os.path.exists(args.diff) and not os.path.isdir(args.diff):
         return _usage(f"--diff {args.diff} is a file; give a folder for the heat maps")
     subs_in = list(args.submissions)

@@ -109,6 +109,10 @@ def _tail(path: Path, limit: int = 600) -> str:
     return tail[-limit:]
 
 
+def _memory_note(limits: Limits) -> str:
+    return f"; its memory limit is {limits.memory_mb} MiB (--memory)" if limits.memory_mb else ""
+
+
 def _exit_text(code: int | None) -> str:
     if code is None:
         return "did not exit"
@@ -181,6 +185,12 @@ def _follow(proc: subprocess.Popen[bytes], techniques: list[str], limits: Limits
             except json.JSONDecodeError:
                 continue
             kind = event.get("event") if isinstance(event, dict) else None
+            if kind == "fatal":  # it cannot render at all: no point in another worker
+                why = str(event.get("error")) + _memory_note(limits)
+                for t in techniques:
+                    results.setdefault(t, TechniqueResult(t, "error", error=why))
+                proc.wait()
+                return []
             if kind == "start":
                 current = str(event.get("technique"))
                 started = True
@@ -197,8 +207,7 @@ def _follow(proc: subprocess.Popen[bytes], techniques: list[str], limits: Limits
     left = [t for t in techniques if t not in results]
     if not left:
         return []
-    limit = f"; its memory limit is {limits.memory_mb} MiB (--memory)" if limits.memory_mb else ""
-    why = f"the grader crashed ({_exit_text(code)}{limit})"
+    why = f"the grader crashed ({_exit_text(code)}{_memory_note(limits)})"
     tail = _tail(err_path)
     if tail:
         why += f": {tail}"

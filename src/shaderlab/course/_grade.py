@@ -35,7 +35,7 @@ from shaderlab.errors import ShaderlabError, cannot_write
 if TYPE_CHECKING:
     import moderngl
 
-__all__ = ["MAX_OFF_SHARE", "OFF_LEVELS", "THUMBNAIL_WIDTH", "grade_folder", "grade_technique", "missing_references"]
+__all__ = ["THUMBNAIL_WIDTH", "check_references", "grade_folder", "grade_technique", "missing_references"]
 
 #: Width in pixels of the thumbnails kept in the results (for the class report).
 THUMBNAIL_WIDTH = 120
@@ -44,6 +44,27 @@ THUMBNAIL_WIDTH = 120
 def missing_references(references: Path, techniques: Sequence[str] = TECHNIQUES) -> list[Path]:
     """The reference pictures the techniques need that ``references`` lacks."""
     return [references / v.file for t in techniques for v in views_of(t) if not (references / v.file).is_file()]
+
+
+def check_references(references: Path, techniques: Sequence[str] = TECHNIQUES) -> str | None:
+    """What is wrong with the reference pictures (missing, unreadable, of different sizes), or None."""
+    missing = missing_references(references, techniques)
+    if missing:
+        return (f"{references}: missing reference picture{'s' if len(missing) > 1 else ''} "
+                f"{', '.join(p.name for p in missing)}; make them with shaderlab init DIR --exercise "
+                "(it never overwrites a file)")
+    sizes: dict[tuple[int, ...], str] = {}
+    for view in (v for t in techniques for v in views_of(t)):
+        try:
+            sizes.setdefault(load_rgb(references / view.file).shape[:2], view.file)
+        except ShaderlabError as exc:
+            return f"reference picture: {exc}; make it again with shaderlab init DIR --exercise (delete it first)"
+    if len(sizes) > 1:
+        (h1, w1), (h2, w2) = list(sizes)[:2]
+        a, b = list(sizes.values())[:2]
+        return (f"{references}: the reference pictures differ in size ({a} is {w1}x{h1}, {b} is {w2}x{h2}); "
+                "make them all with one shaderlab init DIR --exercise")
+    return None
 
 
 def _off_share(a: np.ndarray, b: np.ndarray) -> float:

@@ -126,7 +126,7 @@ td.technique span { display: block; } .path { color: #777; font-size: .85em; }
 .figures { font-variant-numeric: tabular-nums; color: #444; } .cause { color: #7a3b00; max-width: 22em; }
 pre.error { white-space: pre-wrap; max-width: 26em; margin: .3em 0 0; font-size: .85em; color: #a00; }
 .thumbs { display: flex; gap: .4em; margin-top: .3em; }
-figure { margin: 0; } figure img { display: inline-block; width: 60px; height: auto; image-rendering: pixelated;
+figure { margin: 0; } figure img { display: inline-block; width: 90px; height: auto; image-rendering: pixelated;
   background: #000; margin-right: 1px; }
 figcaption { font-size: .75em; color: #777; }
 .badge { display: inline-block; font-weight: bold; padding: .1em .45em; border-radius: 4px; color: #fff; }

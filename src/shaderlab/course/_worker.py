@@ -2,7 +2,8 @@
 
 ``python -m shaderlab.course._worker FOLDER --references REF [--technique T]... [--diff DIR]
 [--memory-mb N]`` writes to its standard output, one JSON object a line: ``{"event": "ready"}``
-once its GL context is up, ``{"event": "start", "technique": T}`` before each technique and
+once its GL context is up (``{"event": "fatal", "error": ...}`` if it cannot make one),
+``{"event": "start", "technique": T}`` before each technique and
 ``{"event": "result", "result": {...}}`` after it. The parent (:mod:`shaderlab.course._batch`)
 times each technique from its ``start`` and kills the process when one runs too long. Anything
 else the process prints goes to standard error, which the parent keeps for a crash's message.
@@ -50,9 +51,14 @@ def main(argv: list[str] | None = None) -> int:
     from shaderlab.course._grade import grade_technique
     from shaderlab.course._results import TechniqueResult
     from shaderlab.course._views import TECHNIQUES
+    from shaderlab.errors import ShaderlabError
     from shaderlab.gl import create_headless_context
 
-    ctx = create_headless_context()
+    try:
+        ctx = create_headless_context()
+    except ShaderlabError as exc:  # no EGL, say: no submission could be graded here
+        emit({"event": "fatal", "error": f"cannot render here: {exc}"})
+        return 1
     emit({"event": "ready"})
     for technique in args.technique or TECHNIQUES:
         emit({"event": "start", "technique": technique})
