@@ -296,3 +296,76 @@ def test_a_shadertoy_file_saved_as_glsl_renders_and_checks(tmp_path: Path, capsy
     assert_close("shadertoy_glsl", pixels, _gradient((8, 4), 0.25), atol=1)
     assert main(["check", str(toy)]) == 0
     assert "checked 1 program: 0 errors, 0 warnings" in capsys.readouterr().out
+
+
+@gpu
+def test_the_readme_examples_of_each_style_check_clean_and_draw(tmp_path: Path, capsys):
+    import re
+
+    readme = (Path(__file__).parents[1] / "README.md").read_text()
+    section = readme[readme.index("## One shader, no scene"):readme.index("### A clock in every render")]
+    blocks = re.findall(r"```glsl\n(.*?)```", section, re.DOTALL)
+    assert len(blocks) == 3, "one example of each style: Shadertoy, The Book of Shaders, a surface shader"
+    files = [tmp_path / name for name in ("toy.frag", "book.frag", "rim.frag")]
+    for path, text in zip(files, blocks):
+        path.write_text(text)
+    assert main(["check", *map(str, files)]) == 0
+    assert "checked 3 programs: 0 errors, 0 warnings" in capsys.readouterr().out
+    styles = [single_file_scene([f])[1] for f in files]
+    assert [(s.style, s.fullscreen) for s in styles] == [("shadertoy", True), ("legacy", True), ("", False)]
+    for path in files:
+        pixels = _render([str(path), "--size", "32x18", "--at", "1"], tmp_path / f"{path.stem}.png")
+        assert pixels.std() > 5.0, path.name  # a picture, not one flat colour
+
+
+@gpu
+def test_defines_and_include_dirs_apply_to_a_scenes_programs_too(tmp_path: Path):
+    lib = tmp_path / "lib"
+    lib.mkdir()
+    _write(lib, "c.glsl", "vec3 picked() { return vec3(COLOUR); }\n")
+    _write(tmp_path, "p.vert", """\
+        #version 410
+        layout(location = 0) in vec3 vertex;
+        void main() { gl_Position = vec4(vertex.xy * 4.0, 0.0, 1.0); }
+    """)
+    _write(tmp_path, "p.frag", '#version 410\n#include "c.glsl"\nout vec4 c;\nvoid main() { c = vec4(picked(), 1.0); }\n')
+    scene = _write(tmp_path, "s.toml", """\
+        [programs.p]
+        vertex = "p.vert"
+        fragment = "p.frag"
+        [[nodes]]
+        name = "screen"
+        shape = { type = "quad" }
+        program = "p"
+    """)
+    pixels = _render([str(scene), "--size", "4x4", "-I", str(lib), "-D", "COLOUR=0.0, 0.0, 1.0"], tmp_path / "s.png")
+    assert tuple(pixels[2, 2]) == (0, 0, 255)
+
+
+@gpu
+def test_a_glslviewer_vertex_and_fragment_pair_is_translated(tmp_path: Path, capsys):
+    vert = _write(tmp_path, "gv.vert", """\
+        attribute vec4 a_position;
+        attribute vec3 a_normal;
+        uniform mat4 u_modelViewProjectionMatrix;
+        varying vec3 v_normal;
+        void main() {
+            v_normal = a_normal;
+            gl_Position = u_modelViewProjectionMatrix * a_position;
+        }
+    """)
+    frag = _write(tmp_path, "gv.frag", """\
+        #ifdef GL_ES
+        precision mediump float;
+        #endif
+        uniform sampler2D u_tex0;
+        uniform vec2 u_tex0Resolution;
+        varying vec3 v_normal;
+        void main() { gl_FragColor = vec4(u_tex0Resolution / 255.0, normalize(v_normal).z > 0.5 ? 1.0 : 0.0, 1.0); }
+    """)
+    _texels(tmp_path / "tex.png")
+    if main(["check", str(frag)]) != 0:  # the pair beside each other, both translated
+        pytest.fail(capsys.readouterr().out)
+    pixels = _render([str(frag), str(vert), "--size", "64x64", "--texture", str(tmp_path / "tex.png")],
+                     tmp_path / "gv.png")
+    assert tuple(pixels[32, 32]) == (4, 4, 255)  # the sphere's front faces the camera: normal z > 0.5

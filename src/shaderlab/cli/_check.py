@@ -181,7 +181,23 @@ def _files_job(files: dict[str, Path], run: _Run, shown: str) -> _Job:
     es = alone is not None and _is_es(files[alone])
     vertex = files.get("vertex", stub / ("stub_es.vert" if es else "stub.vert"))
     fragment = files.get("fragment", stub / ("stub_es.frag" if es else "stub.frag"))
-    return _Job(shown, vertex, fragment, _include_dirs(run), dict(run.args.defines), UniformSetters(program=shown), alone)
+    style = _pair_style(files) if alone is None else ""
+    return _Job(shown, vertex, fragment, _include_dirs(run), dict(run.args.defines), UniformSetters(program=shown), alone,
+                style=style)
+
+
+def _pair_style(files: dict[str, Path]) -> str:
+    """``"legacy"`` for a glslViewer-style pair (no #version; attribute, varying, gl_FragColor)."""
+    from shaderlab.shaders._styles import detect_style
+
+    for path in files.values():
+        try:
+            text = path.read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            continue
+        if detect_style(text) == "legacy":
+            return "legacy"
+    return ""
 
 
 def _include_dirs(run: _Run) -> tuple[Path, ...]:

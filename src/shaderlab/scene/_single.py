@@ -12,7 +12,7 @@ how it is drawn (:mod:`shaderlab.shaders._styles`):
 
 The drawn node is called :data:`NODE`; ``--set NAME=VALUE`` sets a uniform on it. Textures are
 bound by sampler name (``iChannel0=noise.png``, ``u_tex0=photo.jpg``); a Shadertoy shader also gets
-``iChannelResolution`` from the images it is given.
+``iChannelResolution`` from the images it is given, a glslViewer one ``u_tex0Resolution``.
 """
 
 from __future__ import annotations
@@ -56,6 +56,7 @@ class SingleFile:
     style: str
     fullscreen: bool
     samplers: dict[str, str] = field(default_factory=dict)
+    uniforms: dict[str, str] = field(default_factory=dict)  # every uniform declared: name -> type
 
     def describe(self) -> str:
         what = {"shadertoy": "a Shadertoy shader", "legacy": "a Book of Shaders / glslViewer shader",
@@ -102,6 +103,7 @@ def classify(files: Sequence[Path], *, shape: str | None = None, include_dirs: S
         raise SceneError(f"--shape {shape}: {fragment} is a Shadertoy shader (it defines mainImage), drawn over the "
                          "whole frame; leave --shape out")
     samplers: dict[str, str] = {}
+    uniforms: dict[str, str] = {}
     fullscreen = vertex is None and shape is None
     try:
         source = load_source(fragment, "fragment", include_dirs=include_dirs, defines=dict(defines), style=style)
@@ -109,10 +111,11 @@ def classify(files: Sequence[Path], *, shape: str | None = None, include_dirs: S
         pass  # the compile says what is wrong, at its line; the framing follows what could be read
     else:
         found = declarations(source)
+        uniforms = {d.name: d.type for d in found.named("uniform")}
         samplers = {d.name: d.type for d in found.named("uniform") if d.type.startswith(("sampler", "isampler",
                                                                                           "usampler"))}
         fullscreen = fullscreen and is_fullscreen(style, found)
-    return SingleFile(fragment, vertex, style, fullscreen, samplers)
+    return SingleFile(fragment, vertex, style, fullscreen, samplers, uniforms)
 
 
 def _shape(shape: str | None) -> ShapeSpec:
@@ -194,6 +197,8 @@ def single_file_scene(
         node.textures[sampler] = spec.name
         if sampler.startswith("iChannel") and sampler[8:].isdigit() and int(sampler[8:]) < 4:
             resolutions[int(sampler[8:])] = size
+        if found.uniforms.get(f"{sampler}Resolution") == "vec2":  # glslViewer's u_tex0Resolution
+            node.uniforms[f"{sampler}Resolution"] = size[:2]
     if found.style == "shadertoy":
         node.uniforms["iChannelResolution"] = tuple(resolutions.get(i, (0.0, 0.0, 0.0)) for i in range(4))
         node.uniforms["iSampleRate"] = 44100.0
