@@ -20,12 +20,13 @@ import json
 import os
 import re
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from shaderlab.cli._common import add_common_flags, include_dir, shader_dir
+from shaderlab.cli._progress import load_progress
 from shaderlab.errors import ShaderError, ShaderlabError, what_is
 
 if TYPE_CHECKING:
@@ -109,6 +110,7 @@ class _Run:
     findings: list[_Finding] = field(default_factory=list)
     programs: int = 0
     scenes: list[tuple[Scene, Path]] = field(default_factory=list)
+    progress: Callable[[str, int, int], None] | None = None  # told how loading goes (a bar past a second)
 
     def add(self, diagnostics: Sequence[Diagnostic], program: str | None, sources: Sequence[ShaderSource] = ()) -> None:
         self.findings.extend(_Finding(d, program, tuple(sources)) for d in diagnostics)
@@ -328,7 +330,7 @@ def _jobs(run: _Run) -> list[_Job]:
         elif path.is_file() or ("/" not in target and target in builtin_scenes()):
             scene_path = resolve_scene_source(target)
             try:
-                scene = load_scene(target, run.args.shader_dir)
+                scene = load_scene(target, run.args.shader_dir, progress=run.progress)
                 jobs += _scene_jobs(scene, run)
                 run.scenes.append((scene, scene_path))
             except ShaderlabError as exc:  # a broken scene file is an error found, not bad usage
@@ -456,27 +458,32 @@ def cmd_check(args: argparse.Namespace) -> int:
     from shaderlab.shaders import GLSLANG_HINT, find_glslang
 
     run = _Run(args, None)
-    try:
-        if args.strict:
-            run.glslang = find_glslang()
-            if run.glslang is None:
-                raise _Usage(f"--strict needs glslangValidator, which is not installed; {GLSLANG_HINT}")
-        jobs = _jobs(run)
-    except _Usage as exc:
-        print(f"shaderlab: error: {exc}", file=sys.stderr)
-        return 2
-    if jobs:
-        ctx = create_headless_context()
-        built: dict[tuple[object, ...], Program] = {}
+    with load_progress("check") as progress:  # a bar only for a load over a second, on a terminal
+        run.progress = progress
         try:
-            for job in jobs:
-                _check_job(ctx, job, built, run)
-            for scene, path in run.scenes:
-                _check_scene(ctx, scene, path, run)
-        finally:
-            for program in built.values():
-                program.release()
-            ctx.release()
+            if args.strict:
+                run.glslang = find_glslang()
+                if run.glslang is None:
+                    raise _Usage(f"--strict needs glslangValidator, which is not installed; {GLSLANG_HINT}")
+            jobs = _jobs(run)
+        except _Usage as exc:
+            progress.close()
+            print(f"shaderlab: error: {exc}", file=sys.stderr)
+            return 2
+        if jobs:
+            ctx = create_headless_context()
+            built: dict[tuple[object, ...], Program] = {}
+            try:
+                for i, job in enumerate(jobs):
+                    progress("compiling programs", i, len(jobs))
+                    _check_job(ctx, job, built, run)
+                for i, (scene, path) in enumerate(run.scenes):
+                    progress("loading scenes' textures and meshes", i, len(run.scenes))
+                    _check_scene(ctx, scene, path, run)
+            finally:
+                for program in built.values():
+                    program.release()
+                ctx.release()
     findings = _unique(run.findings)
     _print(run, findings)
     errors = any(f.diagnostic.severity == "error" for f in findings)

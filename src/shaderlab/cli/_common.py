@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import logging
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -137,9 +138,9 @@ def single_file_args(args: argparse.Namespace) -> bool:
     return True
 
 
-def load_scene_from_args(args: argparse.Namespace) -> Scene:
+def load_scene_from_args(args: argparse.Namespace, progress: Callable[[str, int, int], None] | None = None) -> Scene:
     """The scene named on the command line (or one built around a lone shader file), with
-    --program, --set, -D, -I and --size applied."""
+    --program, --set, -D, -I and --size applied; ``progress`` is told how the load goes."""
     from dataclasses import replace
 
     from shaderlab.scene import apply_overrides, builtin_programs, load_scene
@@ -163,7 +164,7 @@ def load_scene_from_args(args: argparse.Namespace) -> Scene:
             flag = "--shape" if args.shape is not None else "--texture"
             raise ShaderlabError(f"{flag} is for one shader with no scene (shaderlab render FILE.frag {flag} ...); in a "
                                  "scene file, give nodes their shape and textures")
-        scene = load_scene(args.scene[0], args.shader_dir)
+        scene = load_scene(args.scene[0], args.shader_dir, progress=progress)
         apply_overrides(scene, args.program, args.set)
         if defines or include_dirs:
             specs = {**builtin_programs(), **scene.programs}

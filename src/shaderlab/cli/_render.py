@@ -25,6 +25,7 @@ from shaderlab.cli._common import (
     positive_int,
 )
 from shaderlab.cli._compare import EXIT_BAD_INPUT, add_tolerance_flags, report_comparison
+from shaderlab.cli._progress import load_progress
 from shaderlab.errors import ShaderlabError, cannot_write
 
 __all__ = ["DEFAULT_FRAMES", "register"]
@@ -98,11 +99,6 @@ def cmd_render(args: argparse.Namespace) -> int:
         print(f"shaderlab: error: --compare: {args.compare} is {reference.shape[1]}x{reference.shape[0]} pixels; "
               "shaderlab renders at most 16384x16384: compare with a smaller reference", file=sys.stderr)
         return EXIT_BAD_INPUT
-    scene = load_scene_from_args(args)
-    if reference is not None and not args.size:  # compare like with like: the reference's size
-        scene.render.size = (reference.shape[1], reference.shape[0])
-    out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.png"
-    check_png(out)
     warnings: list[str] = []
 
     def warn(message: str) -> None:
@@ -110,7 +106,14 @@ def cmd_render(args: argparse.Namespace) -> int:
         print(message if ": warning: " in message or message.startswith("warning: ") else f"warning: {message}",
               file=sys.stderr)
 
-    pixels = render_image(scene, report=warn, inputs=inputs_at(args.at, args.fps))
+    with load_progress("render") as progress:  # a bar only for a load over a second, on a terminal
+        scene = load_scene_from_args(args, progress)
+        if reference is not None and not args.size:  # compare like with like: the reference's size
+            scene.render.size = (reference.shape[1], reference.shape[0])
+        out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.png"
+        check_png(out)
+        progress("compiling, uploading and drawing", 0, 0)
+        pixels = render_image(scene, report=warn, inputs=inputs_at(args.at, args.fps))
     try:
         path = save_png(pixels, out)
     except (OSError, ValueError) as exc:
@@ -136,7 +139,8 @@ def _render_sequence(args: argparse.Namespace) -> int:
                              "turns around its target) or --time (the clock runs), or both")
     if args.output is not None:
         frame_format(args.output)  # a bad extension should not cost a render
-    scene = load_scene_from_args(args)
+    with load_progress("render") as progress:
+        scene = load_scene_from_args(args, progress)
     out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.gif"
     frame_format(out)
     count = args.frames or DEFAULT_FRAMES

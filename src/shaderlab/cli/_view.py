@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from shaderlab.cli._common import add_common_flags, add_scene_arguments, load_scene_from_args
+from shaderlab.cli._progress import load_progress
 from shaderlab.errors import ShaderlabError
 
 __all__ = ["register"]
@@ -18,7 +19,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
-    scene = load_scene_from_args(args)
+    with load_progress("view") as progress:  # a bar only for a load over a second, on a terminal
+        scene = load_scene_from_args(args, progress)
     try:
         from shaderlab.app import Viewer
     except ImportError as exc:

@@ -92,10 +92,12 @@ def resolve_scene_source(source: str | os.PathLike[str]) -> Path:
     raise SceneError(f"scene file not found: {path.resolve()}")
 
 
-def load_scene(source: str | os.PathLike[str], shader_dirs: Sequence[str | os.PathLike[str]] = (), *, root: str | os.PathLike[str] | None = None) -> Scene:
+def load_scene(source: str | os.PathLike[str], shader_dirs: Sequence[str | os.PathLike[str]] = (), *, root: str | os.PathLike[str] | None = None,
+               progress: Progress | None = None) -> Scene:
     """Read and validate a scene file (or built-in scene name); paths resolve relative to the
     file, then each of ``shader_dirs``, then the built-ins. ``root`` confines every path to that
-    folder (see the module docstring)."""
+    folder (see the module docstring). ``progress(stage, done, total)``, where given, is told how
+    the load goes (each node read, each model file)."""
     path = resolve_scene_source(source)
     try:
         raw = path.read_bytes().decode("utf-8-sig")  # -sig: a byte-order mark (Notepad writes one) is dropped
@@ -103,11 +105,11 @@ def load_scene(source: str | os.PathLike[str], shader_dirs: Sequence[str | os.Pa
         raise SceneError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     except OSError as exc:
         raise SceneError(f"{path}: cannot read: {exc.strerror}") from None
-    return parse_scene(raw, path, shader_dirs, root=root)
+    return parse_scene(raw, path, shader_dirs, root=root, progress=progress)
 
 
 def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | os.PathLike[str]] = (), *, root: str | os.PathLike[str] | None = None,
-                base: str | os.PathLike[str] | None = None) -> Scene:
+                base: str | os.PathLike[str] | None = None, progress: Progress | None = None) -> Scene:
     """Validate TOML ``text`` as a scene; ``path`` names it in errors and anchors relative paths
     (``base``, where given, anchors them instead); ``root`` confines them (module docstring)."""
     try:
@@ -130,10 +132,13 @@ def parse_scene(text: str, path: Path, shader_dirs: Sequence[str | os.PathLike[s
             detail += " at the end of the file (is a bracket or a quote left open?)"
         raise SceneError(f"{where}: invalid TOML: {detail}") from None
     try:
-        return _Parser(text, path, shader_dirs, root=root, base=base).scene(data)
+        return _Parser(text, path, shader_dirs, root=root, base=base, progress=progress).scene(data)
     except RecursionError:
         raise SceneError(_TOO_DEEP.format(path=path)) from None
 
+
+#: ``progress(stage, done, total)``: told how a load goes (``total`` 0 when a stage has no count).
+Progress = Callable[[str, int, int], None]
 
 _TOO_DEEP = ("{path}: nested too deeply to read (about 150 levels of children, tables or arrays inside one "
              "another is the most); flatten the hierarchy")
@@ -146,8 +151,9 @@ _MAX_FAR_NEAR = 1e7
 
 class _Parser:
     def __init__(self, text: str, path: Path, shader_dirs: Sequence[str | os.PathLike[str]], *, root: str | os.PathLike[str] | None = None,
-                 base: str | os.PathLike[str] | None = None) -> None:
+                 base: str | os.PathLike[str] | None = None, progress: Progress | None = None) -> None:
         self.path = path
+        self.progress = progress
         self.base = Path(base) if base is not None else path.parent
         self.root = Path(root).resolve() if root is not None else None
         # Confined, only the scene's own folder is searched: no shader folders, no built-in fall-back.
@@ -240,6 +246,8 @@ class _Parser:
         if not isinstance(nodes, list):
             raise self.fail(self.loc.section("nodes"), "nodes", "must be an array of tables: write [[nodes]] before each node")
         for i, raw in enumerate(nodes):
+            if self.progress is not None:
+                self.progress("reading nodes", i, len(nodes))
             header = self.loc.table("nodes", i)
             if header is None:  # nodes = [ { ... }, ... ] written inline: find each by its name
                 scene.nodes.append(self.node(raw, f"nodes[{i}]", self.loc.section("nodes"), child=True))
@@ -553,6 +561,8 @@ class _Parser:
         shape = ShapeSpec(_MODEL, (("file", str(path)),))
         if shape not in self.models:
             try:
+                if self.progress is not None:
+                    self.progress(f"reading model {path.name}", 0, 0)
                 self.models[shape] = load_model(path)
             except AssetError as exc:
                 raise self.fail(line, where, str(exc)) from None
