@@ -144,3 +144,12 @@ def test_render_at_rejects_a_negative_or_odd_time(capsys):
         with pytest.raises(SystemExit):
             main(["render", "default", "--at", bad])
         assert "--at" in capsys.readouterr().err
+
+
+@pytest.mark.gpu
+def test_shadertoy_frame_rate_and_frame_follow_the_sequence_fps(tmp_path: Path):
+    toy = tmp_path / "rate.frag"
+    toy.write_text("void mainImage(out vec4 o, in vec2 p) { o = vec4(iFrameRate / 255.0, float(iFrame) / 255.0, 0.0, 1.0); }\n")
+    out = tmp_path / "rate.png"
+    assert main(["render", str(toy), "--size", "2x2", "--at", "2", "--fps", "24", "-o", str(out)]) == 0
+    assert tuple(_png(out)[0, 0]) == (24, 48, 0)

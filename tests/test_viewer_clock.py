@@ -1,6 +1,6 @@
 """The viewer's clock in a real window under Xvfb: it runs by wall time (two pictures a second
-apart differ), P pauses it (they do not), the Time panel's controls, and a lone Shadertoy file
-opened with no scene live-reloads like a scene program.
+apart differ), P pauses it (they do not), the Time panel's controls, a lone Shadertoy file opened
+with no scene live-reloads like a scene program, and iMouse follows the left button (xdotool).
 
 As in tests/test_viewer_controls.py, the viewer runs in a fresh Python process (an EGL context
 made earlier in the same process aborts a GLX window) and prints one ``RESULT {json}`` line.
@@ -40,6 +40,7 @@ viewer = Viewer(load(), stream=io.StringIO(), load_scene=load)
 
 
 def frame():
+    viewer.window.poll()  # what run() does before each frame
     assert viewer.frame()
 
 
@@ -129,3 +130,80 @@ def test_viewer_clock_runs_pauses_scrubs_and_a_lone_file_reloads(display, tmp_pa
     assert r["reset"][1] == 0.0 and r["reset"][0] <= 1.0, r
     assert r["panel"] == ["time play", "time reset", "time scrub", "time speed"], r
     assert r["reloaded_blue"] >= 254, r
+
+
+MOUSE_TOY = """\
+void mainImage(out vec4 fragColor, in vec2 fragCoord)
+{
+    fragColor = vec4(iMouse.xy / iResolution.xy, iMouse.z > 0.0 ? 1.0 : 0.0, 1.0);
+}
+"""
+
+MOUSE_SCRIPT = r"""
+import io, json, subprocess, sys, time
+from pathlib import Path
+
+import glfw
+from shaderlab.app import Viewer
+from shaderlab.scene._single import single_file_scene
+
+viewer = Viewer(single_file_scene([Path(sys.argv[1])])[0], stream=io.StringIO())
+
+
+def frame():
+    viewer.window.poll()  # what run() does before each frame: X events reach glfw
+    assert viewer.frame()
+
+
+def wait_for(what, probe, timeout=120.0):
+    start = time.monotonic()
+    while not probe():
+        if time.monotonic() - start > timeout:
+            raise SystemExit(f"timed out waiting for {what}; iMouse {viewer.mouse}")
+        frame()
+
+
+def xdotool(*args):
+    subprocess.run(["xdotool", *map(str, args)], check=True)
+
+
+for _ in range(3):
+    frame()
+wid = glfw.get_x11_window(viewer.window.handle)
+view = viewer.view  # the 3D view in the window (framebuffer pixels = window pixels under Xvfb)
+result = {"view": [view.x, view.y, view.width, view.height]}
+xdotool("mousemove", "--window", wid, view.x + 60, view.y + 30)
+wait_for("the pointer over the view", lambda: viewer.window.cursor() == (view.x + 60.0, view.y + 30.0))
+xdotool("mousedown", "1")
+wait_for("the press", lambda: viewer.mouse[2] > 0)
+frame()
+result["held"] = list(viewer.mouse)
+pixels = viewer._target.read()
+result["pixel"] = pixels[30, 60].tolist()  # under the pointer (top row first)
+xdotool("mousemove", "--window", wid, view.x + 100, view.y + 50)
+wait_for("the drag", lambda: viewer.mouse[0] == 100.0)
+result["dragged"] = list(viewer.mouse)
+xdotool("mouseup", "1")
+wait_for("the release", lambda: viewer.mouse[2] < 0)
+result["released"] = list(viewer.mouse)
+viewer.window.close()
+viewer.close()
+print("RESULT " + json.dumps(result))
+"""
+
+
+def test_imouse_follows_the_left_button_in_the_view_by_shadertoys_rule(display, tmp_path: Path):
+    toy = tmp_path / "mouse.frag"
+    toy.write_text(MOUSE_TOY)
+    env = {**display.env, "XDG_CONFIG_HOME": str(tmp_path / "user-config")}
+    out = subprocess.run([sys.executable, "-c", MOUSE_SCRIPT, str(toy)], env=env, cwd=tmp_path, capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-6000:]
+    r = json.loads(next(ln for ln in out.stdout.splitlines() if ln.startswith("RESULT ")).removeprefix("RESULT "))
+    _, _, width, height = r["view"]
+    y = height - 30.0  # iMouse counts from the view's bottom left
+    assert r["held"] == [60.0, y, 60.0, -y], r  # held: xy the pointer, zw the click (w < 0 after its frame)
+    red, green, blue = r["pixel"]
+    assert abs(red - 60.0 / width * 255) <= 1 and abs(green - y / height * 255) <= 1 and blue == 255, r
+    assert r["dragged"] == [100.0, height - 50.0, 60.0, -y], r
+    assert r["released"] == [100.0, height - 50.0, -60.0, -y], r

@@ -45,6 +45,7 @@ def frame_values(camera: Camera, light: Light, size: tuple[int, int], inputs: Fr
         "time": np.asarray(inputs.time, dtype=np.float64),
         "time_delta": np.asarray(inputs.time_delta, dtype=np.float64),
         "frame": np.asarray(inputs.frame, dtype=np.float64),
+        "frame_rate": np.asarray(1.0 / inputs.time_delta if inputs.time_delta > 0.0 else 0.0, dtype=np.float64),
         "date": np.asarray(inputs.date, dtype=np.float64),
         "resolution": np.asarray((width, height, 1.0), dtype=np.float64),
         "mouse": np.asarray(inputs.mouse, dtype=np.float64),
