@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT := shaderlab-out
 
-.PHONY: setup run render test stress lint package-check bench references assets readme-image clean
+.PHONY: setup run render test stress lowest lint package-check bench references assets readme-image clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -33,6 +33,16 @@ test: setup
 RUNS ?= 5
 stress: setup
 	$(PY) tools/stress.py --runs $(RUNS)
+
+# The whole suite with every dependency at the lowest version pyproject.toml allows (tools/lowest.txt),
+# in a scratch venv (.venv-lowest). Downloads those versions once; not part of CI.
+lowest:
+	$(PYTHON) -m venv .venv-lowest
+	.venv-lowest/bin/python -m pip install --quiet --upgrade pip
+	.venv-lowest/bin/python -m pip install --quiet -r tools/lowest.txt
+	.venv-lowest/bin/python -m pip install --quiet --no-deps -e . && .venv-lowest/bin/python -m pip install --quiet --group test
+	.venv-lowest/bin/python -m pip check
+	.venv-lowest/bin/python -m pytest -q
 
 # Style and types (ruff, mypy; settings in pyproject.toml).
 lint: setup
@@ -64,4 +74,4 @@ readme-image: setup
 	$(PY) -m shaderlab render default --size 960x540 -o docs/default.png
 
 clean:
-	rm -rf $(VENV) $(OUT) tests/_output bench/results
+	rm -rf $(VENV) .venv-lowest $(OUT) tests/_output bench/results

@@ -143,7 +143,8 @@ def test_palette_transparency_becomes_alpha(tmp_path: Path) -> None:
 def test_16_bit_grey_is_scaled_to_8_bits(tmp_path: Path) -> None:
     values = np.array([[0, 257 * 100, 65535, 300]], dtype=np.uint16)
     Image.fromarray(values).save(tmp_path / "deep.png")
-    assert Image.open(tmp_path / "deep.png").mode.startswith("I;16")
+    # A 16-bit PNG (IHDR bit depth 16): Pillow opens it as "I;16" or, before 10.x, as "I".
+    assert (tmp_path / "deep.png").read_bytes()[24] == 16
     image = load_image(tmp_path / "deep.png")
     assert image.components == 1
     assert image.pixels[0, :, 0].tolist() == [0, 100, 255, 1]
