@@ -38,13 +38,14 @@ __all__ = [
     "ShaderlabError",
     "UniformError",
     "__version__",
+    "Session",
     "load_scene",
     "render_image",
     "render_to_png",
 ]
 
 if TYPE_CHECKING:
-    from shaderlab.render import render_image, render_to_png
+    from shaderlab.render import Session, render_image, render_to_png
     from shaderlab.scene import load_scene
 
 
@@ -54,7 +55,7 @@ def __getattr__(name: str) -> Any:
         from shaderlab.scene import load_scene
 
         return load_scene
-    if name in ("render_image", "render_to_png"):
+    if name in ("render_image", "render_to_png", "Session"):
         from shaderlab import render
 
         return getattr(render, name)

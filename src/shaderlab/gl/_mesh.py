@@ -5,12 +5,13 @@ from __future__ import annotations
 import moderngl
 
 from shaderlab.geometry import MeshData
+from shaderlab.gl._lifetime import Releasable, require_current
 from shaderlab.gl._program import ATTRIBUTE_SLOTS, Program
 
 __all__ = ["GpuMesh", "upload"]
 
 
-class GpuMesh:
+class GpuMesh(Releasable):
     """A mesh's vertex buffers (one per attribute slot) and index buffer.
 
     Vertex arrays are made per program on first use and kept until that program recompiles,
@@ -18,6 +19,7 @@ class GpuMesh:
     """
 
     def __init__(self, ctx: moderngl.Context, mesh: MeshData) -> None:
+        require_current(ctx, "uploading a mesh")
         self.ctx = ctx
         self.vertex_count = mesh.vertex_count
         self.triangle_count = mesh.triangle_count

@@ -15,6 +15,7 @@ import moderngl
 from shaderlab.conventions import ATTRIBUTE_LOCATIONS, attribute_array
 from shaderlab.errors import ShaderError
 from shaderlab.gl._infolog import build_logs
+from shaderlab.gl._lifetime import Releasable, require_current
 from shaderlab.gl._uniforms import UniformInfo
 from shaderlab.shaders import (
     DefineValue,
@@ -43,7 +44,7 @@ _STAGE_HEADERS = {"vertex_shader": "vertex", "fragment_shader": "fragment", "geo
 _PROBE_VERTEX = "#version 410\nvoid main() { gl_Position = vec4(0.0); }\n"
 
 
-class Program:
+class Program(Releasable):
     """A GL program built from a vertex and a fragment file.
 
     ``compile()`` raises ShaderError carrying every parsed diagnostic and leaves the previous GL
@@ -137,7 +138,9 @@ class Program:
         return self._source_files
 
     def compile(self) -> None:
-        """Compile and link from the files now; on failure raise ShaderError, keeping the old program."""
+        """Compile and link from the files now; on failure raise ShaderError, keeping the old program.
+        Raises ContextError when no OpenGL context is current in this thread."""
+        require_current(self.ctx, f"compiling program '{self.name}'")
         try:
             vs, fs = self._load()
             self._texts = (vs.text, fs.text)

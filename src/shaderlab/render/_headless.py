@@ -14,6 +14,7 @@ from PIL import Image
 from shaderlab._atomic import atomic_file
 from shaderlab.errors import ShaderlabError
 from shaderlab.gl import create_headless_context
+from shaderlab.gl._lifetime import Releasable, require_current
 from shaderlab.render._diagnose import blank_frame_message
 from shaderlab.render._renderer import Renderer
 from shaderlab.render._semantics import FrameInputs
@@ -22,13 +23,14 @@ from shaderlab.scene import Camera, Scene
 __all__ = ["Offscreen", "read_pixels", "render_image", "render_to_png", "save_png"]
 
 
-class Offscreen:
+class Offscreen(Releasable):
     """An RGBA8 colour + 24-bit depth framebuffer of ``size`` (width, height) pixels.
 
     ``texture=True`` makes the colour attachment a texture (the viewer presents it to the window);
     the pixels are the same either way."""
 
     def __init__(self, ctx: moderngl.Context, size: tuple[int, int], *, texture: bool = False) -> None:
+        require_current(ctx, "making an offscreen framebuffer")
         try:
             width, height = size
         except (TypeError, ValueError):

@@ -27,6 +27,7 @@ from shaderlab.assets import load_cube_faces, load_image, load_model
 from shaderlab.conventions import DEFAULT_UNIFORMS
 from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError, UniformError
 from shaderlab.gl import GpuMesh, Program, UniformInfo, cube_map, pack_uniform, texture_2d, upload
+from shaderlab.gl._lifetime import Releasable
 from shaderlab.math import compose
 from shaderlab.render._bindings import (
     BlockBinding,
@@ -72,7 +73,7 @@ class _NodeState:
     blocks: dict[str, tuple[bytes, list[tuple[int, bytes]], frozenset[int]]] = field(default_factory=dict)
 
 
-class Renderer:
+class Renderer(Releasable):
     """Turns a Scene into GPU objects once and draws it into any framebuffer.
 
     Programs, textures and meshes are created in the constructor: a compile error, a missing

@@ -1,0 +1,107 @@
+"""The Python API for scripts and notebooks: a Session kept for many renders, context managers,
+and a clear error where no OpenGL context is current."""
+
+from __future__ import annotations
+
+import io
+import threading
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from shaderlab.errors import ContextError, ShaderlabError
+from shaderlab.render import Offscreen, Renderer, RenderResult, Session, render_image
+from shaderlab.scene import builtin_programs, load_scene
+
+pytestmark = pytest.mark.gpu
+
+
+@pytest.fixture(scope="module")
+def session():
+    with Session() as s:
+        yield s
+
+
+def test_a_session_renders_what_render_image_renders_and_keeps_its_renderer(session, ctx):
+    scene = load_scene("default")
+    first = session.render(scene, size=(64, 36))
+    assert isinstance(first, RenderResult) and first.size == (64, 36)
+    with pytest.raises(ContextError, match="no current OpenGL context"):  # the session's call left none current
+        render_image(scene, size=(64, 36), ctx=ctx)
+    with ctx:
+        assert (first.pixels == render_image(scene, size=(64, 36), ctx=ctx)).all()
+    kept = session.renderer(scene)
+    again = session.render(scene, size=(64, 36))
+    assert session.renderer(scene) is kept and (again.pixels == first.pixels).all()
+
+
+def test_an_edited_scene_renders_edited(session):
+    scene = load_scene("sphere")
+    before = session.render(scene, size=(32, 32))
+    scene.render.background = (1.0, 0.0, 0.0)
+    after = session.render(scene, size=(32, 32))
+    assert tuple(before.pixels[0, 0]) != (255, 0, 0) and tuple(after.pixels[0, 0]) == (255, 0, 0)
+
+
+def test_the_result_shows_itself_as_a_png_and_saves(session, tmp_path):
+    result = session.render("sphere", size=(24, 16))
+    shown = np.asarray(Image.open(io.BytesIO(result._repr_png_())).convert("RGB"))
+    assert (shown == result.pixels).all()
+    path = result.save(tmp_path / "with space" / "s.png")
+    assert (np.asarray(Image.open(path).convert("RGB")) == result.pixels).all()
+    assert np.asarray(result).shape == (16, 24, 3)
+
+
+def test_a_session_works_from_another_thread(session):
+    got: list[RenderResult] = []
+    worker = threading.Thread(target=lambda: got.append(session.render("sphere", size=(16, 16))))
+    worker.start()
+    worker.join(timeout=120)
+    assert got and (got[0].pixels == session.render("sphere", size=(16, 16)).pixels).all()
+
+
+def test_a_released_session_says_so():
+    s = Session()
+    s.release()
+    with pytest.raises(ShaderlabError, match="this Session was released"):
+        s.render("sphere")
+    s.release()  # twice is fine
+
+
+def test_no_current_context_is_a_clear_error(ctx):
+    from shaderlab.gl import Program
+
+    spec = builtin_programs()["phong"]
+    errors: list[BaseException] = []
+
+    def compile_elsewhere() -> None:
+        try:
+            Program(ctx, spec.vertex, spec.fragment)
+        except BaseException as exc:  # noqa: BLE001 - handed to the test thread
+            errors.append(exc)
+
+    worker = threading.Thread(target=compile_elsewhere)
+    worker.start()
+    worker.join(timeout=120)
+    assert len(errors) == 1 and isinstance(errors[0], ContextError)
+    assert "no current OpenGL context in this thread" in str(errors[0]) and "with ctx:" in str(errors[0])
+
+
+def test_gpu_objects_are_context_managers(ctx):
+    from shaderlab import geometry
+    from shaderlab.gl import Program, upload
+
+    spec = builtin_programs()["phong"]
+    with Program(ctx, spec.vertex, spec.fragment) as program:
+        assert program.ok
+    assert program._gl is None  # released
+    with upload(ctx, geometry.sphere(1.0, 8, 8)) as mesh:
+        assert mesh.vertex_count > 0
+    assert all(type(b.mglo).__name__ == "InvalidObject" for b in mesh.buffers)
+    with Offscreen(ctx, (8, 8)) as target:
+        assert target.read().shape == (8, 8, 3)
+    assert type(target.framebuffer.mglo).__name__ == "InvalidObject"
+    with Renderer(ctx, load_scene("sphere")) as renderer:
+        assert renderer.programs
+    assert not renderer.programs or all(p._gl is None for p in renderer.programs.values())
