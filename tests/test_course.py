@@ -475,6 +475,21 @@ def test_stopping_the_grader_kills_its_workers(tmp_path: Path):
         if proc.poll() is None:
             proc.kill()
     assert _worker_techniques(loop) == [], "a worker outlived the grader"
+    # Killed outright (no Ctrl-C handler runs), the grader's workers die with it all the same.
+    proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "grade", str(loop), "--timeout", "600",
+                             "--references", str(teacher / "references")], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        while "skybox" not in _worker_techniques(loop):
+            assert proc.poll() is None
+            time.sleep(0.05)
+    finally:
+        proc.kill()
+        proc.wait()
+    give_up = time.monotonic() + 120  # only so that a failure ends: the kernel kills them at once
+    while _worker_techniques(loop):  # the kernel sends the workers SIGKILL: wait for them to go
+        assert time.monotonic() < give_up, "a worker outlived the grader, killed"
+        time.sleep(0.05)
 
 
 def _worker_techniques(folder: Path) -> list[str]:

@@ -2,14 +2,15 @@
 
 - :func:`exercise_files` / ``shaderlab init DIR --exercise``: the course's scene with the
   ``phong``, ``skybox`` and ``normal_mapping`` shaders left to write, and
-  :func:`write_references`: pictures of the reference solution (and of known mistakes) from the
-  fixed :data:`VIEWS`.
-- :func:`grade_folder` / ``shaderlab grade DIR``: a submission's pictures against those.
-- :func:`grade_batch` / ``shaderlab grade SUBMISSIONS... --references REF``: a class, each
-  submission in its own process with time and memory limits; HTML, JSON and CSV reports.
+  ``_render.write_references``: pictures of the reference solution (and of the known
+  :data:`MISTAKES`) from the fixed :data:`VIEWS`.
+- ``_grade.grade_folder`` / ``shaderlab grade DIR``: a submission's pictures against those.
+- ``_batch.grade_batch`` / ``shaderlab grade SUBMISSIONS... --references REF``: a class, each
+  submission in worker processes with time and memory limits; ``_results`` (JSON, CSV) and
+  ``_html`` (the class page) report it.
 
-The pure parts (the scene, the views, the mistakes table, results and reports) import no GL; the
-renders import :mod:`shaderlab.render` when called.
+What this package exports, and ``_results``, ``_html``, ``_grade`` and ``_batch``, import no GL;
+``_render`` and the worker do.
 """
 
 from __future__ import annotations

@@ -8,7 +8,8 @@ graded ``timed out``. A worker that dies (a crash in the driver, the memory limi
 technique it was on ``error`` with the end of its messages. Either way the techniques left are
 graded by a fresh worker, so one bad shader costs only its own technique. Workers run ``jobs`` at
 a time; nothing one submission does stops the batch. Stopping the batch itself (Ctrl-C, an
-exception) kills every worker still running: none outlives the command.
+exception) kills every worker still running, and on Linux a worker dies with the grading process
+however that ends (``PR_SET_PDEATHSIG``): none outlives the command.
 """
 
 from __future__ import annotations
@@ -135,6 +136,7 @@ def _run_worker(folder: Path, references: Path, techniques: list[str], limits: L
         cmd += ["--diff", str(diff_dir)]
     if limits.memory_mb:
         cmd += ["--memory-mb", str(limits.memory_mb)]
+    cmd += ["--parent", str(os.getpid())]
     env = dict(os.environ)
     env.setdefault("LP_NUM_THREADS", "1")  # one worker per core: each rasterizes on one thread
     with tempfile.TemporaryDirectory(prefix="shaderlab-grade-") as tmp:

@@ -29,6 +29,22 @@ def _limit_memory(megabytes: int) -> None:
         print(f"shaderlab grade: cannot limit memory to {megabytes} MiB: {exc}", file=sys.stderr)
 
 
+def _die_with_parent(parent: int) -> None:
+    """On Linux, be killed when the grading process dies, however it dies (SIGKILL included)."""
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+    import signal
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # it died before the line above: nobody is waiting for us
+        os._exit(1)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m shaderlab.course._worker")
     parser.add_argument("folder", type=Path)
@@ -36,7 +52,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--technique", action="append", default=[])
     parser.add_argument("--diff", type=Path)
     parser.add_argument("--memory-mb", type=int)
+    parser.add_argument("--parent", type=int, help="the grading process's id: die with it")
     args = parser.parse_args(argv)
+    if args.parent:
+        _die_with_parent(args.parent)
     if args.memory_mb:
         _limit_memory(args.memory_mb)
     # The events go out on a copy of standard output; the real one becomes standard error, so
