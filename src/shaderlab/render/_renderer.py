@@ -160,7 +160,8 @@ class Renderer(Releasable):
         gpu = self.meshes.get(shape)
         if gpu is None:
             # A model file was read by the scene loader already; load_model remembers it.
-            make = (lambda file: load_model(file).mesh) if shape.type == "model" else SHAPES.get(shape.type)
+            make = ((lambda file: load_model(file).mesh) if shape.type == "model"
+                    else (lambda data: data.mesh) if shape.type == "mesh" else SHAPES.get(shape.type))
             if make is None:
                 raise SceneError(f"node '{node_name}': unknown shape type '{shape.type}'; shapes: {', '.join(SHAPES)}, model")
             try:

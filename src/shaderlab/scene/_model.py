@@ -7,6 +7,7 @@ Positions are in world space, angles in degrees, colours linear RGB in [0, 1].
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -14,6 +15,7 @@ from typing import Any, Literal
 import numpy as np
 
 from shaderlab.assets import ImageData
+from shaderlab.geometry import MeshData
 from shaderlab.math import look_at, perspective
 
 __all__ = [
@@ -126,6 +128,52 @@ class ShapeSpec:
 
     def kwargs(self) -> dict[str, Any]:
         return dict(self.params)
+
+    # Constructors for scenes built in code, checked as a scene file's shapes are (SceneError with
+    # the parameter, the value and the valid names; see :mod:`shaderlab.scene._build`).
+
+    @classmethod
+    def sphere(cls, **params: Any) -> ShapeSpec:
+        """``radius``, ``longitude_splits``, ``latitude_splits`` (see :func:`shaderlab.geometry.sphere`)."""
+        return cls._checked("sphere", params)
+
+    @classmethod
+    def torus(cls, **params: Any) -> ShapeSpec:
+        """``major_radius``, ``minor_radius``, ``major_splits``, ``minor_splits``."""
+        return cls._checked("torus", params)
+
+    @classmethod
+    def quad(cls, **params: Any) -> ShapeSpec:
+        """``width``, ``height`` and splits (see :func:`shaderlab.geometry.quad`)."""
+        return cls._checked("quad", params)
+
+    @classmethod
+    def circle_ring(cls, **params: Any) -> ShapeSpec:
+        return cls._checked("circle_ring", params)
+
+    @classmethod
+    def fullscreen_triangle(cls) -> ShapeSpec:
+        return cls._checked("fullscreen_triangle", {})
+
+    @classmethod
+    def model(cls, file: str | os.PathLike[str]) -> ShapeSpec:
+        """A model file (OBJ, glTF/GLB, PLY, STL), read now so its errors show here."""
+        return cls._checked("model", {"file": file})
+
+    @classmethod
+    def mesh(cls, data: MeshData) -> ShapeSpec:
+        """An in-memory mesh, drawn as it is."""
+        from shaderlab.scene._build import mesh_shape
+
+        shape: ShapeSpec = mesh_shape(data)
+        return shape
+
+    @classmethod
+    def _checked(cls, kind: str, params: dict[str, Any]) -> ShapeSpec:
+        from shaderlab.scene._build import shape_spec
+
+        shape: ShapeSpec = shape_spec(kind, params)
+        return shape
 
 
 @dataclass(frozen=True)
