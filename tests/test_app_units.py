@@ -30,9 +30,37 @@ def test_wasd_moves_along_the_view_with_shift_and_ctrl():
     c.update(0.5, MoveInput(forward=1.0))
     assert np.allclose(c.position, (0.0, 0.0, 5.0))  # 2 units/s for 0.5 s toward -z
     c.update(0.5, MoveInput(right=1.0, fast=True))
-    assert np.allclose(c.position, (4.0, 0.0, 5.0))  # x4
+    assert np.allclose(c.position, (4.0, 0.0, 5.0))  # x4 (Ctrl)
     c.update(1.0, MoveInput(up=-1.0, slow=True))
-    assert np.allclose(c.position, (4.0, -0.5, 5.0))  # x0.25, Q is down
+    assert np.allclose(c.position, (4.0, -0.5, 5.0))  # x0.25 (Shift), Q is down
+
+
+def test_the_course_camera_settings_and_motion_by_true_elapsed_time():
+    c = CameraController(Camera(position=(0.0, 0.0, 6.0)))
+    assert c.speed == 3.0 and c.sensitivity == 0.003  # CG_Labs' FPS camera as the assignments set it
+    slow, fast = CameraController(Camera(position=(0.0, 0.0, 6.0))), CameraController(Camera(position=(0.0, 0.0, 6.0)))
+    for _ in range(10):  # holding W for 2 s at 5 frames per second...
+        slow.update(0.2, MoveInput(forward=1.0))
+    for _ in range(120):  # ... and at 60
+        fast.update(1.0 / 60.0, MoveInput(forward=1.0))
+    assert np.allclose(slow.position, (0.0, 0.0, 0.0)) and np.allclose(fast.position, slow.position)
+    # Q/E move along the view's up (as the course's camera does): looking down at 45 degrees,
+    # E moves up and towards the target's side.
+    tilted = CameraController(Camera(position=(0.0, 6.0, 6.0)))
+    tilted.update(1.0, MoveInput(up=1.0))
+    assert np.allclose(tilted.position, (0.0, 6.0 + 3.0 / math.sqrt(2), 6.0 - 3.0 / math.sqrt(2)))
+
+
+def test_in_orbit_mode_the_movement_keys_orbit_and_dolly_around_the_target():
+    c = CameraController(Camera(position=(0.0, 0.0, 6.0)), orbit=True)
+    c.update(1.0, MoveInput(right=1.0))  # 3 units along a circle of radius 6: half a radian
+    assert np.allclose(c.target, (0.0, 0.0, 0.0), atol=1e-9)
+    assert np.linalg.norm(c.position) == pytest.approx(6.0)
+    assert abs(math.atan2(c.position[0], c.position[2])) == pytest.approx(0.5)
+    c.update(1.0, MoveInput(up=1.0))  # orbit up: the camera rises, still 6 from the target
+    assert c.position[1] > 0.0 and np.linalg.norm(c.position) == pytest.approx(6.0)
+    c.update(1.0, MoveInput(forward=1.0))  # dolly in by 3
+    assert np.linalg.norm(c.position) == pytest.approx(3.0) and np.allclose(c.target, (0.0, 0.0, 0.0), atol=1e-9)
 
 
 def test_drag_turns_the_view_and_pitch_stays_below_the_pole():
@@ -62,7 +90,7 @@ def test_reset_returns_home_and_other_up_axes_work():
     cam = c.camera()
     assert np.allclose(cam.position, home.position) and np.allclose(cam.target, home.target, atol=1e-9)
     c.update(1.0, MoveInput(up=1.0))
-    assert np.allclose(c.position, (0.0, -6.0, 2.0))  # E moves along the scene's up (+z here)
+    assert np.allclose(c.position, (0.0, -6.0, 3.0))  # E moves along the view's up (+z here), 3 units/s
 
 
 # -- uniform widgets -------------------------------------------------------------------------
@@ -238,3 +266,23 @@ def test_editor_command_from_the_config_visual_or_editor(tmp_path: Path):
     config.write_text('editor = "subl"\n')
     setting, problem = read_editor_setting(config)
     assert setting is None and "config.toml: editor must be a command with {file}" in (problem or "")
+
+
+# -- controls that mean what they show (issue 10) ------------------------------------------------
+
+
+def test_material_controls_only_for_what_the_program_reads_and_textures_named():
+    from shaderlab.app._uniform_widgets import material_controls, sampler_binding
+
+    phong = {"ambient_colour": "vec3", "diffuse_colour": "vec3", "specular_colour": "vec3",
+             "shininess_value": "float", "diffuse_texture": "sampler2D", "has_diffuse_texture": "int"}
+    assert material_controls(phong, {}) == {"ambient": None, "diffuse": None, "specular": None, "shininess": None}
+    assert material_controls(phong, {"diffuse_texture": "brick"})["diffuse"] == "brick"
+    # A texture bound to a sampler the program does not have overrides nothing.
+    assert material_controls({"diffuse_colour": "vec3"}, {"diffuse_texture": "brick"}) == {"diffuse": None}
+    assert material_controls({"vertex_model_to_world": "mat4"}, {"diffuse_texture": "brick"}) == {}
+    # LearnOpenGL's material struct: material.diffuse is a sampler bound through its alias.
+    learn = {"material.diffuse": "sampler2D", "material.specular": "sampler2D", "material.shininess": "float"}
+    assert sampler_binding("material.diffuse", {"diffuse_texture": "wood"}) == ("diffuse_texture", "wood")
+    assert material_controls(learn, {"diffuse_texture": "wood"}) == {"shininess": None}
+    assert sampler_binding("detail", {"pattern": "x"}) is None

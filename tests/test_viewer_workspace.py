@@ -498,3 +498,46 @@ def test_the_log_shows_the_first_error_of_the_newest_compile_and_opens_it_in_the
     x, y, w, h = r["view"]
     b = r["banner_rect"]
     assert x <= b[0] and b[2] <= x + w and y <= b[1] and b[3] <= y + h, f"banner {b} leaves the view {r['view']}"
+
+
+CONTROLS = r"""
+viewer = open_viewer(builtin_scene_path("default"), size=(700, 500))  # a small view: quick frames
+frames(viewer, 2)
+viewer.state.selected = "demo"  # normal_mapping, with brick textures bound
+frames(viewer, 2)
+textured = dict(viewer.state.material_controls)
+node = viewer.scene.find_node("demo")
+viewer.switch_program(node, "normal")  # a debug view: reads no material uniform
+frames(viewer, 2)
+plain = dict(viewer.state.material_controls)
+viewer.switch_program(node, "phong")
+node.textures.pop("diffuse_texture")
+frames(viewer, 2)
+phong = dict(viewer.state.material_controls)
+# Hold W for a while at whatever frame rate this machine manages: the camera moves 3 units per
+# second of true time between frames, however many frames that took.
+viewer.switch_program(node, "normal_mapping")
+xdo(viewer, "keydown", "--window", "WIN", "w")
+until(viewer, lambda: viewer.window.key_down(glfw.KEY_W), "W down")
+frames(viewer, 1)  # W was held through the whole of this frame's step: measure from here
+start = viewer.camera.position.copy()
+t0 = viewer._last_frame
+n0 = 0
+while viewer._last_frame - t0 < 1.0:
+    viewer.window.poll(); viewer.frame(); n0 += 1
+t1 = viewer._last_frame
+moved_during = float(np.linalg.norm(viewer.camera.position - start))
+xdo(viewer, "keyup", "--window", "WIN", "w")
+until(viewer, lambda: not viewer.window.key_down(glfw.KEY_W), "W up")
+done(viewer, {"textured": textured, "plain": plain, "phong": phong, "moved": moved_during, "seconds": t1 - t0,
+              "frames": n0})
+"""
+
+
+def test_controls_show_what_the_program_reads_and_w_moves_by_true_time(display, tmp_path, config):
+    r = _run(display, CONTROLS, cwd=tmp_path, config=config)
+    assert r["textured"]["diffuse"] == "brick_diffuse", r["textured"]
+    assert r["plain"] == {}, "a program without material uniforms gets no material editors"
+    assert r["phong"]["diffuse"] is None and "ambient" in r["phong"], r["phong"]
+    # The camera moved 3 units per second of the time the frames took, W held all along.
+    assert r["moved"] == pytest.approx(3.0 * r["seconds"], rel=1e-6), r

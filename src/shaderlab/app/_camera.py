@@ -2,6 +2,11 @@
 
 Pure: it turns input (keys held, mouse motion, wheel) and elapsed time into a ``scene.Camera``;
 the window code only reports input. Angles are radians, distances world units, time seconds.
+
+As the course framework's FPS camera (CG_Labs ``FPSCamera``, with the assignments' settings):
+3 units per second, 0.003 radians per pixel of mouse motion, Shift x0.25 and Ctrl x4, W/S along
+the view, A/D along the view's right, Q/E along the view's up. Motion follows the true elapsed
+time of each frame, so holding W for two seconds goes as far at 5 frames per second as at 60.
 """
 
 from __future__ import annotations
@@ -13,9 +18,12 @@ import numpy as np
 
 from shaderlab.scene import Camera
 
-__all__ = ["CameraController", "MoveInput"]
+__all__ = ["MAX_STEP", "CameraController", "MoveInput"]
 
 _MAX_PITCH = math.radians(89.0)  # stay off the poles: looking straight up makes yaw meaningless
+# The longest step one frame may take: a frame slower than this (a stall of several seconds, while
+# a key's release went unseen) moves as if it had lasted this long. 1 fps still moves truly.
+MAX_STEP = 1.0
 
 
 @dataclass
@@ -25,8 +33,8 @@ class MoveInput:
     forward: float = 0.0
     right: float = 0.0
     up: float = 0.0
-    fast: bool = False  # Shift: x4
-    slow: bool = False  # Ctrl: x0.25
+    fast: bool = False  # Ctrl: x4 (as in the course)
+    slow: bool = False  # Shift: x0.25
     look: tuple[float, float] = (0.0, 0.0)  # mouse motion while dragging, in window pixels
     wheel: float = 0.0  # scroll steps, positive away from the user
 
@@ -36,13 +44,14 @@ class CameraController:
     """Fly (default) or orbit camera starting from, and resettable to, ``home``.
 
     Fly: dragging turns the view (yaw about the scene's up, pitch clamped below 89 degrees), keys
-    move along the view. Orbit: dragging turns the camera about ``target`` at a fixed distance,
-    the wheel zooms (each step 10% closer or farther), keys move the target and camera together.
+    move along the view. Orbit: dragging or A/D and Q/E turn the camera about ``target`` (keys at
+    ``speed`` units per second along the circle), W/S and the wheel dolly towards it and away
+    (the wheel 10% a step); the target stays.
     """
 
     home: Camera
-    speed: float = 2.0  # world units per second at normal speed
-    sensitivity: float = 0.005  # radians per window pixel
+    speed: float = 3.0  # world units per second at normal speed (the course's 3 m/s)
+    sensitivity: float = 0.003  # radians per window pixel (the course's 0.003)
     orbit: bool = False
     position: np.ndarray = field(init=False)
     target_distance: float = field(init=False)
@@ -90,25 +99,35 @@ class CameraController:
     def target(self) -> np.ndarray:
         return self.position + self.forward * self.target_distance
 
+    @property
+    def view_up(self) -> np.ndarray:
+        """The view's up (perpendicular to forward and right)."""
+        return np.cross(self.right, self.forward)
+
     def update(self, dt: float, move: MoveInput) -> None:
-        """Advance by ``dt`` seconds of ``move``."""
+        """Advance by ``dt`` seconds (at most ``MAX_STEP``) of ``move``."""
+        dt = min(max(dt, 0.0), MAX_STEP)
         dx, dy = move.look
+        step = self.speed * dt * (4.0 if move.fast else 1.0) * (0.25 if move.slow else 1.0)
         if self.orbit:
             centre = self.target
-            self.yaw += dx * self.sensitivity
-            self.pitch = float(np.clip(self.pitch - dy * self.sensitivity, -_MAX_PITCH, _MAX_PITCH))
+            # Keys orbit at `step` along the circle: an angle of step / distance.
+            angle = step / max(self.target_distance, 1e-6)
+            self.yaw += dx * self.sensitivity + move.right * angle
+            self.pitch = float(np.clip(self.pitch - dy * self.sensitivity - move.up * angle, -_MAX_PITCH, _MAX_PITCH))
             if move.wheel:
                 self.target_distance = max(1e-3, self.target_distance * 0.9 ** move.wheel)
+            if move.forward:
+                self.target_distance = max(1e-3, self.target_distance - move.forward * step)
             self.position = centre - self.forward * self.target_distance
-        else:
-            self.yaw += dx * self.sensitivity
-            self.pitch = float(np.clip(self.pitch - dy * self.sensitivity, -_MAX_PITCH, _MAX_PITCH))
-            if move.wheel:
-                self.position = self.position + self.forward * move.wheel * 0.1 * self.target_distance
-        step = self.speed * dt * (4.0 if move.fast else 1.0) * (0.25 if move.slow else 1.0)
+            return
+        self.yaw += dx * self.sensitivity
+        self.pitch = float(np.clip(self.pitch - dy * self.sensitivity, -_MAX_PITCH, _MAX_PITCH))
+        if move.wheel:
+            self.position = self.position + self.forward * move.wheel * 0.1 * self.target_distance
         if move.forward or move.right or move.up:
             self.position = self.position + step * (
-                move.forward * self.forward + move.right * self.right + move.up * self._up
+                move.forward * self.forward + move.right * self.right + move.up * self.view_up
             )
 
     def camera(self) -> Camera:

@@ -14,7 +14,15 @@ from imgui_bundle import ImVec2, ImVec4, imgui
 
 from shaderlab.app._log import LogEntry, line_location, line_severity, split_messages
 from shaderlab.app._time_panel import draw_time_panel
-from shaderlab.app._uniform_widgets import default_value, describe_value, slider_range, widget_value
+from shaderlab.app._uniform_widgets import (
+    TEXTURE_FOR,
+    default_value,
+    describe_value,
+    material_controls,
+    sampler_binding,
+    slider_range,
+    widget_value,
+)
 from shaderlab.app._viewer import POLYGON_MODES
 from shaderlab.scene import Node
 from shaderlab.scene._save import camera_toml
@@ -26,8 +34,8 @@ __all__ = ["HELP", "draw"]
 
 HELP = (
     ("drag (left mouse)", "look around (fly) or orbit the target (orbit mode)"),
-    ("W / S, A / D, Q / E", "forward / back, left / right, down / up"),
-    ("Shift, Ctrl", "move x4, x0.25"),
+    ("W / S, A / D, Q / E", "forward / back, left / right, down / up; orbit mode: dolly, orbit"),
+    ("Shift, Ctrl", "move x0.25, x4 (as in the course)"),
     ("mouse wheel", "zoom (orbit) or step forward (fly)"),
     ("O", "switch between fly and orbit camera"),
     ("Home", "back to the scene's camera"),
@@ -206,15 +214,25 @@ def _node_controls(viewer: Viewer, node: Node) -> None:
     changed, cull = imgui.combo("cull", cull, list(_CULLS))
     node.cull = _CULLS[cull]  # type: ignore[assignment]
     m = node.material
-    for field in ("ambient", "diffuse", "specular", "emissive"):
-        changed, colour = imgui.color_edit3(field, list(getattr(m, field)), _FLOATS)
-        if changed:
-            setattr(m, field, (colour[0], colour[1], colour[2]))
-    changed, shininess = imgui.slider_float("shininess", float(m.shininess), 1.0, 1000.0, "%.1f",
-                                            imgui.SliderFlags_.logarithmic)
-    if changed:
-        m.shininess = max(1.0, shininess)
     current_prog = viewer.renderer.programs.get(node.program)
+    # Only what the program reads: a colour it has no uniform for would change nothing.
+    types = {n: u.type_name for n, u in current_prog.uniforms.items()} if current_prog is not None else {}
+    controls = material_controls(types, node.textures)
+    viewer.state.material_controls = dict(controls)
+    if not controls:
+        imgui.text_colored(_COLOURS[None], f"'{node.program}' reads no material uniform")
+    for field, texture in controls.items():
+        if texture is not None:  # the bound texture replaces the colour
+            imgui.text_colored(_COLOURS[None], f"{field}: texture '{texture}' ({TEXTURE_FOR[field]})")
+        elif field == "shininess":
+            changed, shininess = imgui.slider_float("shininess", float(m.shininess), 1.0, 1000.0, "%.1f",
+                                                    imgui.SliderFlags_.logarithmic)
+            if changed:
+                m.shininess = max(1.0, shininess)
+        else:
+            changed, colour = imgui.color_edit3(field, list(getattr(m, field)), _FLOATS)
+            if changed:
+                setattr(m, field, (colour[0], colour[1], colour[2]))
     if current_prog is not None and "use_normal_mapping" in current_prog.uniforms:
         on = bool(node.uniforms.get("use_normal_mapping", True))
         changed, on = imgui.checkbox("use_normal_mapping", on)
@@ -252,11 +270,18 @@ def _driver_value(info: Any) -> Any:
 def _uniform_widget(viewer: Viewer, node: Node, prog: Any, name: str, spec: Any) -> None:
     info = prog.uniforms[name]
     if spec.kind == "sampler":
-        bound = node.textures.get(name)
+        binding = sampler_binding(name, node.textures)
+        bound = binding[1] if binding is not None else None
         texture = viewer.renderer.textures.get(bound) if bound else None
         cube = isinstance(texture, moderngl.TextureCube)
         if bound is None:
-            _wrapped(_COLOURS[None], f"{name} ({spec.type_name}): nothing bound (reads black)")
+            # Say what the program does: with a has_ flag it draws without the texture; only
+            # a sampler read unconditionally really gives black.
+            flag = f"has_{name}"
+            what = f"{flag} = 0, the program draws without it" if flag in prog.uniforms else "it samples black"
+            _wrapped(_COLOURS[None], f"{name} ({spec.type_name}): nothing bound ({what})")
+        elif binding is not None and binding[0] != name:
+            imgui.text_wrapped(f"{name} ({spec.type_name}): {bound} (bound as {binding[0]})")
         elif texture is not None and cube != info.is_cube_sampler:
             what = "a cube map" if cube else "a 2D texture"
             _wrapped(_COLOURS["warning"], f"{name} ({spec.type_name}): {bound} is {what}; left unbound")

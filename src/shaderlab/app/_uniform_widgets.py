@@ -14,15 +14,19 @@ from typing import Any
 
 import numpy as np
 
-from shaderlab.conventions import renderer_uniforms
+from shaderlab.conventions import SAMPLER_ALIASES, renderer_uniforms, uniform_convention
 from shaderlab.scene import Node
 
 __all__ = [
+    "MATERIAL_FIELDS",
+    "TEXTURE_FOR",
     "UniformWidgets",
     "WidgetSpec",
     "default_value",
     "describe_value",
     "initial_value",
+    "material_controls",
+    "sampler_binding",
     "slider_range",
     "widget_for",
     "widget_value",
@@ -82,6 +86,46 @@ def widget_for(name: str, type_name: str, array_length: int = 1) -> WidgetSpec |
     if type_name in _BVEC:
         return WidgetSpec("drag_int", type_name, _BVEC[type_name])
     return WidgetSpec("readonly", type_name)
+
+
+# A material colour a bound texture of this sampler replaces (in the course's shaders and LearnOpenGL's).
+TEXTURE_FOR = {"diffuse": "diffuse_texture", "specular": "specular_texture", "emissive": "emissive_texture"}
+MATERIAL_FIELDS = ("ambient", "diffuse", "specular", "emissive", "shininess")
+
+
+def sampler_binding(sampler: str, textures: Mapping[str, str]) -> tuple[str, str] | None:
+    """(the node's sampler name, the texture) that ``sampler`` reads, by its own name or the
+    alias the renderer binds (``material.diffuse`` reads ``diffuse_texture``); None if neither."""
+    if sampler in textures:
+        return sampler, textures[sampler]
+    alias = SAMPLER_ALIASES.get(sampler)
+    if alias is not None and alias in textures:
+        return alias, textures[alias]
+    return None
+
+
+def material_controls(uniforms: Mapping[str, str], textures: Mapping[str, str]) -> dict[str, str | None]:
+    """Which material fields a program reads (``uniforms``: its active uniforms, name -> GLSL type),
+    each mapped to None (edit the colour) or the texture that replaces it (a bound
+    ``diffuse_texture`` the program samples overrides the diffuse colour)."""
+    read = set()
+    for name in uniforms:
+        row = uniform_convention(name)
+        if row is not None and row.semantic.startswith("material_") and uniforms[name] in row.types:
+            read.add(row.semantic.removeprefix("material_"))
+    samplers = [n for n, t in uniforms.items() if t.startswith("sampler")]
+    out: dict[str, str | None] = {}
+    for field in MATERIAL_FIELDS:
+        if field not in read:
+            continue
+        wanted = TEXTURE_FOR.get(field)
+        override = None
+        for sampler in samplers:
+            bound = sampler_binding(sampler, textures)
+            if bound is not None and wanted is not None and bound[0] == wanted:
+                override = bound[1]
+        out[field] = override
+    return out
 
 
 def slider_range(kind: str, value: float) -> tuple[float, float]:

@@ -57,6 +57,7 @@ class ViewerState:
     errors: dict[str, ShaderError] = field(default_factory=dict)  # program -> its latest failure
     scene_error: str | None = None  # the scene file's latest mistake, while it lasts
     notice: str | None = None  # a yellow line in the view (the Esc guard's question)
+    material_controls: dict[str, str | None] = field(default_factory=dict)  # what the Scene panel shows
     frame_ms: float = 0.0
     stats: FrameStats = field(default_factory=FrameStats)
     log_filter: str = ""
@@ -472,8 +473,8 @@ class Viewer:
             move.forward = float(win.key_down(glfw.KEY_W)) - float(win.key_down(glfw.KEY_S) and not ctrl)
             move.right = axis(glfw.KEY_D, glfw.KEY_A)
             move.up = axis(glfw.KEY_E, glfw.KEY_Q)
-            move.fast = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
-            move.slow = ctrl
+            move.slow = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
+            move.fast = ctrl  # as in the course: Shift slow, Ctrl fast
         return move
 
     # -- frames -------------------------------------------------------------------------------
@@ -569,9 +570,9 @@ class Viewer:
         imgui.backends.glfw_new_frame()
         imgui.new_frame()
         self._handle_keys(events.keys_pressed)
-        # Movement follows wall time between frames (vsync waits included), capped so a stall
-        # (a long compile, a dragged window) does not fling the camera.
-        dt = min(start - self._last_frame, 0.1) if self._last_frame is not None else 1.0 / 60.0
+        # Movement follows the true time between frames (vsync waits included); the controller
+        # caps one step at MAX_STEP, so a stall of seconds does not fling the camera.
+        dt = start - self._last_frame if self._last_frame is not None else 1.0 / 60.0
         self._last_frame = start
         self.view = self.layout.frame(self.state.show_gui)
         self.camera.update(dt, self._move_input(events.scroll))
