@@ -90,6 +90,20 @@ def drag(viewer, start, end, steps=5):
     frames(viewer, 1)
 
 
+def reveal(viewer, name, panel):
+    # Scroll the panel until the widget lies inside it (a short panel scrolls); returns its rect.
+    for _ in range(20):
+        rect = viewer.state.widget_rects[name]
+        w = imgui.internal.find_window_by_name(panel)
+        top, bottom = w.pos.y + 24, w.pos.y + w.size.y - 4
+        if rect[1] >= top and rect[3] <= bottom:
+            return rect
+        shift = rect[3] - bottom + 10 if rect[3] > bottom else rect[1] - top - 10
+        imgui.internal.set_scroll_y(w, max(0.0, w.scroll.y + shift))
+        frames(viewer, 2)
+    raise AssertionError(f"{name} never came into view in {panel}")
+
+
 def centre(rect):
     return ((rect[0] + rect[2]) / 2, (rect[1] + rect[3]) / 2)
 
@@ -196,7 +210,7 @@ frames(viewer, 3)
 result["resized"] = {"view": view_of(viewer), "panels": panel_rects(), "target": list(viewer._target.size)}
 result["resized_shot"] = str(viewer.save_screenshot())
 # The program combo opens on a real click and lists every program without scrolling.
-rect = viewer.state.widget_rects["program"]
+rect = reveal(viewer, "program", "Scene")
 click(viewer, rect[0] + 20, centre(rect)[1])  # the frame; the label on its right is no button
 until(viewer, lambda: imgui.internal.find_window_by_name("##Combo_00") is not None
       and imgui.internal.find_window_by_name("##Combo_00").active, "the program combo's list")
@@ -401,7 +415,7 @@ viewer.camera.position = viewer.camera.position + 1.0  # the camera counts as an
 press(viewer, glfw.KEY_S, mods=glfw.MOD_CONTROL)
 written = sorted(str(p) for p in Path(".").glob("*.toml"))
 # Copy as TOML: a real click on the button puts the [camera] table on the clipboard.
-rect = viewer.state.widget_rects["copy camera"]
+rect = reveal(viewer, "copy camera", "Scene")
 click(viewer, rect[0] + 10, centre(rect)[1])
 until(viewer, lambda: imgui.get_clipboard_text().startswith("[camera]"), "the clipboard")
 done(viewer, {"written": written, "path": str(viewer.scene.path), "clipboard": imgui.get_clipboard_text(),

@@ -149,6 +149,7 @@ def _help(viewer: Viewer) -> None:
 def _scene_panel(viewer: Viewer) -> None:
     scene, state = viewer.scene, viewer.state
     if imgui.begin("Scene")[0]:
+        _save_row(viewer)
         nodes = scene.all_nodes()
         names = [n.name for n in nodes]
         if names:
@@ -175,7 +176,6 @@ def _scene_panel(viewer: Viewer) -> None:
         imgui.same_line()
         if imgui.button("reload (R)"):
             viewer.reload()
-        _save_row(viewer)
     imgui.end()
 
 
@@ -191,7 +191,6 @@ def _camera_readout(viewer: Viewer) -> None:
 
 def _save_row(viewer: Viewer) -> None:
     edits = viewer.unsaved_edits()
-    imgui.separator()
     if imgui.button("save (Ctrl+S)"):
         viewer.save()
     _mark(viewer, "save")
@@ -200,6 +199,7 @@ def _save_row(viewer: Viewer) -> None:
         _wrapped(_COLOURS["warning"], f"{len(edits)} unsaved edit(s), to {viewer.save_target().name}")
     else:
         imgui.text_colored(_COLOURS[None], "no unsaved edits")
+    imgui.separator()
 
 
 def _node_controls(viewer: Viewer, node: Node) -> None:
