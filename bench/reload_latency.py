@@ -65,9 +65,10 @@ def main(argv: list[str] | None = None) -> int:
 
     xvfb = None
     if not os.environ.get("DISPLAY"):
-        from xvfb import start_xvfb
+        from helpers.xvfb import start_xvfb
 
-        xvfb, os.environ["DISPLAY"] = start_xvfb()
+        xvfb = start_xvfb()
+        os.environ["DISPLAY"] = xvfb.display
 
     from shaderlab.app import Viewer
     from shaderlab.scene import load_scene
@@ -102,7 +103,7 @@ def main(argv: list[str] | None = None) -> int:
 
     viewer.run(on_frame=on_frame)
     if xvfb is not None:
-        xvfb.terminate()
+        xvfb.stop()
     if not samples:
         print("no reload was seen", file=sys.stderr)
         return 1

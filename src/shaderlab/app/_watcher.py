@@ -4,6 +4,12 @@ Editors save in different ways: writing in place, writing a new file and renamin
 or deleting then recreating. Watching the *folders* and matching every event's source and
 destination path catches all of them. Whether the content really changed is the program's
 business (``Program.reload(only_if_changed=True)``); this only says which files were touched.
+
+A folder can go too: moved away and recreated (``mv shaders old; cp -r new shaders``), or deleted
+and written again by a tool. The operating system's watch follows the old folder (or ends with
+it), so :meth:`FileWatcher.poll` looks at each folder's identity (device and inode) every
+:attr:`FileWatcher.recheck` seconds; a folder that is gone is unwatched, and a new one at the same
+path is watched, with its files reported as touched.
 """
 
 from __future__ import annotations
@@ -40,8 +46,12 @@ class FileWatcher:
     ``debounce`` seconds. ``poll()`` is called from the render loop; events arrive on
     watchdog's thread."""
 
-    def __init__(self, debounce: float = 0.05) -> None:
+    def __init__(self, debounce: float = 0.05, recheck: float = 0.25) -> None:
         self.debounce = debounce
+        self.recheck = recheck
+        self._checked = time.monotonic()
+        self._folders: set[Path] = set()
+        self._identities: dict[Path, tuple[int, int] | None] = {}
         self._files: set[Path] = set()
         self._pending: dict[Path, float] = {}
         self._lock = threading.Lock()
@@ -56,14 +66,50 @@ class FileWatcher:
         folders = {f.parent for f in wanted}
         with self._lock:
             self._files = wanted
+        self._folders = folders
         for folder in folders - set(self._watches):
             if folder.is_dir():
-                try:
-                    self._watches[folder] = self._observer.schedule(_Handler(self), str(folder), recursive=False)
-                except OSError as exc:  # e.g. inotify watch limit reached
-                    log.warning("cannot watch %s for changes: %s", folder, exc)
+                self._schedule(folder)
         for folder in set(self._watches) - folders:
-            self._observer.unschedule(self._watches.pop(folder))  # type: ignore[arg-type]
+            self._unschedule(folder)
+        for folder in set(self._identities) - folders:
+            del self._identities[folder]
+
+    def _schedule(self, folder: Path) -> None:
+        self._identities[folder] = _identity(folder)
+        try:
+            self._watches[folder] = self._observer.schedule(_Handler(self), str(folder), recursive=False)
+        except OSError as exc:  # e.g. inotify watch limit reached
+            log.warning("cannot watch %s for changes: %s", folder, exc)
+
+    def _unschedule(self, folder: Path) -> None:
+        watch = self._watches.pop(folder, None)
+        if watch is not None:
+            try:
+                self._observer.unschedule(watch)  # type: ignore[arg-type]
+            except (KeyError, OSError, ValueError):
+                pass  # the folder, and with it the operating system's watch, is gone already
+
+    def _check_folders(self) -> None:
+        """Re-watch folders that were replaced (moved away, deleted, recreated) since the last look."""
+        now = time.monotonic()
+        if now - self._checked < self.recheck:
+            return
+        self._checked = now
+        for folder in self._folders:
+            identity = _identity(folder)
+            if identity == self._identities.get(folder, ()):
+                continue
+            self._unschedule(folder)
+            self._identities[folder] = identity
+            if identity is None:
+                continue
+            log.debug("%s was replaced; watching the new folder", folder)
+            self._schedule(folder)
+            with self._lock:  # its files may have changed while nothing watched them
+                for path in self._files:
+                    if path.parent == folder:
+                        self._pending[path] = now
 
     @property
     def files(self) -> set[Path]:
@@ -81,6 +127,7 @@ class FileWatcher:
 
     def poll(self) -> set[Path]:
         """Files whose last event is at least ``debounce`` seconds old; each reported once."""
+        self._check_folders()
         now = time.monotonic()
         with self._lock:
             ready = {p for p, t in self._pending.items() if now - t >= self.debounce}
@@ -91,3 +138,12 @@ class FileWatcher:
     def stop(self) -> None:
         self._observer.stop()
         self._observer.join(timeout=2.0)
+
+
+def _identity(folder: Path) -> tuple[int, int] | None:
+    """(device, inode) of ``folder``, or None when no folder is there."""
+    try:
+        st = os.stat(folder)
+    except OSError:
+        return None
+    return (st.st_dev, st.st_ino) if os.path.isdir(folder) else None

@@ -14,7 +14,8 @@ import moderngl
 
 from shaderlab.conventions import ATTRIBUTE_LOCATIONS, attribute_array
 from shaderlab.errors import ShaderError
-from shaderlab.gl._infolog import build_logs
+from shaderlab.gl._compile_worker import WorkerFailure, isolated_build_logs
+from shaderlab.gl._infolog import BuildLogs, build_logs
 from shaderlab.gl._lifetime import Releasable, require_current
 from shaderlab.gl._uniforms import UniformInfo
 from shaderlab.shaders import (
@@ -105,6 +106,7 @@ class Program(Releasable):
         self._source_files: tuple[Path, ...] = tuple(dict.fromkeys(self.files))
         self._gl: moderngl.Program | None = None
         self._texts: tuple[str, str] | None = None
+        self._logs: BuildLogs | None = None  # the driver's logs of the last build
         if strict:
             self.compile()
         else:
@@ -237,8 +239,22 @@ class Program(Releasable):
         if mismatch is not None:  # Mesa: "all shaders must use same shading language version", naming neither
             raise ShaderError(f"program '{self.name}' failed to link:\n{format_diagnostics([mismatch], (vs, fs))}",
                               [mismatch])
+        stages = [("vertex", _for_driver(vs.text)), ("fragment", _for_driver(fs.text))]
+        outcome = isolated_build_logs(stages)  # a driver crash or hang ends the worker, not us
+        if isinstance(outcome, WorkerFailure):
+            files = f"{vs.files[0]} and {fs.files[0]}"
+            message = (f"the driver {outcome.describe()} compiling {files}; the last good program stays. Something in "
+                       "them is too much for it (a very long expression, a huge array, deep nesting): simplify it")
+            d = Diagnostic("error", message, vs.files[0], None, None, 0, message, None)
+            raise ShaderError(f"program '{self.name}' failed to compile: {message}", [d])
+        # Where the worker cannot tell, the same GL calls here: a failure then costs no GL objects
+        # (moderngl's own failed compiles leak a program and its shaders each).
+        logs = outcome if outcome is not None else build_logs(self.ctx, stages)
+        self._logs = logs
+        if logs is not None and not logs.ok:
+            self._refuse(logs, vs, fs)
         try:
-            return self.ctx.program(vertex_shader=_for_driver(vs.text), fragment_shader=_for_driver(fs.text))
+            return self.ctx.program(vertex_shader=stages[0][1], fragment_shader=stages[1][1])
         except moderngl.Error as exc:
             diags, source = self._diagnostics(str(exc), vs, fs)
             diags = [_lacks_main_file(d, vs, fs) for d in diags]
@@ -253,10 +269,28 @@ class Program(Releasable):
             what = "link" if source is None else "compile"
             raise ShaderError(f"program '{self.name}' failed to {what}:\n{text}", diags) from None
 
+    def _refuse(self, logs: BuildLogs, vs: ShaderSource, fs: ShaderSource) -> None:
+        """Raise ShaderError for a build the driver refused, from its logs (both stages' messages)."""
+        diags: list[Diagnostic] = []
+        for source in (vs, fs):
+            diags += parse_log(logs.stages.get(source.stage, ""), source)
+        compiled = not any(d.severity == "error" for d in diags) and bool(logs.link)
+        if compiled:
+            link = [_lacks_main_file(d, vs, fs) for d in parse_log(logs.link, None, "link")]
+            diags = [d for d in diags if d.severity != "info"] + link
+            if self.check_interface:
+                # A link error: the interface findings say where the mismatched declarations are.
+                diags += check_interface(vs, fs, _named(link))
+        if not any(d.severity == "error" for d in diags):
+            message = "the driver refused it without saying why"
+            diags.append(Diagnostic("error", message, None, None, None, None, message, "link" if compiled else None))
+        text = format_diagnostics(diags, (vs, fs))
+        raise ShaderError(f"program '{self.name}' failed to {'link' if compiled else 'compile'}:\n{text}", diags)
+
     def _warnings(self, vs: ShaderSource, fs: ShaderSource) -> list[Diagnostic]:
         """The driver's messages about a successful build, and the interface findings."""
         found: list[Diagnostic] = []
-        logs = build_logs(self.ctx, [("vertex", _for_driver(vs.text)), ("fragment", _for_driver(fs.text))])
+        logs = self._logs
         if logs is not None:
             for source in (vs, fs):
                 found += parse_log(logs.stages.get(source.stage, ""), source)

@@ -1,0 +1,132 @@
+"""Compile isolation: a driver that crashes or hangs on a shader ends the compile worker, never the
+caller; a failed compile leaks no GL object; the last good program stays."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from shaderlab.gl._compile_worker import WorkerFailure, isolated_build_logs, shutdown_worker
+
+pytestmark = pytest.mark.gpu
+
+VERT = "#version 410\nlayout(location = 0) in vec3 vertex;\nvoid main() { gl_Position = vec4(vertex, 1.0); }\n"
+FRAG = "#version 410\nout vec4 c;\nuniform float u;\nvoid main() { c = vec4(u); }\n"
+
+
+def _files(tmp_path: Path, frag: str = FRAG) -> tuple[Path, Path]:
+    (tmp_path / "a.vert").write_text(VERT)
+    (tmp_path / "a.frag").write_text(frag)
+    return tmp_path / "a.vert", tmp_path / "a.frag"
+
+
+def test_a_shader_that_crashes_the_driver_is_an_error_and_the_last_good_program_stays(ctx, tmp_path: Path) -> None:
+    from shaderlab.gl import Program
+
+    vert, frag = _files(tmp_path)
+    prog = Program(ctx, vert, frag)
+    good = prog.gl
+    # An expression of 50 000 factors: Mesa's compiler recurses over it until it overflows its stack
+    # (SIGSEGV). In this process that would end the test run.
+    frag.write_text("#version 410\nout vec4 c;\nuniform float u;\nvoid main() { float x = "
+                    + " * ".join(["u"] * 50_000) + "; c = vec4(x); }\n")
+    error = prog.reload()
+    assert error is not None
+    assert str(error).startswith(f"program 'a' failed to compile: the driver crashed (signal 11) compiling {vert} "
+                                 f"and {frag}; the last good program stays")
+    assert prog.gl is good and prog.generation == 1
+    frag.write_text(FRAG.replace("vec4(u)", "vec4(u * 2.0)"))  # the next save works: a fresh worker
+    assert prog.reload() is None and prog.generation == 2
+    prog.release()
+
+
+def test_a_worker_over_its_time_limit_is_killed_and_replaced() -> None:
+    stages = [("vertex", VERT), ("fragment", FRAG)]
+    assert isinstance(isolated_build_logs(stages), type(isolated_build_logs(stages)))  # the worker runs
+    slow = isolated_build_logs(stages, timeout=1e-9)
+    assert slow == WorkerFailure(crashed=False, seconds=1e-9)
+    assert slow.describe() == "took over 1e-09 s"
+    again = isolated_build_logs(stages)
+    assert not isinstance(again, WorkerFailure) and again is not None and again.ok
+    shutdown_worker()
+    assert isolated_build_logs(stages) is not None  # started again on demand
+
+
+def _live_objects(ctx, names: int = 2000) -> tuple[int, int]:
+    """(programs, shaders) alive on ``ctx``: glIsProgram / glIsShader over the first ``names`` names."""
+    import ctypes
+
+    from shaderlab.gl._infolog import context_loader
+
+    load = context_loader(ctx)
+    assert load is not None
+    is_program = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load(b"glIsProgram"))
+    is_shader = ctypes.CFUNCTYPE(ctypes.c_ubyte, ctypes.c_uint)(load(b"glIsShader"))
+    return sum(map(is_program, range(1, names))), sum(map(is_shader, range(1, names)))
+
+
+def test_failed_compiles_and_links_leak_no_gl_objects(ctx, tmp_path: Path) -> None:
+    import moderngl
+
+    from shaderlab.gl import Program
+
+    before = _live_objects(ctx)
+    try:  # the measure can see a leak: moderngl's own failed compile leaves a program and a shader
+        ctx.program(vertex_shader=VERT, fragment_shader="#version 410\nvoid main() { x; }\n")
+    except moderngl.Error:
+        pass
+    leaked = _live_objects(ctx)
+    assert leaked == (before[0] + 1, before[1] + 1)
+    vert, frag = _files(tmp_path)
+    prog = Program(ctx, vert, frag, strict=False)
+    bad = ["#version 410\nout vec4 c;\nvoid main() { c = vec4(x); }\n",  # compile error
+           "#version 410\nout vec4 c;\nvoid main() { c = vec4(1.0) }\n",  # syntax error
+           "#version 410\nout vec4 c;\n",  # no main: a link error
+           "#version 410\nin vec3 nrm;\nout vec4 c;\nvoid main() { c = vec4(nrm, 1.0); }\n"]  # interface error
+    for i in range(40):
+        frag.write_text(bad[i % len(bad)] if i % 3 else FRAG.replace("vec4(u)", f"vec4(u * {i}.0)"))
+        prog.reload()
+    assert prog.ok and prog.generation > 1
+    prog.release()
+    assert _live_objects(ctx) == leaked  # 40 rewrites, 26 of them failing, and nothing left behind
+
+
+def test_the_watcher_follows_a_shader_folder_moved_away_and_recreated(tmp_path: Path) -> None:
+    pytest.importorskip("watchdog")
+    import time
+
+    from shaderlab.app._watcher import FileWatcher
+
+    folder = tmp_path / "shaders"
+    folder.mkdir()
+    shader = folder / "a.frag"
+    shader.write_text("1")
+    watcher = FileWatcher(debounce=0.05, recheck=0.05)
+
+    def reported(timeout: float = 30.0) -> set[Path]:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            got = watcher.poll()
+            if got:
+                return got
+            time.sleep(0.02)
+        return set()
+
+    try:
+        watcher.watch([shader])
+        folder.rename(tmp_path / "shaders.old")  # the editor's project moved away...
+        (tmp_path / "shaders.old" / "a.frag").write_text("old copy")  # ...edits there are not this file
+        folder.mkdir()  # ...and a new folder in its place
+        shader.write_text("2")
+        assert reported() == {shader.resolve()}
+        shader.write_text("3")  # the new folder is watched from now on
+        assert reported() == {shader.resolve()}
+        import shutil
+
+        shutil.rmtree(folder)  # deleted, then written again by a tool
+        folder.mkdir()
+        shader.write_text("4")
+        assert reported() == {shader.resolve()}
+    finally:
+        watcher.stop()
