@@ -106,7 +106,7 @@ def test_a_lone_fragment_is_2d_or_a_surface_by_its_inputs(tmp_path: Path):
     text = default_vertex(surface, "surface")
     assert "out vec3 FragPos;" in text and "FragPos = vec3(sl_world);" in text
     assert "sl_out0.world_normal = vec3(vec4(sl_normal, 0.0));" in text and "sl_out0.texcoord = vec2(" in text
-    with pytest.raises(Exception, match=r"x\.frag:2:\d+: error: cannot tell what input 'mystery' holds"):
+    with pytest.raises(Exception, match=r"x\.frag:2:\d+: cannot tell what input 'mystery' holds"):
         default_vertex(decls("#version 410\nin vec3 mystery;\nout vec4 c;\nvoid main() { c = vec4(mystery, 1.0); }\n"),
                        "surface")
 

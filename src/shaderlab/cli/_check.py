@@ -221,7 +221,7 @@ def _single_file_job(path: Path, run: _Run, *, shadertoy_only: bool = False) -> 
             return None
         if not found.style:
             source = load_source(path, "fragment", include_dirs=spec.include_dirs, defines=dict(spec.defines))
-            default_vertex(declarations(source), spec.vertex_mode)
+            default_vertex(declarations(source), spec.vertex_mode)  # inputs it cannot feed: a stub, as before
     except ShaderlabError:
         return None
     node = scene.find_node(NODE)

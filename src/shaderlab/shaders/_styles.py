@@ -125,7 +125,7 @@ def _fed(d: Declaration) -> str:
     """The meaning of input ``d``, or a ShaderError at its declaration saying what to do."""
     where = f"{d.file}:{d.line}:{d.column}: " if d.file and d.line else ""
     if d.type not in _FLOATS:
-        raise ShaderError(f"{where}error: input '{d.name}' is {d.type}; the vertex shader shaderlab writes for a lone "
+        raise ShaderError(f"{where}input '{d.name}' is {d.type}; the vertex shader shaderlab writes for a lone "
                           f"fragment shader feeds float and vec2-4 inputs only: give a vertex shader too "
                           f"(shaderlab render FILE.frag FILE.vert)")
     return d.type
@@ -150,14 +150,15 @@ def default_vertex(fragment: StageDeclarations, framing: str, version: str = "41
         if meaning is None:
             where = f"{d.file}:{d.line}:{d.column}: " if d.file and d.line else ""
             raise ShaderError(
-                f"{where}error: cannot tell what input '{d.name}' holds, so shaderlab's vertex shader cannot feed "
+                f"{where}cannot tell what input '{d.name}' holds, so shaderlab's vertex shader cannot feed "
                 f"it; name it for what it is (v_position, v_normal, v_texcoord, v_color, or FragPos, Normal, "
                 f"TexCoords...) or give a vertex shader too (shaderlab render FILE.frag FILE.vert)")
         sets.append(f"\t{target} = {_fed(d)}({_value(meaning, framing)});")
 
     for d in fragment.named("in"):
         if "[" in d.type:
-            raise ShaderError(f"{d.file}:{d.line}: error: input '{d.name}' is an array; give a vertex shader too")
+            raise ShaderError(f"{d.file}:{d.line}: input '{d.name}' is an array; shaderlab's vertex shader for a lone "
+                              "fragment shader cannot feed it: give a vertex shader too")
         outs.append(f"out {d.type} {d.name};")
         feed(d, d.name)
     for i, block in enumerate(fragment.blocks_of("in")):
