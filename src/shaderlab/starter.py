@@ -32,6 +32,7 @@ STARTER_PROGRAMS: tuple[str, ...] = ("phong", "normal_mapping", "skybox")
 _INCLUDE = re.compile(r'^[ \t]*#[ \t]*include[ \t]*(?:"([^"\n]+)"|<([^>\n]+)>)', re.MULTILINE)
 
 _SCENE = """\
+#:schema ./scene.schema.json
 # A starter scene: a brick sphere with normal mapping, a Phong torus and a cube-map skybox.
 # Shaders in shaders/ are yours to edit: they replace the built-in programs of the same name.
 # With `shaderlab view scene.toml` running, save a shader and the picture updates.
@@ -155,7 +156,10 @@ def starter_files() -> dict[str, str]:
             files[f"shaders/{program}.{stage}"] = source.read_text(encoding="utf-8")
             _copy_includes(source, "shaders/", root, files, library)
     note = _LIBRARY_NOTE.format(names=", ".join(f"`{n}`" for n in library)) if library else ""
-    return {"scene.toml": _SCENE, **files, "README.md": _README.format(library=note)}
+    # The schema beside the scene, for editors that read the `#:schema` line (completion, checks).
+    from shaderlab.scene._schema import schema_text
+
+    return {"scene.toml": _SCENE, "scene.schema.json": schema_text(), **files, "README.md": _README.format(library=note)}
 
 
 def init_folder(folder: str | os.PathLike[str]) -> InitResult:

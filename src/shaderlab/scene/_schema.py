@@ -1,0 +1,120 @@
+"""A JSON Schema of scene files, made from the loader's own tables of keys, so it cannot drift.
+
+Editors that read ``#:schema`` lines (Taplo, Even Better TOML) complete and check scene files with
+it; ``shaderlab init`` writes that line. The schema is shipped as ``scene.schema.json`` beside this
+package's scenes (:func:`schema_path`); ``tools/make_schema.py`` writes it from
+:func:`scene_schema`, and a test checks the two agree and that every shipped and generated scene
+validates. The schema checks structure (keys, types, enumerations); values that need the files
+(paths that exist, shader compiles) are the loader's to check.
+"""
+
+from __future__ import annotations
+
+import inspect
+import json
+from pathlib import Path
+from typing import Any
+
+__all__ = ["SCHEMA_ID", "scene_schema", "schema_path"]
+
+SCHEMA_ID = "https://shaderlab.invalid/scene.schema.json"  # an identifier, not fetched by anything
+
+_NUMBER: dict[str, Any] = {"type": "number"}
+_VEC3: dict[str, Any] = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
+_PATH: dict[str, Any] = {"type": "string", "minLength": 1}
+
+
+def schema_path() -> Path:
+    """The shipped ``scene.schema.json``."""
+    return Path(__file__).resolve().parent.parent / "scenes" / "scene.schema.json"
+
+
+def _table(properties: dict[str, Any], required: list[str] | None = None, **extra: Any) -> dict[str, Any]:
+    out: dict[str, Any] = {"type": "object", "properties": properties, "additionalProperties": False, **extra}
+    if required:
+        out["required"] = required
+    return out
+
+
+def _shape_schemas() -> list[dict[str, Any]]:
+    from shaderlab.scene._loader import _MODEL, SHAPES
+
+    shapes = []
+    for kind, build in SHAPES.items():
+        props: dict[str, Any] = {"type": {"const": kind}}
+        for name, param in inspect.signature(build).parameters.items():
+            whole = isinstance(param.default, int) and not isinstance(param.default, bool)
+            props[name] = {"type": "integer"} if whole else _NUMBER
+        shapes.append(_table(props, ["type"]))
+    shapes.append(_table({"type": {"const": _MODEL}, "file": _PATH}, ["type", "file"]))
+    return shapes
+
+
+def scene_schema() -> dict[str, Any]:
+    """The schema as a dict (JSON Schema draft 2020-12)."""
+    from shaderlab.assets import CUBE_FACES
+    from shaderlab.scene._loader import (
+        _BLEND_MODES,
+        _CAMERA_KEYS,
+        _CULL_MODES,
+        _LIGHT_NUMBERS,
+        _LIGHT_VECTORS,
+        _MATERIAL_KEYS,
+        _NODE_KEYS,
+        _TOP_KEYS,
+    )
+
+    camera = {k: (_VEC3 if k in ("position", "target", "up") else _NUMBER) for k in _CAMERA_KEYS}
+    light = {**{k: _VEC3 for k in _LIGHT_VECTORS}, **{k: _NUMBER for k in _LIGHT_NUMBERS}}
+    material = {k: (_NUMBER if k == "shininess" else _VEC3) for k in _MATERIAL_KEYS}
+    define = {"type": ["string", "number", "boolean"]}
+    uniform: dict[str, Any] = {"type": ["number", "boolean", "array", "object"]}
+    node_props: dict[str, Any] = {
+        "name": {"type": "string", "minLength": 1},
+        "shape": {"oneOf": _shape_schemas()},
+        "program": {"type": "string", "minLength": 1},
+        "textures": {"type": "object", "additionalProperties": {"type": "string"}},
+        "material": _table(material),
+        "uniforms": {"type": "object", "additionalProperties": uniform},
+        "translate": _VEC3, "rotate": _VEC3, "scale": _VEC3,
+        "cull": {"enum": list(_CULL_MODES)},
+        "instances": {"type": "integer", "minimum": 1},
+        "blend": {"enum": list(_BLEND_MODES)},
+        "depth_write": {"type": "boolean"},
+        "view_translation": {"type": "boolean"},
+        "visible": {"type": "boolean"},
+        "children": {"type": "array", "items": {"$ref": "#/$defs/node"}},
+    }
+    missing = set(_NODE_KEYS) ^ set(node_props)
+    if missing:  # a key added to the loader needs its schema here
+        raise RuntimeError(f"scene schema and loader disagree on node keys: {sorted(missing)}")
+    top = {
+        "name": {"type": "string", "minLength": 1},
+        "camera": _table(camera),
+        "light": _table(light),
+        "render": _table({"size": {"type": "array", "items": {"type": "integer", "minimum": 1},
+                                   "minItems": 2, "maxItems": 2},
+                          "background": _VEC3}),
+        "programs": {"type": "object", "additionalProperties": _table(
+            {"vertex": _PATH, "fragment": _PATH, "defines": {"type": "object", "additionalProperties": define}},
+            ["vertex", "fragment"])},
+        "textures": {"type": "object", "additionalProperties": {"oneOf": [
+            _table({"file": _PATH}, ["file"]),
+            _table({"cube": {"oneOf": [_PATH, _table({f: _PATH for f in CUBE_FACES}, list(CUBE_FACES))]}}, ["cube"]),
+        ]}},
+        "nodes": {"type": "array", "items": {"$ref": "#/$defs/node"}},
+    }
+    if set(top) != set(_TOP_KEYS):
+        raise RuntimeError(f"scene schema and loader disagree on top-level keys: {sorted(set(top) ^ set(_TOP_KEYS))}")
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": SCHEMA_ID,
+        "title": "shaderlab scene file",
+        "description": "A shaderlab scene (TOML): camera, light, render settings, programs, textures and nodes.",
+        **_table(top),
+        "$defs": {"node": _table(node_props, ["name", "shape"])},
+    }
+
+
+def schema_text() -> str:
+    return json.dumps(scene_schema(), indent=2) + "\n"
