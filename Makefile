@@ -46,7 +46,7 @@ lowest:
 
 # Style and types (ruff, mypy; settings in pyproject.toml).
 lint: setup
-	$(VENV)/bin/ruff check src tests bench tools
+	$(VENV)/bin/ruff check src tests bench tools examples
 	$(VENV)/bin/mypy
 
 # Build the wheel and sdist, install the wheel into a clean venv, and run it from outside the repo.
