@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT := shaderlab-out
 
-.PHONY: setup run render test stress lowest lint package-check bench references assets readme-image clean
+.PHONY: fuzz setup run render test stress lowest lint package-check bench references assets readme-image clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -44,6 +44,11 @@ lowest:
 	.venv-lowest/bin/python -m pip check
 	.venv-lowest/bin/python -m pytest -q
 
+# A long seeded fuzz run (tools/fuzz.py): each failure becomes a reproducer folder in fuzz-failures/.
+# `make test` runs a fixed-seed slice of it (tests/test_fuzz.py). SEED=N CASES=N to change the run.
+fuzz: setup
+	$(PY) tools/fuzz.py --seed $(or $(SEED),1) --cases $(or $(CASES),300) --out fuzz-failures
+
 # Style and types (ruff, mypy; settings in pyproject.toml).
 lint: setup
 	$(VENV)/bin/ruff check src tests bench tools examples
@@ -74,4 +79,4 @@ readme-image: setup
 	$(PY) -m shaderlab render default --size 960x540 -o docs/default.png
 
 clean:
-	rm -rf $(VENV) .venv-lowest $(OUT) tests/_output bench/results
+	rm -rf $(VENV) .venv-lowest $(OUT) tests/_output bench/results fuzz-failures
