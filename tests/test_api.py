@@ -148,3 +148,45 @@ def test_a_mesh_shape_needs_mesh_data():
 
     with pytest.raises(SceneError, match="ShapeSpec.mesh\\(\\): needs a shaderlab.geometry.MeshData, got list"):
         ShapeSpec.mesh([1, 2, 3])  # type: ignore[arg-type]
+
+
+def test_a_scene_built_in_code_saves_to_a_new_file_that_loads_and_renders_the_same(session, tmp_path):
+    import json
+
+    from shaderlab import save_scene
+    from shaderlab.scene import Material, Node, ProgramSpec, Scene, ShapeSpec, builtin_programs
+    from shaderlab.scene._schema import schema_path
+
+    phong = builtin_programs()["phong"]
+    (tmp_path / "shaders").mkdir()
+    for src in (phong.vertex, phong.fragment):
+        (tmp_path / "shaders" / src.name).write_text(src.read_text())
+    scene = Scene(name="code", nodes=[
+        Node("ball", ShapeSpec.sphere(radius=1.2), program="mine", translate=(-1.0, 0.0, 0.0),
+             material=Material(diffuse=(0.2, 0.7, 0.3)), uniforms={"tint": (1.0, 0.5, 0.25)}),
+        Node("ring", ShapeSpec.torus(major_radius=0.8, minor_radius=0.2), rotate=(90.0, 0.0, 0.0),
+             children=[Node("moon", ShapeSpec.sphere(radius=0.2), translate=(0.0, 1.0, 0.0))]),
+    ], programs={"mine": ProgramSpec("mine", tmp_path / "shaders" / phong.vertex.name,
+                                     tmp_path / "shaders" / phong.fragment.name)})
+    scene.render.size = (64, 48)
+    path = save_scene(scene, tmp_path / "saved" / "code.toml")
+    text = path.read_text()
+    assert 'vertex = "../shaders/phong.vert"' in text  # relative to the new file
+    back = load_scene(path)
+    assert [n.name for n in back.all_nodes()] == ["ball", "ring", "moon"]
+    assert (session.render(back).pixels == session.render(scene).pixels).all()
+    jsonschema = pytest.importorskip("jsonschema")
+    import tomllib
+
+    jsonschema.validate(tomllib.loads(text), json.loads(schema_path().read_text()))
+
+
+def test_an_in_memory_mesh_cannot_be_saved_and_nothing_is_written(tmp_path):
+    from shaderlab import geometry, save_scene
+    from shaderlab.errors import SceneError
+    from shaderlab.scene import Node, Scene, ShapeSpec
+
+    scene = Scene(name="m", nodes=[Node("blob", ShapeSpec.mesh(geometry.sphere(1.0, 8, 8)))])
+    with pytest.raises(SceneError, match="node 'blob' draws an in-memory mesh"):
+        save_scene(scene, tmp_path / "m.toml")
+    assert not (tmp_path / "m.toml").exists()

@@ -42,19 +42,20 @@ __all__ = [
     "load_scene",
     "render_image",
     "render_to_png",
+    "save_scene",
 ]
 
 if TYPE_CHECKING:
     from shaderlab.render import Session, render_image, render_to_png
-    from shaderlab.scene import load_scene
+    from shaderlab.scene import load_scene, save_scene
 
 
 def __getattr__(name: str) -> Any:
     # Lazy, so `import shaderlab` costs nothing and pure code never pulls in moderngl.
-    if name == "load_scene":
-        from shaderlab.scene import load_scene
+    if name in ("load_scene", "save_scene"):
+        from shaderlab import scene
 
-        return load_scene
+        return getattr(scene, name)
     if name in ("render_image", "render_to_png", "Session"):
         from shaderlab import render
 

@@ -29,7 +29,7 @@ from shaderlab.app._layout import Layout, ViewRect, initial_window_size
 from shaderlab.app._log import LogBuffer
 from shaderlab.app._uniform_widgets import UniformWidgets
 from shaderlab.app._watcher import FileWatcher
-from shaderlab.app._window import Window
+from shaderlab.app._window import Window, is_command
 from shaderlab.clock import Clock, shadertoy_mouse
 from shaderlab.errors import ShaderError, ShaderlabError
 from shaderlab.gl import Presenter, Program, describe_context
@@ -334,7 +334,7 @@ class Viewer:
                 self._screenshot_requested = True  # taken after this frame's 3D view is drawn
             elif typing or io.want_capture_keyboard:
                 continue
-            elif key == glfw.KEY_S and mods & glfw.MOD_CONTROL:
+            elif key == glfw.KEY_S and is_command(mods):  # Ctrl+S; Cmd+S too on macOS
                 self.save()
             elif key == glfw.KEY_R:
                 self.reload(group="R: reload every program")

@@ -214,6 +214,19 @@ def save_scene(scene: Scene, path: str | os.PathLike[str] | None = None, *, base
             raise SceneError(f"{source}: not UTF-8 text ({exc.reason} at byte {exc.start})") from None
         if base is None:
             base = parse_scene(text, source)
+    if source is None:  # no file to edit (a scene built in code, or a new path): the whole scene
+        from shaderlab.scene._write import scene_text
+
+        new_text = scene_text(scene, target)
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)  # so "../shaders/x.vert" resolves for the check
+            parse_scene(new_text, target)
+        except OSError as exc:
+            raise SceneError(f"{target.parent}: cannot make the folder: {exc.strerror}") from None
+        except SceneError as exc:
+            raise SceneError(f"{target}: the scene would not load, nothing was written: {exc}") from None
+        _replace_atomically(target, new_text, bom=False)
+        return target
     if base is None:
         base = Scene(name=scene.name)
     try:
