@@ -37,27 +37,32 @@ def crease_normals(
     corner_vertex = f.reshape(-1)
     corner_face = np.repeat(np.arange(len(f)), 3)
     # Group the corners by vertex. Each corner's normal sums the (area-weighted) normals of the faces
-    # at its vertex that lie within the crease angle of its own, in the corners' order: the j-th
-    # partner of every corner is handled in one step, so memory stays proportional to the corners
-    # (not to the ~6x as many corner pairs) and each sum adds its terms in the same order as ever.
+    # at its vertex that lie within the crease angle of its own, in the corners' order. Vertices with
+    # the same number k of corners are taken together, a block at a time, as dense (groups, k)
+    # arrays: the j-th partner of every corner in one step. Memory stays bounded (not ~6x the
+    # corners, as every pair at once was), and each sum adds its terms in the same order as ever
+    # (adding 0.0 for a partner across a crease changes no sum: it never holds -0.0).
     order = np.argsort(corner_vertex, kind="stable")
     grouped = corner_vertex[order]
     starts = np.flatnonzero(np.r_[True, grouped[1:] != grouped[:-1]])
     sizes = np.diff(np.r_[starts, len(grouped)])
-    size_of = np.repeat(sizes, sizes)  # for each corner in `order`: how many corners share its vertex
-    start_of = np.repeat(starts, sizes)  # ... and where they begin in `order`
+    del grouped
     face_of = corner_face[order]
-    unit_of, cross_of = unit[face_of], cross[face_of]
-    by_size = np.argsort(-size_of, kind="stable")  # corners with at least j + 1 partners come first
-    partners_at_least = np.searchsorted(-size_of[by_size], -np.arange(1, int(sizes.max(initial=0)) + 1), side="right")
     cos_crease = np.cos(np.radians(crease_degrees))
-    summed = np.zeros((len(corner_vertex), 3))
-    for j, count in enumerate(partners_at_least):
-        mine = by_size[:count]
-        other = start_of[mine] + j
-        near = (unit_of[mine] * unit_of[other]).sum(axis=1) >= cos_crease
-        summed[mine[near]] += cross_of[other[near]]
-    del unit_of, cross_of, face_of, size_of, start_of, by_size, grouped
+    summed = np.empty((len(corner_vertex), 3))
+    for k in np.unique(sizes).tolist():
+        group_starts = starts[sizes == k]
+        step = max(1, _BLOCK_CORNERS // k)
+        for begin in range(0, len(group_starts), step):
+            at = group_starts[begin:begin + step, None] + np.arange(k)  # (groups, k) positions in `order`
+            faces = face_of[at]
+            u, c = unit[faces], cross[faces]  # (groups, k, 3)
+            acc = np.zeros_like(c)
+            for j in range(k):
+                near = (u * u[:, j:j + 1, :]).sum(axis=2) >= cos_crease
+                acc += np.where(near[:, :, None], c[:, j:j + 1, :], 0.0)
+            summed[at] = acc
+    del face_of
     normals = np.empty_like(summed)
     normals[order] = summed
     del summed, order
@@ -80,6 +85,8 @@ def crease_normals(
     return normals[first], inverse.reshape(-1, 3), corner_vertex[first]
 
 
+# Corners per block of the partner sums: a few MiB of temporaries.
+_BLOCK_CORNERS = 1 << 15
 # Rounded unit-normal components lie in -1e6..1e6: shifted by _OFFSET into 0.._SPAN - 1, three pack
 # into one int64 (2000001 ** 3 < 2 ** 63) that sorts as the three columns would.
 _OFFSET = 1_000_000
