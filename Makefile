@@ -59,11 +59,13 @@ package-check: setup
 	bash .ci/package-check
 
 # Renderer against plain moderngl, loading against tomllib and trimesh, a cold `render default` against a
-# plain moderngl script, and the viewer's save-to-frame latency (Xvfb if no display).
+# plain moderngl script, the scaling curve (docs/scale.png), and the viewer's save-to-frame latency
+# (Xvfb if no display).
 bench: setup
 	$(PY) bench/run.py
 	$(PY) bench/loading.py
 	$(PY) bench/cold_start.py
+	$(PY) bench/scale.py
 	$(PY) bench/reload_latency.py
 
 # Rewrite the reference PNGs in tests/references/ from the current renders (then look at them).

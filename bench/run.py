@@ -28,6 +28,7 @@ import moderngl
 import numpy as np
 
 from shaderlab import geometry
+from shaderlab.assets import load_model
 from shaderlab.conventions import DEFAULT_UNIFORMS, MATERIAL_UNIFORMS
 from shaderlab.gl import ATTRIBUTE_SLOTS, create_headless_context, describe_context
 from shaderlab.math import compose, normal_matrix
@@ -62,7 +63,10 @@ class PlainLoop:
             prog = self.programs[node.program]
             key = (node.program, node.shape)
             if key not in vaos:
-                mesh = SHAPES[node.shape.type](**node.shape.kwargs())
+                if node.shape.type == "model":  # read by the scene loader already (load_model remembers it)
+                    mesh = load_model(node.shape.kwargs()["file"]).mesh
+                else:
+                    mesh = SHAPES[node.shape.type](**node.shape.kwargs())
                 buffers = [ctx.buffer(getattr(mesh, slot).tobytes()) for slot in ATTRIBUTE_SLOTS]
                 names = ["vertex", "normal", "texcoord", "tangent", "binormal"]
                 content = [(buffers[i], "3f", n) for i, n in enumerate(names) if n in prog]

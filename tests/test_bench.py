@@ -52,3 +52,30 @@ def test_loading_benchmark_loads_what_it_generates(tmp_path):
         case = result["models"][f"{kind}_2000"]
         assert 1900 <= case["triangles"] <= 2100 and case["load_model_ms"]["best"] > 0 and case["trimesh_ms"]["best"] > 0
         assert case["peak_mib"]["shaderlab"] > 0 and case["peak_mib"]["trimesh"] > 0
+
+
+@pytest.mark.gpu
+def test_scaling_benchmark_writes_its_table_and_plot(tmp_path):
+    out, png = tmp_path / "scale.json", tmp_path / "scale.png"
+    run = subprocess.run([sys.executable, str(BENCH / "scale.py"), "--quick", "--out", str(out), "--plot", str(png)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    result = json.loads(out.read_text())
+    assert [row["nodes"] for row in result["scenes"]] == [1, 10, 100]
+    assert [row["draw_calls"] for row in result["scenes"]] == [1, 10, 100]
+    for row in result["scenes"] + result["models"]:
+        for key in ("load_ms", "first_frame_ms", "plain_first_frame_ms", "steady_frame_ms", "plain_steady_frame_ms"):
+            assert row[key] > 0, key
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.gpu
+def test_cold_start_benchmark_draws_the_plain_scripts_picture(tmp_path):
+    out = tmp_path / "cold.json"
+    run = subprocess.run([sys.executable, str(BENCH / "cold_start.py"), "--rounds", "1", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    result = json.loads(out.read_text())
+    assert result["max_pixel_difference"] == 0  # the same picture, or the ratio means nothing
+    assert result["cpu_s"]["shaderlab"] > 0 and result["cpu_s"]["plain"] > 0
+    assert result["list_imports"] == {"numpy": False, "PIL": False}
