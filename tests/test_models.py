@@ -381,7 +381,7 @@ def test_scene_model_errors_name_the_scene_line(tmp_path: Path) -> None:
         ('shape = { type = "model", file = "missing.obj" }', "file 'missing.obj' not found; looked in:"),
         ('shape = { type = "model", file = "quad.obj", scale = 2 }', "unknown key 'scale'"),
         ('shape = { type = "model", file = "empty.obj" }', "is empty: it has no vertices"),
-        ('shape = { type = "modle", file = "quad.obj" }', "must be one of sphere, torus, quad, circle_ring, model"),
+        ('shape = { type = "modle", file = "quad.obj" }', "must be one of sphere, torus, quad, circle_ring, fullscreen_triangle, model"),
     ]
     write(tmp_path / "empty.obj", "# nothing\n")
     write_obj_quad(tmp_path)
