@@ -286,3 +286,32 @@ def test_material_controls_only_for_what_the_program_reads_and_textures_named():
     assert sampler_binding("material.diffuse", {"diffuse_texture": "wood"}) == ("diffuse_texture", "wood")
     assert material_controls(learn, {"diffuse_texture": "wood"}) == {"shininess": None}
     assert sampler_binding("detail", {"pattern": "x"}) is None
+
+
+# -- seeing what a shader sees (issue 10) -------------------------------------------------------
+
+
+def test_overlay_segments_light_marker_basis_edges_and_depth():
+    from shaderlab.app._overlays import basis_segments, edge_segments, light_marker, linear_depth
+    from shaderlab.geometry import quad, sphere
+
+    segs, colours = light_marker((1.0, 2.0, 3.0), 0.5)
+    assert segs.shape == (3 + 8 + 4, 2, 3) and colours.shape == (15, 3)
+    assert np.allclose(segs[:3].mean(axis=1), (1.0, 2.0, 3.0))  # the three axes cross at the light
+    assert np.allclose(np.abs(segs - (1.0, 2.0, 3.0)).max(), 0.5)
+    # A quad's two triangles have five distinct edges.
+    assert len(edge_segments(quad(), np.eye(4))[0]) == 5
+    # On a unit sphere moved to x = 5, every normal segment points away from the centre.
+    world = np.eye(4)
+    world[:3, 3] = (5.0, 0.0, 0.0)
+    mesh = sphere(radius=1.0, longitude_splits=12, latitude_splits=6)
+    segs, colours = basis_segments(mesh, world, 0.1)
+    n = len(segs) // 3
+    normals = segs[2 * n:]
+    assert np.allclose(np.linalg.norm(normals[:, 1] - normals[:, 0], axis=1), 0.1, atol=1e-5)
+    outward = (normals[:, 1] - normals[:, 0]) @ np.eye(3)
+    radial = normals[:, 0] - (5.0, 0.0, 0.0)
+    assert ((outward * radial).sum(axis=1) > 0).all()
+    assert np.allclose(colours[:n], (1.0, 0.2, 0.2)) and np.allclose(colours[2 * n:], (0.3, 0.5, 1.0))
+    cam = Camera(near=0.5, far=100.0)
+    assert linear_depth(0.0, cam) == pytest.approx(0.5) and linear_depth(1.0, cam) == pytest.approx(100.0)

@@ -555,3 +555,70 @@ def test_controls_show_what_the_program_reads_and_w_moves_by_true_time(display, 
     assert r["phong"]["diffuse"] is None and "ambient" in r["phong"], r["phong"]
     # The camera moved 3 units per second of the time the frames took, W held all along.
     assert r["moved"] == pytest.approx(3.0 * r["seconds"], rel=1e-6), r
+
+
+INSPECT = r"""
+viewer = open_viewer("scene.toml")
+viewer.state.light_marker = False  # the clean picture first
+frames(viewer, 3)
+v = viewer.view
+move(viewer, v.x + v.width // 2, v.y + v.height // 2)
+until(viewer, lambda: viewer.state.inspection is not None, "the inspector")
+centre_pixel = viewer.state.inspection
+target = viewer._target.read()
+move(viewer, v.x + 5, v.y + 5)
+until(viewer, lambda: viewer.state.inspection is not None and viewer.state.inspection.x == 5, "the corner")
+corner = viewer.state.inspection
+move(viewer, 100, 100)  # over the Scene panel: no inspection
+until(viewer, lambda: viewer.state.inspection is None, "the inspector to stop")
+# The basis axes, through a real click on their checkbox; then the wireframe and light marker.
+rect = reveal(viewer, "basis", "Scene")
+click(viewer, rect[0] + 8, centre(rect)[1])
+until(viewer, lambda: viewer.state.show_basis, "the basis toggle")
+viewer.capture_window = True
+frames(viewer, 1)
+basis = viewer.window_image[v.y:v.y + v.height, v.x:v.x + v.width].copy()
+press(viewer, glfw.KEY_F12)  # F12, with the basis axes on: still the clean picture
+shot = sorted(Path("shaderlab-out").glob("workspace-*.png"))[-1]
+viewer.state.show_basis = False
+viewer.state.wire_overlay = True
+viewer.state.light_marker = True
+viewer.capture_window = True
+frames(viewer, 1)
+wire = viewer.window_image[v.y:v.y + v.height, v.x:v.x + v.width].copy()
+np.save("basis.npy", basis)
+np.save("wire.npy", wire)
+np.save("target.npy", target)
+done(viewer, {"centre": centre_pixel.__dict__, "corner": corner.__dict__, "shot": str(shot),
+              "centre_rgba": [int(c) for c in target[centre_pixel.y, centre_pixel.x]],
+              "hint": viewer.state.widget_rects["F1 hint"], "view": view_of(viewer)})
+"""
+
+
+def test_the_pixel_inspector_and_the_overlays(display, folder, config):
+    r = _run(display, INSPECT, cwd=folder, config=config)
+    c = r["centre"]
+    assert c["node"] == "ball" and c["depth"] < 1.0
+    assert c["distance"] == pytest.approx(np.sqrt(0.5 ** 2 + 6.0 ** 2) - 1.5, abs=0.05), c  # the sphere's near side
+    assert list(c["rgba"][:3]) == r["centre_rgba"][:3], "the inspector reads the picture's own pixel"
+    corner = r["corner"]
+    assert corner["node"] is None and corner["depth"] == 1.0 and corner["distance"] is None
+    assert list(corner["rgba"][:3]) == [51, 76, 102]  # the background, 0.2 0.3 0.4 (0.3 x 255 = 76.5, rounded down)
+    target = np.load(folder / "target.npy")
+    shot = np.asarray(Image.open(folder / r["shot"]).convert("RGB"))
+    assert (shot == target).all(), "F12 must not include the overlays"
+    x, y, w, h = r["view"]
+    hint = [round(v) for v in r["hint"]]
+    mask = np.ones(target.shape[:2], bool)
+    mask[hint[1] - y:hint[3] - y, hint[0] - x:hint[2] - x] = False  # the F1 hint is drawn over the view
+    for name in ("basis", "wire"):
+        shown = np.load(folder / f"{name}.npy")
+        changed = (shown != target).any(axis=2) & mask
+        assert changed.sum() > 200, f"the {name} overlay drew nothing over the view"
+    basis = np.load(folder / "basis.npy").astype(int)
+    changed = ((basis != target).any(axis=2) & mask)
+    # The axes are red, green and blue lines: each of the three dominates somewhere.
+    for channel in range(3):
+        others = [o for o in range(3) if o != channel]
+        strong = (basis[..., channel] > 150) & (basis[..., others[0]] < 120) & (basis[..., others[1]] < 160)
+        assert (strong & changed).sum() > 5, f"no axis of channel {channel}"

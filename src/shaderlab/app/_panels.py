@@ -64,6 +64,7 @@ def draw(viewer: Viewer) -> None:
     _banner(viewer)
     _notice(viewer)
     _hint(viewer)
+    _inspection(viewer)
     if viewer.state.show_help:
         _help(viewer)
     if not viewer.state.show_gui or not viewer.layout.gui_fits():
@@ -118,6 +119,23 @@ def _notice(viewer: Viewer) -> None:
     imgui.pop_style_color()
 
 
+def _inspection(viewer: Viewer) -> None:
+    """The pixel inspector's tooltip beside the cursor."""
+    found = viewer.state.inspection
+    if found is None:
+        return
+    r, g, b, a = found.rgba
+    imgui.begin_tooltip()
+    imgui.text(f"pixel ({found.x}, {found.y})")
+    imgui.text(f"colour {r / 255:.3f} {g / 255:.3f} {b / 255:.3f} {a / 255:.3f}  ({r}, {g}, {b}, {a})")
+    if found.distance is None:
+        imgui.text("depth 1.0: background")
+    else:
+        imgui.text(f"depth {found.depth:.6f} ({found.distance:.3f} from the camera)")
+    imgui.text(f"node: {found.node}" if found.node else "node: none")
+    imgui.end_tooltip()
+
+
 def _hint(viewer: Viewer) -> None:
     """``F1: keys`` in the 3D view's bottom right corner (drawn over the view, never saved by F12)."""
     pos, size = viewer.layout.view
@@ -167,6 +185,12 @@ def _scene_panel(viewer: Viewer) -> None:
         mode = POLYGON_MODES.index(state.polygon_mode)
         changed, mode = imgui.combo("polygons", mode, list(POLYGON_MODES))
         state.polygon_mode = POLYGON_MODES[mode]
+        _, state.wire_overlay = imgui.checkbox("wireframe overlay", state.wire_overlay)
+        imgui.same_line()
+        _, state.light_marker = imgui.checkbox("light marker", state.light_marker)
+        _, state.show_basis = imgui.checkbox("basis axes (T red, B green, N blue)", state.show_basis)
+        _mark(viewer, "basis")
+        _, state.inspector = imgui.checkbox("pixel inspector (hover the view)", state.inspector)
         _camera_readout(viewer)
         orbit = viewer.camera.orbit
         changed, orbit = imgui.checkbox("orbit camera (O)", orbit)

@@ -27,12 +27,13 @@ import numpy as np
 from shaderlab.app._camera import CameraController, MoveInput
 from shaderlab.app._layout import Layout, ViewRect, initial_window_size
 from shaderlab.app._log import LogBuffer
+from shaderlab.app._overlays import Inspection, Overlays
 from shaderlab.app._uniform_widgets import UniformWidgets
 from shaderlab.app._watcher import FileWatcher
 from shaderlab.app._window import Window, is_command
 from shaderlab.clock import Clock, shadertoy_mouse
 from shaderlab.errors import ShaderError, ShaderlabError
-from shaderlab.gl import Presenter, Program, describe_context
+from shaderlab.gl import LineOverlay, Presenter, Program, describe_context
 from shaderlab.render import FrameStats, Offscreen, Renderer, save_png
 from shaderlab.scene import Node, Scene, apply_edits, builtin_scenes, kept_edits, load_scene, save_scene, scene_edits
 from shaderlab.scene._save import Key
@@ -58,6 +59,11 @@ class ViewerState:
     scene_error: str | None = None  # the scene file's latest mistake, while it lasts
     notice: str | None = None  # a yellow line in the view (the Esc guard's question)
     material_controls: dict[str, str | None] = field(default_factory=dict)  # what the Scene panel shows
+    inspector: bool = True  # hovering the view shows the pixel under the cursor
+    inspection: Inspection | None = None
+    light_marker: bool = True
+    wire_overlay: bool = False
+    show_basis: bool = False  # the selected node's tangent, binormal and normal
     frame_ms: float = 0.0
     stats: FrameStats = field(default_factory=FrameStats)
     log_filter: str = ""
@@ -103,6 +109,7 @@ class Viewer:
             self.window.destroy()
             raise
         self.presenter = Presenter(self.ctx)
+        self.overlays = Overlays(LineOverlay(self.ctx))
         self.camera = CameraController(scene.camera)
         # One clock for every time uniform, by wall time; the mouse as Shadertoy's iMouse.
         self.clock = Clock(time.monotonic())
@@ -508,6 +515,36 @@ class Viewer:
             ctx.wireframe = False
         return target
 
+    def _inspect_and_overlay(self, target: Offscreen) -> None:
+        """The pixel inspector (under the cursor, in the view) and the overlays that are on."""
+        state = self.state
+        camera = self.camera.camera()
+        state.inspection = None
+        try:
+            cursor = self.window.cursor()
+            if state.inspector and self.layout.in_view(*cursor) and not imgui.get_io().want_capture_mouse \
+                    and self._draw_error is None:
+                scale = imgui.get_io().display_framebuffer_scale
+                x = int(cursor[0] * (scale.x or 1.0)) - self.view.x
+                y = int(cursor[1] * (scale.y or 1.0)) - self.view.y
+                if 0 <= x < target.size[0] and 0 <= y < target.size[1]:
+                    mode = moderngl.POINTS if state.polygon_mode == "point" else moderngl.TRIANGLES
+                    self.ctx.wireframe = state.polygon_mode == "line"
+                    try:
+                        state.inspection = self.overlays.inspect(self.renderer, target.framebuffer, camera, x, y,
+                                                                 mode=mode, inputs=self.clock.inputs(self.mouse))
+                    finally:
+                        self.ctx.wireframe = False
+            basis = state.selected if state.show_basis else None
+            if state.light_marker or state.wire_overlay or basis:
+                self.overlays.draw(target.framebuffer, self.scene, camera, light=state.light_marker,
+                                   wireframe=state.wire_overlay, basis=basis)
+        except (ShaderlabError, moderngl.Error) as exc:
+            message = f"the overlays could not be drawn: {exc}"
+            if message != self._draw_error:
+                self.log.add("error", message)
+            self._draw_error = message
+
     def _draw_panels(self) -> None:
         """The panels, and should one fail, ImGui's windows closed again and the failure logged
         once, so the frame still ends and the 3D view keeps drawing."""
@@ -582,6 +619,7 @@ class Viewer:
         if self._screenshot_requested:
             self._screenshot_requested = False
             self.save_screenshot()
+        self._inspect_and_overlay(target)  # after the screenshot: F12 stays a headless render
         self._draw_panels()
         imgui.render()
         self.presenter.present(target.color, size, (self.view.x, self.view.y),  # type: ignore[arg-type]
@@ -625,6 +663,7 @@ class Viewer:
             self._target = None
         self.renderer.release()
         self.presenter.release()
+        self.overlays.lines.release()
         self.window.destroy()
 
 

@@ -232,6 +232,7 @@ class Renderer(Releasable):
         mode: int = moderngl.TRIANGLES,
         inputs: FrameInputs | None = None,
         diagnose: bool = False,
+        samples: list[tuple[Node, int]] | None = None,
     ) -> FrameStats:
         """Clear ``framebuffer`` to the scene's background and draw every visible node into it.
 
@@ -240,7 +241,9 @@ class Renderer(Releasable):
         (time 0 by default). ``diagnose`` reports (through ``report``, once each) what would make
         the picture silently wrong: uniforms nothing sets, vertex inputs nothing feeds, nodes that
         drew no pixels. Raises UniformError when a node's extra uniform does not fit the
-        program's type for it (strict mode).
+        program's type for it (strict mode). ``samples``, given a list, receives (node, samples
+        that passed the depth test) for each draw, in draw order: the viewer's pixel inspector
+        draws one scissored pixel so and takes the last node with samples as the one seen there.
         """
         ctx = self.ctx
         scene = self.scene
@@ -338,14 +341,16 @@ class Renderer(Releasable):
             for block in b.blocks:
                 self._write_block(block, state, node_frame)
             assert state.vao is not None
-            if diagnose:
+            if diagnose or samples is not None:
                 # One query, read after each draw: a one-off frame, so the wait costs nothing that matters.
                 if self._query is None:
                     self._query = ctx.query(samples=True)
                 with self._query:
                     state.vao.render(mode, instances=node.instances)
-                if self._query.samples == 0:
+                if diagnose and self._query.samples == 0:
                     silent.append((node, prog.name))
+                if samples is not None:
+                    samples.append((node, self._query.samples))
             else:
                 state.vao.render(mode, instances=node.instances)
             stats.draw_calls += 1
