@@ -186,7 +186,7 @@ def test_unusable_references_are_a_usage_error(tmp_path: Path, capsys):
     assert "differ in size (phong.png is 8x6, skybox_negative.png is 9x6)" in capsys.readouterr().err
 
 
-def _fake_worker(script: str, tmp_path: Path) -> tuple[list[str], dict[str, TechniqueResult]]:
+def _fake_worker(script: str, tmp_path: Path, timeout: float = 60) -> tuple[list[str], dict[str, TechniqueResult]]:
     """_follow over a stand-in worker running ``script`` (events on its standard output)."""
     import subprocess
     import sys
@@ -198,7 +198,7 @@ def _fake_worker(script: str, tmp_path: Path) -> tuple[list[str], dict[str, Tech
         proc = subprocess.Popen([sys.executable, "-c", "import json, os, sys\n" + script], stdout=subprocess.PIPE,
                                 stderr=fh, start_new_session=True)
     results: dict[str, TechniqueResult] = {}
-    left = _follow(proc, list(TECHNIQUES), Limits(timeout=60), results, err)
+    left = _follow(proc, list(TECHNIQUES), Limits(timeout=timeout), results, err)
     return left, results
 
 
@@ -206,6 +206,17 @@ def test_a_worker_that_cannot_render_grades_every_technique_error(tmp_path: Path
     left, results = _fake_worker('print(json.dumps({"event": "fatal", "error": "cannot render here: no EGL"}))', tmp_path)
     why = "cannot render here: no EGL; its memory limit is 4096 MiB (--memory)"
     assert left == [] and {t: r.error for t, r in results.items()} == {t: why for t in TECHNIQUES}
+
+
+def test_a_worker_stuck_after_its_results_keeps_them(tmp_path: Path):
+    script = 'print(json.dumps({"event": "ready"}), flush=True)\n'
+    for technique in TECHNIQUES:
+        result = TechniqueResult(technique, "pass", 40.0, 0.0).to_json()
+        script += (f'print(json.dumps({{"event": "start", "technique": "{technique}"}}), flush=True)\n'
+                   f"print(json.dumps({{'event': 'result', 'result': {result!r}}}), flush=True)\n")
+    script += "import time; time.sleep(600)\n"  # hangs on its way out: killed at the timeout
+    left, results = _fake_worker(script, tmp_path, timeout=0.5)
+    assert left == [] and [(r.technique, r.status) for r in results.values()] == [(t, "pass") for t in TECHNIQUES]
 
 
 def test_a_worker_crash_is_the_error_of_the_technique_it_was_on(tmp_path: Path):

@@ -171,11 +171,13 @@ def _follow(proc: subprocess.Popen[bytes], techniques: list[str], limits: Limits
             line = lines.next(deadline)
             if line is None:  # past the deadline: kill the whole process group
                 _kill(proc)
-                if current is None:
+                if not started:
                     why = f"the grader did not start within {STARTUP_SECONDS:g} s"
                     for t in techniques:
                         results[t] = TechniqueResult(t, "error", error=why)
                     return []
+                if current is None:  # stuck between techniques (or on its way out): a fresh one goes on
+                    return [t for t in techniques if t not in results]
                 results[current] = TechniqueResult(current, "timed out",
                                                    error=f"timed out: still drawing after {limits.timeout:g} s "
                                                          "(an endless loop in a shader?); the process was killed")
