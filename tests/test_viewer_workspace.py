@@ -622,3 +622,21 @@ def test_the_pixel_inspector_and_the_overlays(display, folder, config):
         others = [o for o in range(3) if o != channel]
         strong = (basis[..., channel] > 150) & (basis[..., others[0]] < 120) & (basis[..., others[1]] < 160)
         assert (strong & changed).sum() > 5, f"no axis of channel {channel}"
+
+
+CLOSE_BUTTON = r"""
+viewer = open_viewer("scene.toml")
+frames(viewer, 2)
+viewer.scene.light.position = (1.0, 1.0, 1.0)
+glfw.set_window_should_close(viewer.window.handle, True)  # what the window manager's close button does
+drawn = []
+viewer.run(max_frames=3, on_frame=lambda v, n: drawn.append(n))  # closes the viewer when it returns
+print("RESULT " + json.dumps({"drawn": drawn, "notice": viewer.state.notice,
+                             "warned": any("unsaved edits (light)" in e.text for e in viewer.log.entries)}))
+"""
+
+
+def test_the_close_button_with_unsaved_edits_asks_first(display, folder, config):
+    r = _run(display, CLOSE_BUTTON, cwd=folder, config=config)
+    assert r["drawn"] == [1, 2, 3], "the viewer closed at once despite unsaved edits"
+    assert r["warned"] and "Esc again" in r["notice"]

@@ -94,6 +94,7 @@ class Viewer:
         self._file_scene = copy.deepcopy(scene)
         self._saved_text: str | None = None  # what Ctrl+S last wrote: its reload is a no-op
         self._quit_armed = False
+        self._closing = False  # set once quitting is decided (Esc, or a second close)
         self.log = LogBuffer(stream)
         # Start on the first node that is not the skybox: the thing the shader is being written for.
         nodes = scene.all_nodes()
@@ -442,6 +443,14 @@ class Viewer:
         else:
             self.log.add("info", f"opened {file}:{line} in {command[0]}")
 
+    def _confirm_close(self) -> bool:
+        """The window's close button with unsaved edits: asked like Esc (a second close quits)."""
+        if self._closing:
+            return True
+        self.window.cancel_close()
+        self.request_quit()
+        return self._closing
+
     def request_quit(self) -> None:
         """Esc: quit; with unsaved edits, only at the second Esc."""
         edits = self.unsaved_edits()
@@ -452,6 +461,7 @@ class Viewer:
             self.log.add("warning", f"unsaved edits ({', '.join(names)}): Ctrl+S saves them to "
                                     f"{self.save_target()}; press Esc again to quit without saving")
             return
+        self._closing = True
         self.window.close()
 
     def _move_input(self, scroll: float) -> MoveInput:
@@ -637,7 +647,7 @@ class Viewer:
         """The main loop until Esc or the window closes; returns the exit status (0)."""
         frames = 0
         try:
-            while not self.window.should_close():
+            while not self.window.should_close() or not self._confirm_close():
                 self.window.poll()
                 if not self.frame():
                     self.window.poll(0.05)  # minimized: idle, but keep watching files

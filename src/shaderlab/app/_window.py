@@ -143,6 +143,10 @@ class Window:
     def close(self) -> None:
         glfw.set_window_should_close(self.handle, True)
 
+    def cancel_close(self) -> None:
+        """Undo a close request (the window manager's close button) that is not to be honoured yet."""
+        glfw.set_window_should_close(self.handle, False)
+
     def key_down(self, key: int) -> bool:
         return glfw.get_key(self.handle, key) == glfw.PRESS
 
