@@ -190,3 +190,12 @@ def test_an_in_memory_mesh_cannot_be_saved_and_nothing_is_written(tmp_path):
     with pytest.raises(SceneError, match="node 'blob' draws an in-memory mesh"):
         save_scene(scene, tmp_path / "m.toml")
     assert not (tmp_path / "m.toml").exists()
+
+
+def test_a_scene_built_in_code_gets_the_scene_files_reference_checks(session):
+    from shaderlab.errors import SceneError
+    from shaderlab.scene import Node, Scene, ShapeSpec
+
+    scene = Scene(name="typo", nodes=[Node("ball", ShapeSpec.sphere(radius=1.0), program="phnog")])
+    with pytest.raises(SceneError, match=r"typo: node 'ball': program 'phnog' is not defined \(did you mean 'phong'\?\)"):
+        session.render(scene)

@@ -39,7 +39,7 @@ from shaderlab.gl._lifetime import Releasable
 from shaderlab.render._headless import Offscreen, save_png
 from shaderlab.render._renderer import Renderer
 from shaderlab.render._semantics import FrameInputs
-from shaderlab.scene import Camera, Scene, load_scene
+from shaderlab.scene import Camera, Scene, load_scene, validate_scene
 
 __all__ = ["RenderResult", "Session"]
 
@@ -107,6 +107,7 @@ class Session(Releasable):
         kept = self._renderers.get(id(scene))
         if kept is not None and kept[0]() is scene:
             return kept[1]
+        validate_scene(scene)  # a scene built in code gets a scene file's checks of names it refers to
         with ctx:
             renderer = Renderer(ctx, scene, strict=self.strict)
         key = id(scene)
