@@ -87,3 +87,43 @@ def test_the_library_and_local_includes_stay_readable_when_confined(tmp_path: Pa
     (sub / "shaders" / "mine.glsl").write_text("float mine() { return 1.0; }\n")
     text = load_source(sub / "shaders" / "lit.frag", root=sub).text
     assert "float lambert" in text and "float mine" in text
+
+
+def _model_scene(sub: Path, model: str) -> None:
+    text = (sub / "scene.toml").read_text() + f'\n[[nodes]]\nname = "m"\nshape = {{ type = "model", file = "{model}" }}\n'
+    (sub / "scene.toml").write_text(text)
+
+
+_OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n"
+
+
+def test_a_model_naming_a_file_outside_is_refused_before_it_is_read(tmp_path: Path):
+    sub = _submission(tmp_path)
+    (tmp_path / "class" / "other.mtl").write_text("newmtl m\nKd 1 0 0\n")
+    (sub / "tri.obj").write_text("mtllib ../other.mtl\nusemtl m\n" + _OBJ)
+    _model_scene(sub, "tri.obj")
+    with pytest.raises(SceneError) as info:
+        load_scene(sub / "scene.toml", root=sub)
+    assert f"the model 'tri.obj' names {(tmp_path / 'class' / 'other.mtl').resolve()}, outside the folder" in str(info.value)
+    load_scene(sub / "scene.toml")  # unconfined, it loads
+
+
+def test_a_gltf_naming_a_buffer_outside_is_refused(tmp_path: Path):
+    import json
+
+    sub = _submission(tmp_path)
+    doc = {"asset": {"version": "2.0"}, "buffers": [{"uri": "../secret%20data.bin", "byteLength": 4}],
+           "images": [{"uri": "data:image/png;base64,AAAA"}]}
+    (sub / "m.gltf").write_text(json.dumps(doc))
+    _model_scene(sub, "m.gltf")
+    with pytest.raises(SceneError, match=r"names .*/class/secret data\.bin, outside the folder"):
+        load_scene(sub / "scene.toml", root=sub)
+
+
+def test_a_model_with_its_files_inside_loads_confined(tmp_path: Path):
+    sub = _submission(tmp_path)
+    (sub / "tri.mtl").write_text("newmtl m\nKd 1 0 0\n")
+    (sub / "tri.obj").write_text("mtllib tri.mtl\nusemtl m\n" + _OBJ)
+    _model_scene(sub, "tri.obj")
+    scene = load_scene(sub / "scene.toml", root=sub)
+    assert scene.find_node("m") is not None

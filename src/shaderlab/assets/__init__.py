@@ -9,7 +9,8 @@
   sized.
 - :func:`load_model` reads an OBJ, glTF/GLB, PLY or STL file (through trimesh) into
   :class:`ModelData`: one :class:`shaderlab.geometry.MeshData` with generated tangents, and the
-  :class:`ModelMaterial` and :class:`ModelTexture` list the file names, keyed by sampler.
+  :class:`ModelMaterial` and :class:`ModelTexture` list the file names, keyed by sampler;
+  :func:`model_files` lists the other files a model file names (``.mtl``, glTF buffers and images).
 - ``builtin:`` references name shipped assets: :func:`resolve_builtin` turns one into a path,
   :func:`list_builtin_assets` lists them (``builtin:cubemaps/sky``,
   ``builtin:textures/brick_diffuse.png``, ...). Both loaders accept these references directly.
@@ -30,6 +31,7 @@ from shaderlab.assets._builtin import (
 )
 
 if TYPE_CHECKING:
+    from shaderlab.assets._dependencies import model_files
     from shaderlab.assets._images import (
         CUBE_FACE_EXTENSIONS,
         CUBE_FACES,
@@ -51,6 +53,7 @@ _LAZY = {
                      "image_size", "load_cube_faces", "load_image"), "_images"),
     **dict.fromkeys(("ModelMaterial", "ModelTexture"), "_materials"),
     **dict.fromkeys(("MODEL_FORMATS", "ModelData", "load_model"), "_models"),
+    "model_files": "_dependencies",
 }
 
 
@@ -78,6 +81,7 @@ __all__ = [
     "ModelTexture",
     "builtin_root",
     "list_builtin_assets",
+    "model_files",
     "decode_pixels",
     "image_size",
     "load_cube_faces",

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from shaderlab import geometry
-from shaderlab.assets import BUILTIN_PREFIX, CUBE_FACES, ModelData, load_model, resolve_builtin
+from shaderlab.assets import BUILTIN_PREFIX, CUBE_FACES, ModelData, load_model, model_files, resolve_builtin
 from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError
 from shaderlab.scene._builtins import builtin_scene_path, builtin_scenes, glsl_dir
 from shaderlab.scene._model import (
@@ -558,6 +558,12 @@ class _Parser:
         if "file" not in spec:
             raise self.fail(line, where, 'a model needs a file, e.g. shape = { type = "model", file = "models/bunny.obj" }')
         path = self.file(spec["file"], f"{where} file", line)
+        if self.root is not None:  # what the model file names (.mtl, glTF buffers, images) too, before it is read
+            for other in model_files(path):
+                if not is_inside(other, self.root):
+                    raise self.fail(line, f"{where} file", f"the model '{spec['file']}' names {other.resolve()}, outside "
+                                                           f"the folder {self.root}; a submission may read only its own "
+                                                           "files: copy it into the folder")
         shape = ShapeSpec(_MODEL, (("file", str(path)),))
         if shape not in self.models:
             try:
