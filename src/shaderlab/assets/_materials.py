@@ -19,6 +19,7 @@ scene actually binds it, so a scene that overrides that sampler still loads.
 from __future__ import annotations
 
 import logging
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -130,19 +131,21 @@ def _factor(value: Any) -> Vec3 | None:
     return (r, g, b)
 
 
+# A line starting "mtllib" (any case): the rest of the line names the material files. One regex over
+# the file's bytes instead of a Python loop over its lines (a million-face OBJ has millions).
+_MTLLIB = re.compile(rb"^[mM][tT][lL][lL][iI][bB]([^\n]*)", re.MULTILINE)
+
+
 def _mtllib_files(obj_path: Path) -> list[Path]:
     files: list[Path] = []
-    with obj_path.open("rb") as fh:
-        for raw in fh:
-            if raw[:6].lower() != b"mtllib":
-                continue
-            rest = raw[6:].decode("utf-8", "replace").strip()
-            if not rest:
-                continue
-            whole = obj_path.parent / rest
-            # One name with spaces, or several names separated by spaces.
-            names = [rest] if whole.is_file() else rest.split()
-            files.extend(obj_path.parent / n.replace("\\", "/") for n in names)
+    for found in _MTLLIB.finditer(obj_path.read_bytes()):
+        rest = found.group(1).decode("utf-8", "replace").strip()
+        if not rest:
+            continue
+        whole = obj_path.parent / rest
+        # One name with spaces, or several names separated by spaces.
+        names = [rest] if whole.is_file() else rest.split()
+        files.extend(obj_path.parent / n.replace("\\", "/") for n in names)
     return files
 
 

@@ -226,13 +226,16 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
 
 
 _OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t][^\n#]*?(?<![^ \t/])0(?![^/ \t\r\n])", re.MULTILINE)
+_LONE_ZERO = re.compile(rb"(?<![^ \t/])0(?![^/ \t\r\n])")  # what _OBJ_ZERO_INDEX needs, found anywhere
 
 
 def _check_obj_zero_index(path: Path) -> None:
     """OBJ numbers vertices from 1 (negative numbers count back from the last); 0 means nothing,
     and trimesh would read it as "the last vertex", drawing a wrong triangle without a word."""
     data = path.read_bytes()
-    found = _OBJ_ZERO_INDEX.search(data)
+    # A lone "0" token anywhere is rare (coordinates are written 0.0...): only then is the face-line
+    # search run, whose lazy scan of every line costs seconds on a million-face file.
+    found = _OBJ_ZERO_INDEX.search(data) if _LONE_ZERO.search(data) else None
     if found is not None:
         line = data.count(b"\n", 0, found.start()) + 1
         raise AssetError(f"model {path}:{line}: a face uses index 0, but OBJ numbers vertices, texture coordinates "
