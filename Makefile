@@ -66,6 +66,7 @@ bench: setup
 	$(PY) bench/loading.py
 	$(PY) bench/cold_start.py
 	$(PY) bench/scale.py
+	$(PY) bench/session.py
 	$(PY) bench/reload_latency.py
 
 # Rewrite the reference PNGs in tests/references/ from the current renders (then look at them).
