@@ -640,3 +640,26 @@ def test_the_close_button_with_unsaved_edits_asks_first(display, folder, config)
     r = _run(display, CLOSE_BUTTON, cwd=folder, config=config)
     assert r["drawn"] == [1, 2, 3], "the viewer closed at once despite unsaved edits"
     assert r["warned"] and "Esc again" in r["notice"]
+
+
+LIGHT_DRAG = r"""
+viewer = open_viewer("scene.toml")
+viewer.scene.light.position = (0.8, 1.2, 2.0)
+frames(viewer, 3)
+yaw = viewer.camera.yaw
+at = viewer.light_in_view()
+before = list(viewer.scene.light.position)
+drag(viewer, (round(at[0]), round(at[1])), (round(at[0]) + 40, round(at[1])), steps=4)
+after = list(viewer.scene.light.position)
+now = viewer.light_in_view()
+done(viewer, {"before": before, "after": after, "yaw": [yaw, viewer.camera.yaw], "at": at, "now": now})
+"""
+
+
+def test_the_light_marker_drags_in_the_view(display, folder, config):
+    r = _run(display, LIGHT_DRAG, cwd=folder, config=config)
+    assert r["yaw"][0] == r["yaw"][1], "dragging the light turned the camera"
+    moved = np.subtract(r["after"], r["before"])
+    assert moved[0] > 0.05 and abs(moved[1]) < 0.02 and abs(moved[2]) < 0.05, moved  # to the right
+    # The marker followed the cursor: 40 pixels to the right (to the pixel the drag began at).
+    assert r["now"][0] - r["at"][0] == pytest.approx(40.0, abs=1.5) and r["now"][1] == pytest.approx(r["at"][1], abs=1.5)

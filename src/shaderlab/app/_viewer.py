@@ -120,6 +120,7 @@ class Viewer:
         self.watcher = FileWatcher()
         self._target: Offscreen | None = None
         self._drag_from: tuple[float, float] | None = None
+        self._dragging_light = False
         self._screenshots = 0
         self._screenshot_requested = False
         # The first frame of a scene is drawn with diagnosis: the Log then says what render warns.
@@ -464,6 +465,34 @@ class Viewer:
         self._closing = True
         self.window.close()
 
+    def light_in_view(self) -> tuple[float, float] | None:
+        """Where the light is drawn, in window coordinates; None when it is behind the camera."""
+        cam = self.camera.camera()
+        pos, size = self.layout.view
+        clip = cam.world_to_clip(size.x / max(size.y, 1.0)) @ np.array([*self.scene.light.position, 1.0])
+        if clip[3] <= 1e-9:
+            return None
+        ndc = clip[:3] / clip[3]
+        vp = imgui.get_main_viewport()
+        return (float(pos.x - vp.pos.x + (ndc[0] * 0.5 + 0.5) * size.x),
+                float(pos.y - vp.pos.y + (0.5 - ndc[1] * 0.5) * size.y))
+
+    def _near_light(self, cursor: tuple[float, float]) -> bool:
+        at = self.light_in_view()
+        return at is not None and (at[0] - cursor[0]) ** 2 + (at[1] - cursor[1]) ** 2 <= 12.0 ** 2
+
+    def _move_light(self, delta: tuple[float, float]) -> None:
+        """Move the light in the plane facing the camera through it, following the cursor."""
+        cam = self.camera
+        light = np.asarray(self.scene.light.position, dtype=np.float64)
+        depth = float(np.dot(light - cam.position, cam.forward))
+        if depth <= 1e-6:
+            return
+        height = max(self.layout.view[1].y, 1.0)
+        per_pixel = 2.0 * depth * float(np.tan(np.radians(cam.home.fov_y) / 2.0)) / height
+        moved = light + (delta[0] * cam.right - delta[1] * cam.view_up) * per_pixel
+        self.scene.light.position = (float(moved[0]), float(moved[1]), float(moved[2]))
+
     def _move_input(self, scroll: float) -> MoveInput:
         io = imgui.get_io()
         win = self.window
@@ -474,8 +503,14 @@ class Viewer:
                 # A drag that starts over a panel (or a splitter) belongs to ImGui for its whole length.
                 in_view = self.layout.in_view(*pos) and not io.want_capture_mouse
                 self._drag_from = pos if in_view else (float("nan"), 0.0)
+                # A drag that starts on the light marker moves the light, not the camera.
+                self._dragging_light = in_view and self.state.light_marker and self._near_light(pos)
             elif self._drag_from[0] == self._drag_from[0]:  # not NaN
-                look = (pos[0] - self._drag_from[0], pos[1] - self._drag_from[1])
+                delta = (pos[0] - self._drag_from[0], pos[1] - self._drag_from[1])
+                if self._dragging_light:
+                    self._move_light(delta)
+                else:
+                    look = delta
                 self._drag_from = pos
         else:
             self._drag_from = None
