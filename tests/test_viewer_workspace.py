@@ -574,13 +574,13 @@ until(viewer, lambda: viewer.state.inspection is None, "the inspector to stop")
 # The basis axes, through a real click on their checkbox; then the wireframe and light marker.
 rect = reveal(viewer, "basis", "Scene")
 click(viewer, rect[0] + 8, centre(rect)[1])
-until(viewer, lambda: viewer.state.show_basis, "the basis toggle")
+until(viewer, lambda: viewer.state.basis_nodes == {"ball"}, "the basis toggle of the selected node")
 viewer.capture_window = True
 frames(viewer, 1)
 basis = viewer.window_image[v.y:v.y + v.height, v.x:v.x + v.width].copy()
 press(viewer, glfw.KEY_F12)  # F12, with the basis axes on: still the clean picture
 shot = sorted(Path("shaderlab-out").glob("workspace-*.png"))[-1]
-viewer.state.show_basis = False
+viewer.state.basis_nodes.clear()
 viewer.state.wire_overlay = True
 viewer.state.light_marker = True
 viewer.capture_window = True

@@ -155,8 +155,8 @@ class Overlays:
         return self._meshes[shape]
 
     def draw(self, framebuffer: moderngl.Framebuffer, scene: Scene, camera: Camera, *, light: bool,
-             wireframe: bool, basis: str | None) -> None:
-        """Draw the overlays that are on; ``basis`` is the node whose axes show (None: none)."""
+             wireframe: bool, basis: set[str] | frozenset[str] = frozenset()) -> None:
+        """Draw the overlays that are on; ``basis`` names the nodes whose axes show."""
         aspect = framebuffer.size[0] / max(framebuffer.size[1], 1)
         world_to_clip = camera.world_to_clip(aspect)
         keys: list[object] = []
@@ -170,9 +170,9 @@ class Overlays:
                 if not self.lines.has(key):
                     self.lines.upload(key, *edge_segments(mesh, world))
                 keys.append(key)
-        if basis is not None:
+        if basis:
             for node, world in worlds:
-                mesh = self._mesh(node.shape) if node.name == basis else None
+                mesh = self._mesh(node.shape) if node.name in basis else None
                 if mesh is None or not len(mesh.positions):
                     continue
                 extent = float(np.ptp(mesh.positions, axis=0).max()) * float(np.abs(world[:3, :3]).max())

@@ -188,7 +188,11 @@ def _scene_panel(viewer: Viewer) -> None:
         _, state.wire_overlay = imgui.checkbox("wireframe overlay", state.wire_overlay)
         imgui.same_line()
         _, state.light_marker = imgui.checkbox("light marker", state.light_marker)
-        _, state.show_basis = imgui.checkbox("basis axes (T red, B green, N blue)", state.show_basis)
+        node_name = state.selected or ""
+        changed, on = imgui.checkbox(f"basis axes of '{node_name}' (T red, B green, N blue)",
+                                     node_name in state.basis_nodes)
+        if changed:
+            (state.basis_nodes.add if on else state.basis_nodes.discard)(node_name)
         _mark(viewer, "basis")
         _, state.inspector = imgui.checkbox("pixel inspector (hover the view)", state.inspector)
         _camera_readout(viewer)

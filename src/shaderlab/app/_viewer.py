@@ -63,7 +63,7 @@ class ViewerState:
     inspection: Inspection | None = None
     light_marker: bool = True
     wire_overlay: bool = False
-    show_basis: bool = False  # the selected node's tangent, binormal and normal
+    basis_nodes: set[str] = field(default_factory=set)  # nodes whose tangent, binormal, normal show
     frame_ms: float = 0.0
     stats: FrameStats = field(default_factory=FrameStats)
     log_filter: str = ""
@@ -580,7 +580,7 @@ class Viewer:
                                                                  mode=mode, inputs=self.clock.inputs(self.mouse))
                     finally:
                         self.ctx.wireframe = False
-            basis = state.selected if state.show_basis else None
+            basis = state.basis_nodes
             if state.light_marker or state.wire_overlay or basis:
                 self.overlays.draw(target.framebuffer, self.scene, camera, light=state.light_marker,
                                    wireframe=state.wire_overlay, basis=basis)
