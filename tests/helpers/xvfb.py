@@ -216,12 +216,15 @@ class WindowGone(RuntimeError):
 
 
 @pytest.fixture(scope="session")
-def display() -> Iterator[Display]:
+def display(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Display]:
     if MISSING:
         pytest.skip(f"viewer tests need {', '.join(MISSING)} (apt-get install -y xvfb xdotool)")
     server = start_xvfb()
+    # The viewer keeps its panel layout in the user's config folder: a viewer a test starts writes
+    # into a folder of the test session's, never the real user's.
+    env = {**server.env, "XDG_CONFIG_HOME": str(tmp_path_factory.mktemp("user-config"))}
     try:
-        yield Display(server.display, server.env)
+        yield Display(server.display, env)
     finally:
         server.stop()
 
