@@ -241,6 +241,14 @@ def test_log_messages_split_at_each_located_line_and_name_their_place():
     assert line_location("OpenGL: llvmpipe 4.5") is None and line_location("    source line") is None
 
 
+def test_scene_file_errors_show_red_like_shader_errors():
+    from shaderlab.app._log import message_severity
+
+    assert message_severity("/p/scene.toml:12: node 'ball': cull: must be one of none, back, front", "error") == "error"
+    assert message_severity("/p/a.frag:3:1: warning: unused", "error") == "warning"
+    assert message_severity("    float x = 1;", "info") == "info"
+
+
 def test_log_groups_follow_compiles():
     log = LogBuffer(io.StringIO())
     log.add("info", "OpenGL")

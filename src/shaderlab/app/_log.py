@@ -14,7 +14,8 @@ from typing import TextIO
 
 from shaderlab.shaders import Diagnostic
 
-__all__ = ["SEVERITIES", "LogBuffer", "LogEntry", "LogGroup", "line_location", "line_severity", "split_messages"]
+__all__ = ["SEVERITIES", "LogBuffer", "LogEntry", "LogGroup", "line_location", "line_severity", "message_severity",
+           "split_messages"]
 
 SEVERITIES = ("error", "warning", "info")
 _HEAD = re.compile(r"^(?:\S.*?:\d+(?::\d+)?: )?(error|warning|info)\b")
@@ -26,6 +27,12 @@ def line_location(line: str) -> tuple[str, int] | None:
     """The (file, line) a ``path:line[:col]: ...`` message points at, None for other lines."""
     m = _LOCATION.match(line)
     return (m.group("file"), int(m.group("line"))) if m else None
+
+
+def message_severity(head: str, entry_severity: str) -> str:
+    """The severity a message's first line is shown in: the one it announces, else its entry's
+    (a scene-file mistake, ``scene.toml:12: node 'x': ...``, is an error: red like a shader's)."""
+    return line_severity(head) or entry_severity
 
 
 def split_messages(text: str) -> list[list[str]]:

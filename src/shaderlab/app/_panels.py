@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 import moderngl
 from imgui_bundle import ImVec2, ImVec4, imgui
 
-from shaderlab.app._log import LogEntry, line_location, line_severity, split_messages
+from shaderlab.app._log import LogEntry, line_location, message_severity, split_messages
 from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import (
     TEXTURE_FOR,
@@ -488,7 +488,7 @@ def _log_block(viewer: Viewer, block: list[str], severity: str, *, mark: bool) -
     """A message: its first line wrapped and coloured (clickable when it names a file and line),
     the source line and caret under it as they are."""
     head, rest = block[0], block[1:]
-    colour = _COLOURS.get(line_severity(head) or severity, _COLOURS[None])
+    colour = _COLOURS.get(message_severity(head, severity), _COLOURS[None])
     _wrapped(colour, head)
     where = line_location(head)
     if where is not None:
