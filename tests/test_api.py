@@ -199,3 +199,19 @@ def test_a_scene_built_in_code_gets_the_scene_files_reference_checks(session):
     scene = Scene(name="typo", nodes=[Node("ball", ShapeSpec.sphere(radius=1.0), program="phnog")])
     with pytest.raises(SceneError, match=r"typo: node 'ball': program 'phnog' is not defined \(did you mean 'phong'\?\)"):
         session.render(scene)
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"cull": "sideways"}, "node 'ball' cull: must be one of none, back, front, got 'sideways'"),
+    ({"translate": (1.0, 2.0)}, "node 'ball' translate: must be a list of 3 numbers"),
+    ({"instances": 0}, "node 'ball' instances"),
+])
+def test_node_values_set_in_code_get_the_scene_files_checks(session, change, message):
+    from dataclasses import replace
+
+    from shaderlab.errors import SceneError
+    from shaderlab.scene import Node, Scene, ShapeSpec
+
+    node = replace(Node("ball", ShapeSpec.sphere(radius=1.0)), **change)
+    with pytest.raises(SceneError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        session.render(Scene(name="typo", nodes=[node]))

@@ -39,7 +39,8 @@ from shaderlab.gl._lifetime import Releasable
 from shaderlab.render._headless import Offscreen, save_png
 from shaderlab.render._renderer import Renderer
 from shaderlab.render._semantics import FrameInputs
-from shaderlab.scene import Camera, Scene, load_scene, validate_scene
+from shaderlab.scene import Camera, Scene, load_scene
+from shaderlab.scene._build import check_scene
 
 __all__ = ["RenderResult", "Session"]
 
@@ -107,7 +108,7 @@ class Session(Releasable):
         kept = self._renderers.get(id(scene))
         if kept is not None and kept[0]() is scene:
             return kept[1]
-        validate_scene(scene)  # a scene built in code gets a scene file's checks of names it refers to
+        check_scene(scene)  # a scene built or edited in code gets every check a scene file gets
         with ctx:
             renderer = Renderer(ctx, scene, strict=self.strict)
         key = id(scene)

@@ -17,7 +17,7 @@ from typing import Any
 from shaderlab.errors import SceneError
 from shaderlab.geometry import MeshData
 
-__all__ = ["MeshRef", "mesh_shape", "shape_spec"]
+__all__ = ["MeshRef", "check_scene", "mesh_shape", "shape_spec"]
 
 # The type of a shape holding an in-memory mesh (not a scene-file type).
 MESH = "mesh"
@@ -59,3 +59,22 @@ def mesh_shape(mesh: MeshData) -> Any:
         raise SceneError(f"ShapeSpec.mesh(): needs a shaderlab.geometry.MeshData, got {type(mesh).__name__}; "
                          "make one with shaderlab.geometry (sphere(), MeshData(positions=..., ...)) or load_model()")
     return ShapeSpec(MESH, (("data", MeshRef(mesh)),))
+
+
+def check_scene(scene: Any) -> None:
+    """Every check a scene file's text gets, for a Scene made or edited in code: each node goes
+    through the loader's own node check (types, ranges, enumerations, shapes), then
+    :func:`~shaderlab.scene.validate_scene` (the names nodes refer to). Raises SceneError."""
+    from shaderlab.scene._loader import _Parser
+    from shaderlab.scene._validate import validate_scene
+    from shaderlab.scene._write import _node, _Paths
+
+    parser = _Parser("", Path(str(scene.path or scene.name)), ())
+    paths = _Paths(Path("."), absolute=True)
+    for i, node in enumerate(scene.nodes):
+        try:
+            table = _node(node, paths, checking=True)
+        except ValueError as exc:
+            raise SceneError(f"{scene.path or scene.name}: node '{node.name}': {exc}") from None
+        parser.node(table, f"nodes[{i}]", None)
+    validate_scene(scene)

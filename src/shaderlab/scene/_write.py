@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import fields
+from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +19,7 @@ import numpy as np
 import tomlkit
 
 from shaderlab.errors import SceneError
-from shaderlab.scene._model import Camera, Light, Material, Node, RenderSettings, Scene
+from shaderlab.scene._model import Camera, Light, Material, Node, RenderSettings, Scene, ShapeSpec
 
 __all__ = ["scene_text"]
 
@@ -59,7 +59,8 @@ def _changed(obj: Any, default: Any, skip: tuple[str, ...] = ()) -> dict[str, An
 
 
 class _Paths:
-    def __init__(self, folder: Path) -> None:
+    def __init__(self, folder: Path, *, absolute: bool = False) -> None:
+        self.absolute = absolute
         from shaderlab.assets import BUILTIN_PREFIX
         from shaderlab.assets._builtin import builtin_root
         from shaderlab.scene._builtins import glsl_dir
@@ -71,6 +72,8 @@ class _Paths:
 
     def text(self, path: Path) -> str:
         p = Path(path).resolve()
+        if self.absolute:
+            return str(p)
         for root in (self.assets, self.glsl):
             if p.is_relative_to(root):
                 return self.prefix + p.relative_to(root).as_posix()
@@ -80,7 +83,11 @@ class _Paths:
             return p.as_posix()
 
 
-def _node(node: Node, paths: _Paths) -> dict[str, Any]:
+def _node(node: Node, paths: _Paths, *, checking: bool = False) -> dict[str, Any]:
+    """The node as a scene file's table. ``checking``: for the loader's checks only (an in-memory
+    mesh stands in as a plain sphere, whose parameters are not the point)."""
+    if node.shape.type == "mesh" and checking:
+        node = replace(node, shape=ShapeSpec("sphere"))
     if node.shape.type == "mesh":
         raise SceneError(f"node '{node.name}' draws an in-memory mesh (ShapeSpec.mesh), which a scene file cannot "
                          "hold; save the mesh as a model file (OBJ, PLY...) and use ShapeSpec.model(file)")
@@ -106,7 +113,7 @@ def _node(node: Node, paths: _Paths) -> dict[str, Any]:
         if value != getattr(_NODE_DEFAULTS, key):
             table[key] = _value(value)
     if node.children:
-        table["children"] = [_node(child, paths) for child in node.children]
+        table["children"] = [_node(child, paths, checking=checking) for child in node.children]
     return table
 
 
