@@ -535,15 +535,17 @@ xdo(viewer, "keydown", "--window", "WIN", "w")
 until(viewer, lambda: viewer.window.key_down(glfw.KEY_W), "W down")
 frames(viewer, 1)  # W was held through the whole of this frame's step: measure from here
 start = viewer.camera.position.copy()
-t0 = viewer._last_frame
-n0 = 0
-while viewer._last_frame - t0 < 1.0:
-    viewer.window.poll(); viewer.frame(); n0 += 1
-t1 = viewer._last_frame
+from shaderlab.app._camera import MAX_STEP
+stamps = [viewer._last_frame]
+while viewer._last_frame - stamps[0] < 1.0:
+    viewer.window.poll(); viewer.frame(); stamps.append(viewer._last_frame)
+# The time each frame stepped: its true length (a frame longer than MAX_STEP steps MAX_STEP).
+stepped = sum(min(b - a, MAX_STEP) for a, b in zip(stamps, stamps[1:]))
+n0 = len(stamps) - 1
 moved_during = float(np.linalg.norm(viewer.camera.position - start))
 xdo(viewer, "keyup", "--window", "WIN", "w")
 until(viewer, lambda: not viewer.window.key_down(glfw.KEY_W), "W up")
-done(viewer, {"textured": textured, "plain": plain, "phong": phong, "moved": moved_during, "seconds": t1 - t0,
+done(viewer, {"textured": textured, "plain": plain, "phong": phong, "moved": moved_during, "seconds": stepped,
               "frames": n0})
 """
 
