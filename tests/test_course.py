@@ -162,7 +162,14 @@ def test_shards_and_merge(tmp_path: Path, capsys):
     assert main(["grade", "--merge", *map(str, parts), "-o", str(out), "-o", str(tmp_path / "class.html")]) == 1
     rows = out.read_text().splitlines()[1:]
     assert len(rows) == 5 * len(TECHNIQUES) and all(",error,,,,," in r and "no such folder" in r for r in rows)
-    assert (tmp_path / "class.html").read_text().count('class="student-row"') == 5
+    page = (tmp_path / "class.html").read_text()
+    assert page.count('class="student-row"') == 5 and "more than 10 levels" in page
+    # Parts graded by different rules do not merge.
+    assert main(["grade", subs[0], "--references", str(refs), "--off-levels", "3", "-o", str(tmp_path / "p3.json")]) == 1
+    assert json.loads((tmp_path / "p3.json").read_text())["rule"] == {"off_levels": 3, "max_off_share": 0.01}
+    capsys.readouterr()
+    assert main(["grade", "--merge", str(parts[0]), str(tmp_path / "p3.json"), "-o", str(out)]) == 2
+    assert "graded by different rules" in capsys.readouterr().err
 
 
 def _pictures(folder: Path, size: tuple[int, int] = (8, 6)) -> Path:
@@ -321,6 +328,7 @@ def graded(tmp_path_factory):
                    "-o", str(out / "class.csv"), "--diff", str(out / "diffs")])
     assert status == 1
     data = json.loads((out / "class.json").read_text())
+    assert data["rule"] == {"off_levels": 10, "max_off_share": 0.01}
     by_path = {s["path"]: {r["technique"]: r for r in s["results"]} for s in data["submissions"]}
     results = {name: by_path[str(path)] for name, path in subs.items()}
     return subs, results, out, teacher, per
@@ -403,6 +411,13 @@ def test_self_check_prints_a_verdict_per_technique(tmp_path: Path, capsys):
     out = capsys.readouterr().out.splitlines()
     assert [ln.split()[:2] for ln in out[:3]] == [[t, "PASS"] for t in TECHNIQUES]
     assert "inf dB (identical)" in out[0] and out[-1] == "3 of 3 techniques pass"
+    # The rule is the teacher's to set: with every pixel allowed off, the starter passes too.
+    for name, text in starter_shader_files().items():
+        (folder / "shaders" / name).write_text(text)
+    assert main(["grade", str(folder), "--timeout", TIMEOUT, "--max-off", "0"]) == 1
+    assert main(["grade", str(folder), "--timeout", TIMEOUT, "--max-off", "100"]) == 0
+    shutil.copytree(tmp_path / "plain" / "shaders", folder / "shaders", dirs_exist_ok=True)
+    capsys.readouterr()
     # init --exercise again: nothing of the student's, and no picture, is overwritten.
     before = {p: p.read_bytes() for p in folder.rglob("*") if p.is_file()}
     assert main(["init", str(folder), "--exercise", "--reference-size", "48x36"]) == 0

@@ -22,6 +22,7 @@ from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
     from shaderlab.course._results import SubmissionResult, TechniqueResult
+    from shaderlab.course._views import PassRule
 
 __all__ = ["register"]
 
@@ -50,6 +51,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                         help="wall-clock seconds each technique may take before it is killed (default: 60)")
     parser.add_argument("--memory", type=positive_int, default=4096, metavar="MB",
                         help="address-space limit of each grading process in MiB (default: 4096)")
+    parser.add_argument("--off-levels", type=_levels, metavar="N",
+                        help="a pixel is off when a channel differs by more than N levels of 255 (default: 10)")
+    parser.add_argument("--max-off", type=_percent, metavar="PERCENT",
+                        help="a view passes with at most this share of its pixels off (default: 1)")
     parser.add_argument("--diff", type=Path, metavar="DIR",
                         help="write heat maps of where each view differs (with several submissions: DIR/<name>/)")
     parser.add_argument("--shard", type=_shard, metavar="K/N", help="grade only submissions K, K+N, K+2N... (1 <= K <= N)")
@@ -72,16 +77,21 @@ def cmd_grade(args: argparse.Namespace) -> int:
         if os.path.isdir(out):
             return _usage(f"-o {out} is a folder; give a file name ending in .html, .json or .csv")
     if args.merge:
-        if args.submissions or args.references or args.diff or args.shard:
+        if args.submissions or args.references or args.diff or args.shard or args.off_levels is not None \
+                or args.max_off is not None:
             return _usage("--merge joins reports: give only the JSON files and -o (no submissions, --references, "
-                          "--diff or --shard)")
-        from shaderlab.course._results import read_results
+                          "--diff, --shard, --off-levels or --max-off: the parts were graded already)")
+        from shaderlab.course._results import read_results, read_rules
 
         try:
             subs = read_results(args.merge)
         except ShaderlabError as exc:
             return _usage(str(exc))
-        return _finish(subs, args)
+        rules = read_rules(args.merge)
+        if len(rules) > 1:
+            return _usage("the parts were graded by different rules (" + "; ".join(r.describe() for r in rules)
+                          + "): grade them alike, then merge")
+        return _finish(subs, args, rules[0] if rules else None)
     if not args.submissions:
         return _usage("give the submission folder(s) to grade, e.g. shaderlab grade . (or --merge PART.json...)")
     references = args.references
@@ -105,10 +115,13 @@ def cmd_grade(args: argparse.Namespace) -> int:
         k, n = args.shard
         subs_in = subs_in[k - 1::n]
     from shaderlab.course._batch import Limits, grade_batch, grade_submission
+    from shaderlab.course._views import MAX_OFF_SHARE, OFF_LEVELS, PassRule
 
     limits = Limits(timeout=args.timeout, memory_mb=args.memory)
+    rule = PassRule(OFF_LEVELS if args.off_levels is None else args.off_levels,
+                    MAX_OFF_SHARE if args.max_off is None else args.max_off / 100.0)
     if len(args.submissions) == 1 and not args.shard:
-        results = [grade_submission(subs_in[0], references, limits, diff_dir=args.diff)]
+        results = [grade_submission(subs_in[0], references, limits, diff_dir=args.diff, rule=rule)]
         results[0].path = str(subs_in[0])
     else:
         count = [0]
@@ -118,22 +131,23 @@ def cmd_grade(args: argparse.Namespace) -> int:
             passed = sum(1 for r in sub.results if r.status == "pass")
             print(f"graded {count[0]}/{len(subs_in)}: {sub.path}: {passed} of {len(sub.results)} pass", file=sys.stderr)
 
-        results = grade_batch(subs_in, references, jobs=args.jobs, limits=limits, diff_dir=args.diff, on_done=progress)
-    return _finish(results, args)
+        results = grade_batch(subs_in, references, jobs=args.jobs, limits=limits, diff_dir=args.diff, on_done=progress,
+                              rule=rule)
+    return _finish(results, args, rule)
 
 
-def _finish(subs: list[SubmissionResult], args: argparse.Namespace) -> int:
+def _finish(subs: list[SubmissionResult], args: argparse.Namespace, rule: PassRule | None) -> int:
     from shaderlab.course._html import class_report
     from shaderlab.course._results import results_csv, results_json
 
-    writers = {"html": lambda: class_report(subs, title=args.title), "json": lambda: results_json(subs),
+    writers = {"html": lambda: class_report(subs, title=args.title, rule=rule), "json": lambda: results_json(subs, rule),
                "csv": lambda: results_csv(subs)}
     for out in args.output:
         text = writers[_OUTPUTS[out.suffix.lower()]]()
         with atomic_file(out, "w", encoding="utf-8", newline="\n") as fh:  # whole, or the earlier file stays
             fh.write(text)
     if args.format == "json":
-        sys.stdout.write(results_json(subs))
+        sys.stdout.write(results_json(subs, rule))
     elif args.format == "csv":
         sys.stdout.write(results_csv(subs))
     else:
@@ -178,6 +192,26 @@ def _seconds(text: str) -> float:
         raise argparse.ArgumentTypeError(f"must be a number of seconds, like 30, got {text!r}") from None
     if not math.isfinite(value) or value <= 0:
         raise argparse.ArgumentTypeError(f"must be more than 0 seconds, got {text!r}")
+    return value
+
+
+def _levels(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number of levels 0-255, got {text!r}") from None
+    if not 0 <= value <= 255:
+        raise argparse.ArgumentTypeError(f"must be between 0 and 255 levels, got {value}")
+    return value
+
+
+def _percent(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a percentage, like 1 or 0.5, got {text!r}") from None
+    if not 0.0 <= value <= 100.0:
+        raise argparse.ArgumentTypeError(f"must be between 0 and 100 (percent), got {text!r}")
     return value
 
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from shaderlab.course._results import SubmissionResult, TechniqueResult
-from shaderlab.course._views import TECHNIQUES
+from shaderlab.course._views import DEFAULT_RULE, TECHNIQUES, PassRule
 
 __all__ = ["STARTUP_SECONDS", "Limits", "default_jobs", "grade_batch", "grade_submission"]
 
@@ -127,7 +127,7 @@ def _exit_text(code: int | None) -> str:
 
 
 def _run_worker(folder: Path, references: Path, techniques: list[str], limits: Limits, diff_dir: Path | None,
-                results: dict[str, TechniqueResult], live: _Live) -> list[str]:
+                results: dict[str, TechniqueResult], live: _Live, rule: PassRule) -> list[str]:
     """One worker over ``techniques``; fills ``results``; returns the techniques still to grade."""
     cmd = [sys.executable, "-m", "shaderlab.course._worker", str(folder), "--references", str(references)]
     for t in techniques:
@@ -136,7 +136,7 @@ def _run_worker(folder: Path, references: Path, techniques: list[str], limits: L
         cmd += ["--diff", str(diff_dir)]
     if limits.memory_mb:
         cmd += ["--memory-mb", str(limits.memory_mb)]
-    cmd += ["--parent", str(os.getpid())]
+    cmd += ["--parent", str(os.getpid()), "--off-levels", str(rule.off_levels), "--max-off-share", repr(rule.max_off_share)]
     env = dict(os.environ)
     env.setdefault("LP_NUM_THREADS", "1")  # one worker per core: each rasterizes on one thread
     with tempfile.TemporaryDirectory(prefix="shaderlab-grade-") as tmp:
@@ -235,7 +235,7 @@ def _kill(proc: subprocess.Popen[bytes]) -> None:
 
 def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), *,
                      techniques: Sequence[str] = TECHNIQUES, diff_dir: Path | None = None,
-                     _live: _Live | None = None) -> SubmissionResult:
+                     rule: PassRule = DEFAULT_RULE, _live: _Live | None = None) -> SubmissionResult:
     """Grade one submission folder in worker processes (see the module docstring)."""
     live = _live or _Live()
     result = SubmissionResult(str(folder))
@@ -247,15 +247,15 @@ def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), 
     done: dict[str, TechniqueResult] = {}
     left = list(techniques)
     while left and not live.cancelled:
-        left = _run_worker(folder.resolve(), references.resolve(), left, limits, diff_dir, done, live)
+        left = _run_worker(folder.resolve(), references.resolve(), left, limits, diff_dir, done, live, rule)
     result.results = [done.get(t) or TechniqueResult(t, "error", error="not graded: the batch was stopped")
                       for t in techniques]
     return result
 
 
 def grade_batch(submissions: Sequence[Path], references: Path, *, jobs: int | None = None, limits: Limits = Limits(),
-                diff_dir: Path | None = None, on_done: Callable[[SubmissionResult], None] | None = None
-                ) -> list[SubmissionResult]:
+                diff_dir: Path | None = None, on_done: Callable[[SubmissionResult], None] | None = None,
+                rule: PassRule = DEFAULT_RULE) -> list[SubmissionResult]:
     """Grade every submission, ``jobs`` at a time (default: one per core); results in input order.
 
     ``on_done`` is called with each submission's result as it finishes, one call at a time. With
@@ -270,7 +270,7 @@ def grade_batch(submissions: Sequence[Path], references: Path, *, jobs: int | No
     done_lock = threading.Lock()
 
     def one(i: int) -> SubmissionResult:
-        sub = grade_submission(submissions[i], references, limits, diff_dir=dirs[i], _live=live)
+        sub = grade_submission(submissions[i], references, limits, diff_dir=dirs[i], rule=rule, _live=live)
         sub.path = str(submissions[i])
         if on_done is not None and not live.cancelled:
             with done_lock:  # one call at a time, whichever thread finished

@@ -1,7 +1,8 @@
 """Grading one submission in this process: render each technique's views, compare, name a cause.
 
-A view passes when at most :data:`MAX_OFF_SHARE` of its pixels are off, a pixel being off when a
-channel differs from the reference by more than :data:`OFF_LEVELS`; a technique passes when each
+By default (:class:`PassRule`) a view passes when at most :data:`MAX_OFF_SHARE` of its pixels are
+off, a pixel being off when a channel differs from the reference by more than :data:`OFF_LEVELS`
+(``grade --off-levels``, ``--max-off`` change them); a technique passes when each
 of its views does. That absorbs a different but equivalent order of arithmetic (a few levels, a
 few rim pixels) and still fails every known mistake (the lightest, a missing specular term on the
 brick sphere, puts about 2% of the pixels off). On a FAIL, the technique's pictures are compared
@@ -29,7 +30,7 @@ from shaderlab.compare import compare_images, diff_heatmap, load_rgb
 from shaderlab.course._exercise import REFERENCES
 from shaderlab.course._mistakes import MISTAKES_DIR, Mistake, mistakes_of
 from shaderlab.course._results import TechniqueResult, ViewResult
-from shaderlab.course._views import MAX_OFF_SHARE, OFF_LEVELS, TECHNIQUES, views_of
+from shaderlab.course._views import DEFAULT_RULE, TECHNIQUES, PassRule, views_of
 from shaderlab.errors import ShaderlabError, cannot_write
 
 if TYPE_CHECKING:
@@ -67,8 +68,8 @@ def check_references(references: Path, techniques: Sequence[str] = TECHNIQUES) -
     return None
 
 
-def _off_share(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.mean(np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2) > OFF_LEVELS))
+def _off_share(a: np.ndarray, b: np.ndarray, levels: int) -> float:
+    return float(np.mean(np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2) > levels))
 
 
 def _thumbnail(pixels: np.ndarray) -> str:
@@ -81,7 +82,7 @@ def _thumbnail(pixels: np.ndarray) -> str:
 
 
 def grade_technique(ctx: moderngl.Context, folder: Path, references: Path, technique: str, *,
-                    diff_dir: Path | None = None) -> TechniqueResult:
+                    diff_dir: Path | None = None, rule: PassRule = DEFAULT_RULE) -> TechniqueResult:
     """Grade ``technique`` of the submission in ``folder`` against ``references``."""
     views = views_of(technique)
     expected: dict[str, np.ndarray] = {}
@@ -107,25 +108,25 @@ def grade_technique(ctx: moderngl.Context, folder: Path, references: Path, techn
             comparison = compare_images(pixels, ref, names=("the render", str(references / view.file)))
         except ShaderlabError as exc:
             return TechniqueResult(technique, "error", error=str(exc))
-        share = _off_share(pixels, ref)
+        share = _off_share(pixels, ref, rule.off_levels)
         heat = diff_heatmap(pixels, ref)
         if diff_dir is not None:
             _save(heat, diff_dir / view.file)
         shares.append(share)
         psnrs.append(comparison.psnr)
-        failed |= share > MAX_OFF_SHARE
+        failed |= share > rule.max_off_share
         results.append(ViewResult(view.name, None if math.isinf(comparison.psnr) else comparison.psnr, share,
                                   _thumbnail(pixels), _thumbnail(heat)))
     worst = min(psnrs)
     result = TechniqueResult(technique, "fail" if failed else "pass", None if math.isinf(worst) else worst, max(shares),
                              identical=math.isinf(worst), views=results)
     if failed:
-        cause = _likely_cause(references, technique, dict((v.name, p) for v, p in renders))
+        cause = _likely_cause(references, technique, dict((v.name, p) for v, p in renders), rule)
         result.cause = cause.cause if cause is not None else None
     return result
 
 
-def _likely_cause(references: Path, technique: str, renders: dict[str, np.ndarray]) -> Mistake | None:
+def _likely_cause(references: Path, technique: str, renders: dict[str, np.ndarray], rule: PassRule) -> Mistake | None:
     best: tuple[float, Mistake] | None = None
     for mistake in mistakes_of(technique):
         worst = 0.0
@@ -136,8 +137,9 @@ def _likely_cause(references: Path, technique: str, renders: dict[str, np.ndarra
             except ShaderlabError:
                 worst = math.inf  # no picture of this mistake: it cannot be told
                 break
-            worst = max(worst, _off_share(pixels, picture) if picture.shape == pixels.shape else math.inf)
-        if worst <= MAX_OFF_SHARE and (best is None or worst < best[0]):
+            worst = max(worst, _off_share(pixels, picture, rule.off_levels) if picture.shape == pixels.shape
+                        else math.inf)
+        if worst <= rule.max_off_share and (best is None or worst < best[0]):
             best = (worst, mistake)
     return best[1] if best is not None else None
 
@@ -153,12 +155,12 @@ def _save(pixels: np.ndarray, path: Path) -> None:
 
 def grade_folder(ctx: moderngl.Context, folder: Path, references: Path | None = None, *,
                  techniques: Sequence[str] = TECHNIQUES, diff_dir: Path | None = None,
-                 on_start: Callable[[str], None] | None = None) -> list[TechniqueResult]:
+                 on_start: Callable[[str], None] | None = None, rule: PassRule = DEFAULT_RULE) -> list[TechniqueResult]:
     """Grade every technique of ``folder`` (references: ``folder/references`` unless given)."""
     refs = references if references is not None else folder / REFERENCES
     out = []
     for technique in techniques:
         if on_start is not None:
             on_start(technique)
-        out.append(grade_technique(ctx, folder, refs, technique, diff_dir=diff_dir))
+        out.append(grade_technique(ctx, folder, refs, technique, diff_dir=diff_dir, rule=rule))
     return out

@@ -12,7 +12,7 @@ import html
 from collections.abc import Sequence
 
 from shaderlab.course._results import SubmissionResult, TechniqueResult
-from shaderlab.course._views import MAX_OFF_SHARE, OFF_LEVELS, TECHNIQUES
+from shaderlab.course._views import TECHNIQUES, PassRule
 
 __all__ = ["class_report"]
 
@@ -56,8 +56,9 @@ def _cell(r: TechniqueResult | None) -> str:
             f'data-status="{_e(r.status)}" data-sort="{key:.3f}">{"".join(parts)}</td>')
 
 
-def class_report(submissions: Sequence[SubmissionResult], *, title: str = "shaderlab class report") -> str:
-    """The page as HTML text."""
+def class_report(submissions: Sequence[SubmissionResult], *, title: str = "shaderlab class report",
+                 rule: PassRule | None = None) -> str:
+    """The page as HTML text; ``rule``, where known, is stated under the title."""
     techniques = list(TECHNIQUES)
     for sub in submissions:  # a merged JSON may hold techniques of another version: show them too
         techniques += [r.technique for r in sub.results if r.technique not in techniques]
@@ -80,8 +81,7 @@ def class_report(submissions: Sequence[SubmissionResult], *, title: str = "shade
         f"<title>{_e(title)}</title><style>{_CSS}</style></head><body>",
         f"<h1>{_e(title)}</h1>",
         f'<p id="summary">{len(submissions)} submission{"s" if len(submissions) != 1 else ""}, {full} passing every '
-        f"technique. A view passes when at most {MAX_OFF_SHARE * 100:g}% of its pixels differ from the reference "
-        f"by more than {OFF_LEVELS} levels; a technique when all its views do. Click a column's header to sort.</p>",
+        f"technique.{' ' + _e(rule.describe().capitalize()) + '.' if rule else ''} Click a column's header to sort.</p>",
         '<table id="class"><thead><tr>' + "".join(head) + "</tr></thead><tbody>",
         *rows,
         "</tbody></table>",

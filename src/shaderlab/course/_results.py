@@ -12,7 +12,8 @@ JSON (``shaderlab grade --format json``, and the parts ``--merge`` joins)::
 ``error`` says why); ``psnr`` is the lowest of the technique's views in dB, null where not known and
 where every view is identical to its reference (``identical`` is then true); ``off_share`` is the
 largest share (0..1) of pixels off in any view; ``cause`` the likely cause of a FAIL, where a known
-mistake matches. CSV has one row per submission and technique with the same fields, no pictures.
+mistake matches. A top-level ``"rule"`` (``{"off_levels": 10, "max_off_share": 0.01}``) says what
+passing meant. CSV has one row per submission and technique with the same fields, no pictures.
 """
 
 from __future__ import annotations
@@ -26,10 +27,11 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
+from shaderlab.course._views import PassRule
 from shaderlab.errors import ShaderlabError
 
-__all__ = ["CSV_FIELDS", "Status", "SubmissionResult", "TechniqueResult", "ViewResult", "read_results", "results_csv",
-           "results_json"]
+__all__ = ["CSV_FIELDS", "Status", "SubmissionResult", "TechniqueResult", "ViewResult", "read_results", "read_rules",
+           "results_csv", "results_json"]
 
 Status = Literal["pass", "fail", "error", "timed out"]
 _STATUSES: tuple[Status, ...] = ("pass", "fail", "error", "timed out")
@@ -102,8 +104,28 @@ class SubmissionResult:
         return {"path": self.path, "results": [r.to_json() for r in self.results]}
 
 
-def results_json(submissions: Sequence[SubmissionResult]) -> str:
-    return json.dumps({"submissions": [s.to_json() for s in submissions]}, indent=1, allow_nan=False) + "\n"
+def results_json(submissions: Sequence[SubmissionResult], rule: PassRule | None = None) -> str:
+    """The JSON report; with ``rule``, a ``"rule"`` object says what passing meant."""
+    data: dict[str, Any] = {"submissions": [s.to_json() for s in submissions]}
+    if rule is not None:
+        data["rule"] = {"off_levels": rule.off_levels, "max_off_share": rule.max_off_share}
+    return json.dumps(data, indent=1, allow_nan=False) + "\n"
+
+
+def read_rules(paths: Iterable[Path]) -> list[PassRule]:
+    """The distinct ``"rule"`` objects of several JSON reports (read_results has checked them)."""
+    rules: list[PassRule] = []
+    for path in paths:
+        try:
+            data = json.loads(Path(path).read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            continue
+        raw = data.get("rule") if isinstance(data, dict) else None
+        if isinstance(raw, dict) and isinstance(raw.get("off_levels"), int) and isinstance(raw.get("max_off_share"), int | float):
+            rule = PassRule(raw["off_levels"], float(raw["max_off_share"]))
+            if rule not in rules:
+                rules.append(rule)
+    return rules
 
 
 def results_csv(submissions: Sequence[SubmissionResult]) -> str:

@@ -22,7 +22,7 @@ from pathlib import Path
 from shaderlab.errors import SceneError
 from shaderlab.scene import Camera, Scene, UniformValue, parse_scene
 
-__all__ = ["DEMO", "MAX_OFF_SHARE", "OFF_LEVELS", "SKYBOX", "TECHNIQUES", "VIEWS", "View", "exercise_scene_text",
+__all__ = ["DEFAULT_RULE", "DEMO", "MAX_OFF_SHARE", "OFF_LEVELS", "SKYBOX", "PassRule", "TECHNIQUES", "VIEWS", "View", "exercise_scene_text",
            "view_scene", "views_of"]
 
 #: The techniques the assignment asks for, in the order they are graded and reported.
@@ -32,6 +32,23 @@ TECHNIQUES: tuple[str, ...] = ("phong", "skybox", "normal_mapping")
 OFF_LEVELS = 10
 #: A view passes when at most this share of its pixels is off.
 MAX_OFF_SHARE = 0.01
+
+
+@dataclass(frozen=True)
+class PassRule:
+    """When a view passes: at most ``max_off_share`` (0..1) of its pixels off, a pixel being off
+    when a channel differs from the reference by more than ``off_levels`` (0..255)."""
+
+    off_levels: int = OFF_LEVELS
+    max_off_share: float = MAX_OFF_SHARE
+
+    def describe(self) -> str:
+        return (f"a view passes when at most {self.max_off_share * 100:g}% of its pixels differ from the reference "
+                f"by more than {self.off_levels} levels; a technique when all its views do")
+
+
+#: The rule ``shaderlab grade`` applies unless told otherwise.
+DEFAULT_RULE = PassRule()
 
 #: The scene's node names.
 SKYBOX = "skybox"

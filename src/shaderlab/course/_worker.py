@@ -15,6 +15,7 @@ import argparse
 import json
 import os
 import sys
+from dataclasses import replace
 from pathlib import Path
 from typing import IO, Any
 
@@ -53,6 +54,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--diff", type=Path)
     parser.add_argument("--memory-mb", type=int)
     parser.add_argument("--parent", type=int, help="the grading process's id: die with it")
+    parser.add_argument("--off-levels", type=int)
+    parser.add_argument("--max-off-share", type=float)
     args = parser.parse_args(argv)
     if args.parent:
         _die_with_parent(args.parent)
@@ -69,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from shaderlab.course._grade import grade_technique
     from shaderlab.course._results import TechniqueResult
-    from shaderlab.course._views import TECHNIQUES
+    from shaderlab.course._views import TECHNIQUES, PassRule
     from shaderlab.errors import ShaderlabError
     from shaderlab.gl import create_headless_context
 
@@ -78,11 +81,16 @@ def main(argv: list[str] | None = None) -> int:
     except ShaderlabError as exc:  # no EGL, say: no submission could be graded here
         emit({"event": "fatal", "error": f"cannot render here: {exc}"})
         return 1
+    rule = PassRule()
+    if args.off_levels is not None:
+        rule = replace(rule, off_levels=args.off_levels)
+    if args.max_off_share is not None:
+        rule = replace(rule, max_off_share=args.max_off_share)
     emit({"event": "ready"})
     for technique in args.technique or TECHNIQUES:
         emit({"event": "start", "technique": technique})
         try:
-            result = grade_technique(ctx, args.folder, args.references, technique, diff_dir=args.diff)
+            result = grade_technique(ctx, args.folder, args.references, technique, diff_dir=args.diff, rule=rule)
         except MemoryError:
             result = TechniqueResult(technique, "error", error="ran out of memory (the grader's memory limit)")
         except Exception as exc:  # noqa: BLE001 - one submission's surprise is that submission's error
