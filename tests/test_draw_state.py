@@ -210,16 +210,20 @@ def test_a_uniform_nothing_sets_warns_at_its_line_with_a_did_you_mean(tmp_path: 
     assert "uniforms = { light_pos = [0.0, 0.0, 0.0] }" in warnings[0]
 
 
-def test_a_convention_name_of_another_type_warns(tmp_path: Path, ctx) -> None:
+def test_a_convention_name_of_another_type_is_an_error(tmp_path: Path, ctx) -> None:
+    """It would silently stay 0 (issue 14 made it an error in render and check alike)."""
+    from shaderlab.errors import ShaderError
+
     _files(tmp_path, flat_vert=VERT, flat_frag="""
         #version 410
         uniform mat4 light_position;
         out vec4 c;
         void main() { c = light_position * vec4(1.0); }
         """)
-    _, warnings = _render(_scene(tmp_path, _ball()))
-    assert any("uniform 'light_position' is declared mat4, but shaderlab sets 'light_position' to the light position, "
-               "world space as vec3" in w for w in warnings), warnings
+    with pytest.raises(ShaderError) as info:
+        _render(_scene(tmp_path, _ball()))
+    assert f"{tmp_path / 'flat.frag'}:2:14: error: uniform 'light_position' is declared mat4, but 'light_position' is " \
+        "shaderlab's name for the light position, world space, a vec3" in str(info.value)
 
 
 def test_an_input_nothing_feeds_warns(tmp_path: Path, ctx) -> None:
