@@ -130,3 +130,25 @@ def test_the_watcher_follows_a_shader_folder_moved_away_and_recreated(tmp_path: 
         assert reported() == {shader.resolve()}
     finally:
         watcher.stop()
+
+
+def test_a_shader_the_driver_takes_too_long_over_is_an_error_and_the_next_save_works(ctx, tmp_path: Path,
+                                                                                      monkeypatch) -> None:
+    import shaderlab.gl._compile_worker as worker
+    from shaderlab.gl import Program
+
+    vert, frag = _files(tmp_path)
+    prog = Program(ctx, vert, frag)
+    monkeypatch.setattr(worker, "COMPILE_TIMEOUT_S", 2.0)
+    # A macro that doubles 26 times: 67 million tokens for the driver's preprocessor to write out
+    # (shaderlab's own only expands #if lines, and this one is in code).
+    macros = "".join(f"#define M{i} (M{i + 1} + M{i + 1})\n" for i in range(26)) + "#define M26 1.0\n"
+    frag.write_text(f"#version 410\n{macros}out vec4 c;\nvoid main() {{ c = vec4(M0); }}\n")
+    error = prog.reload()
+    assert error is not None
+    assert str(error).startswith(f"program 'a' failed to compile: the driver took over 2 s compiling {vert} and "
+                                 f"{frag}; the last good program stays")
+    assert prog.generation == 1
+    frag.write_text(FRAG.replace("vec4(u)", "vec4(u + 1.0)"))
+    assert prog.reload() is None and prog.generation == 2
+    prog.release()

@@ -134,16 +134,21 @@ _disabled = False
 
 
 def _enabled() -> bool:
-    return not _disabled and os.environ.get("SHADERLAB_COMPILE_WORKER", "1") != "0"
+    # select() on pipes is POSIX only: on Windows the caller compiles in-process, unprotected.
+    return (not _disabled and sys.platform != "win32"
+            and os.environ.get("SHADERLAB_COMPILE_WORKER", "1") != "0")
 
 
 def isolated_build_logs(stages: Sequence[tuple[str, str]],
-                        timeout: float = COMPILE_TIMEOUT_S) -> BuildLogs | WorkerFailure | None:
+                        timeout: float | None = None) -> BuildLogs | WorkerFailure | None:
     """Compile and link ``(stage, text)`` pairs in the worker: their logs, a failure, or None when
-    there is no worker (turned off, or it cannot start) or it cannot tell."""
+    there is no worker (turned off, or it cannot start) or it cannot tell. ``timeout`` defaults to
+    :data:`COMPILE_TIMEOUT_S` (read at each call)."""
     global _worker, _disabled
     if not _enabled():
         return None
+    if timeout is None:
+        timeout = COMPILE_TIMEOUT_S
     with _lock:
         if _worker is None or not _worker.alive():
             try:
