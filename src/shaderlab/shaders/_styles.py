@@ -22,7 +22,6 @@ that feeds each of its inputs by what the input's name says (``v_normal``, ``Fra
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,7 +32,7 @@ from shaderlab.shaders._include import library_dir
 from shaderlab.shaders._source import blank_comments, version_of
 
 __all__ = ["DEFAULT_VERTEX_NAME", "FRAMINGS", "STYLES", "Wrapping", "default_vertex", "detect_style",
-           "is_fullscreen", "wrapping"]
+           "fragment_version", "is_fullscreen", "wrapping"]
 
 #: How a user's file is adapted ("" : as written).
 STYLES = ("", "shadertoy", "legacy")
@@ -188,10 +187,3 @@ def fragment_version(text: str) -> str:
     """The ``#version`` argument of a fragment file, or 410 (the default) when it has none."""
     found = version_of(blank_comments(text))
     return found[1] if found is not None and found[1] is not None else "410"
-
-
-def style_summary(style: str, fullscreen: bool, files: Sequence[str]) -> str:
-    """One line saying how a lone file is drawn (for ``-v`` and the viewer's title)."""
-    what = {"shadertoy": "a Shadertoy shader", "legacy": "a Book of Shaders / glslViewer shader",
-            "": "a GLSL shader"}[style]
-    return f"{', '.join(files)}: {what}, drawn {'full-screen' if fullscreen else 'on a shape'}"
