@@ -10,11 +10,17 @@ Every wait is on a condition (wall time passed, a recompile seen), never a fixed
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+from PIL import Image
+
+from helpers.xvfb import WindowGone, wait_for
 
 pytestmark = pytest.mark.gpu
 
@@ -207,3 +213,52 @@ def test_imouse_follows_the_left_button_in_the_view_by_shadertoys_rule(display, 
     assert abs(red - 60.0 / width * 255) <= 1 and abs(green - y / height * 255) <= 1 and blue == 255, r
     assert r["dragged"] == [100.0, height - 50.0, 60.0, -y], r
     assert r["released"] == [100.0, height - 50.0, -60.0, -y], r
+
+
+def test_shaderlab_view_of_a_lone_file_two_screenshots_a_second_apart(display, tmp_path: Path):
+    """The command a person types, keys from xdotool: F12 screenshots a second apart differ while the
+    clock runs; after P they do not."""
+    (tmp_path / "toy.frag").write_text(TOY)
+    env = {**display.env, "XDG_CONFIG_HOME": str(tmp_path / "user-config")}
+    err_path = tmp_path / "stderr.txt"
+    with err_path.open("w") as err:
+        proc = subprocess.Popen([sys.executable, "-m", "shaderlab", "view", "toy.frag", "--size", "160x120"],
+                                cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=err)
+        window: str | None = None
+        try:
+            window = display.find_window("shaderlab - toy", pid=proc.pid, alive=lambda: proc.poll() is None)
+
+            def saved() -> list[str]:
+                return re.findall(r"screenshot saved: (.+\.png)$", err_path.read_text(), re.MULTILINE)
+
+            def shot() -> np.ndarray:
+                count = len(saved())
+                display.key(str(window), "F12")
+                wait_for("an F12 screenshot", lambda: len(saved()) > count, 120.0)
+                return np.asarray(Image.open(saved()[-1]).convert("RGB")).astype(int)
+
+            def a_second() -> None:
+                start = time.monotonic()
+                wait_for("a second of wall time", lambda: time.monotonic() - start >= 1.0, 10.0)
+
+            a = shot()
+            a_second()
+            b = shot()
+            assert b[..., 0].mean() > a[..., 0].mean(), "the clock did not move the picture in a second"
+            display.key(window, "p")
+            wait_for("the clock to pause", lambda: "clock paused at" in err_path.read_text(), 120.0)
+            c = shot()
+            a_second()
+            d = shot()
+            assert np.array_equal(c, d), "paused, the picture still changed"
+        finally:
+            if proc.poll() is None and window is not None:
+                try:
+                    display.key(window, "Escape")
+                except WindowGone:
+                    pass  # Escape closed it before the key-up: what Escape is for
+            try:
+                proc.wait(timeout=60)
+            finally:
+                if proc.poll() is None:
+                    proc.kill()
