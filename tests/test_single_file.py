@@ -369,3 +369,26 @@ def test_a_glslviewer_vertex_and_fragment_pair_is_translated(tmp_path: Path, cap
     pixels = _render([str(frag), str(vert), "--size", "64x64", "--texture", str(tmp_path / "tex.png")],
                      tmp_path / "gv.png")
     assert tuple(pixels[32, 32]) == (4, 4, 255)  # the sphere's front faces the camera: normal z > 0.5
+
+
+@gpu
+def test_a_folder_of_faces_is_a_cube_map_channel(tmp_path: Path):
+    from shaderlab.assets import load_cube_faces
+    from shaderlab.scene import load_scene
+
+    sky = load_scene("default").textures["sky"].cube_folder
+    faces = load_cube_faces(sky)
+    toy = _write(tmp_path, "cube.frag", """\
+        void mainImage(out vec4 o, in vec2 p)
+        {
+            // Left half: the +X face's centre, right half: iChannelResolution[0].x / 1024.
+            o = p.x < 1.0 ? textureLod(iChannel0, vec3(1.0, 0.0, 0.0), 0.0)
+                          : vec4(iChannelResolution[0].x / 1024.0, 0.0, 0.0, 1.0);
+        }
+    """)
+    pixels = _render([str(toy), "--size", "2x1", "--texture", f"iChannel0={sky}"], tmp_path / "c.png")
+    face = faces.faces[0].pixels  # +X, first row at t = 0
+    h, w = face.shape[:2]
+    centre = face[h // 2 - 1:h // 2 + 1, w // 2 - 1:w // 2 + 1, :3].astype(float).mean(axis=(0, 1))
+    assert np.abs(pixels[0, 0].astype(float) - centre).max() <= 3, (pixels[0, 0], centre)
+    assert abs(int(pixels[0, 1, 0]) - round(faces.size / 1024 * 255)) <= 1

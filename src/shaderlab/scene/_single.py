@@ -22,7 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from shaderlab.assets import load_image
+from shaderlab.assets import load_cube_faces, load_image
 from shaderlab.errors import AssetError, SceneError, ShaderError
 from shaderlab.scene._loader import load_scene
 from shaderlab.scene._model import Material, Node, ProgramSpec, Scene, ShapeSpec, TextureSpec
@@ -134,7 +134,12 @@ def _shape(shape: str | None) -> ShapeSpec:
 
 def _texture_spec(name: str, path: Path) -> tuple[TextureSpec, tuple[float, float, float]]:
     if os.path.isdir(path):
-        return TextureSpec(f"texture:{name}", "cube", cube_folder=path.resolve()), (0.0, 0.0, 0.0)
+        try:
+            faces = load_cube_faces(path)
+        except AssetError as exc:
+            raise SceneError(f"--texture {name}={path}: {exc}") from None
+        size = float(faces.size)
+        return TextureSpec(f"texture:{name}", "cube", cube_folder=path.resolve()), (size, size, 1.0)
     try:
         image = load_image(path)
     except AssetError as exc:
@@ -197,6 +202,9 @@ def single_file_scene(
         node.textures[sampler] = spec.name
         if sampler.startswith("iChannel") and sampler[8:].isdigit() and int(sampler[8:]) < 4:
             resolutions[int(sampler[8:])] = size
+            if spec.kind == "cube" and found.style == "shadertoy":  # the prelude declares it samplerCube
+                program = replace(program, defines=(*program.defines, (f"SHADERLAB_CUBE_CHANNEL{sampler[8:]}", "1")))
+                scene.programs[name] = program
         if found.uniforms.get(f"{sampler}Resolution") == "vec2":  # glslViewer's u_tex0Resolution
             node.uniforms[f"{sampler}Resolution"] = size[:2]
     if found.style == "shadertoy":
