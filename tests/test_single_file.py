@@ -392,3 +392,16 @@ def test_a_folder_of_faces_is_a_cube_map_channel(tmp_path: Path):
     centre = face[h // 2 - 1:h // 2 + 1, w // 2 - 1:w // 2 + 1, :3].astype(float).mean(axis=(0, 1))
     assert np.abs(pixels[0, 0].astype(float) - centre).max() <= 3, (pixels[0, 0], centre)
     assert abs(int(pixels[0, 1, 0]) - round(faces.size / 1024 * 255)) <= 1
+
+
+@gpu
+@pytest.mark.skipif(__import__("shaderlab.shaders", fromlist=["find_glslang"]).find_glslang() is None,
+                    reason="glslangValidator is not installed (pip install 'shaderlab[strict]')")
+def test_wrapped_and_translated_files_pass_the_reference_compiler_at_their_lines(tmp_path: Path, capsys):
+    toy = _write(tmp_path, "toy.frag", SHADERTOY)
+    book = _write(tmp_path, "book.frag", BOOK)
+    assert main(["check", "--strict", str(toy), str(book)]) == 0
+    assert "checked 2 programs: 0 errors, 0 warnings" in capsys.readouterr().out
+    bad = _write(tmp_path, "bad.frag", BOOK.replace("gl_FragColor = vec4(st.x,", "gl_FragColor = vec4(st.x, nope,"))
+    assert main(["check", "--strict", str(bad)]) == 1
+    assert f"{bad}:12: error: glslang: 'nope' : undeclared identifier" in capsys.readouterr().out
