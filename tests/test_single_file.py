@@ -141,6 +141,12 @@ def test_shadertoy_gradient_and_clock_at_a_time(tmp_path: Path):
 
 
 @gpu
+def test_shadertoy_channel_times_follow_the_clock(tmp_path: Path):
+    toy = _write(tmp_path, "ct.frag", "void mainImage(out vec4 o, in vec2 p) { o = vec4(iChannelTime[2] / 4.0, 0.0, 0.0, 1.0); }\n")
+    assert tuple(_render([str(toy), "--size", "2x2", "--at", "3"], tmp_path / "ct.png")[0, 0]) == (191, 0, 0)
+
+
+@gpu
 def test_book_of_shaders_file_is_translated_and_drawn_full_screen(tmp_path: Path):
     book = _write(tmp_path, "book.frag", BOOK)
     pixels = _render([str(book), "--size", "48x40", "--at", "0.5"], tmp_path / "book.png")

@@ -7,7 +7,8 @@ uniform float iTime;                // seconds
 uniform float iTimeDelta;           // seconds since the previous frame
 uniform float iFrameRate;           // frames per second
 uniform int iFrame;                 // frame number
-uniform float iChannelTime[4];      // seconds each channel has played (the clock)
+// Seconds each channel has played: images play for as long as the clock has run.
+#define iChannelTime float[4](iTime, iTime, iTime, iTime)
 uniform vec3 iChannelResolution[4]; // each channel's size in pixels
 uniform vec4 iMouse;                // xy: pointer while a button is down; zw: click (negative once released)
 uniform vec4 iDate;                 // year, month (0-11), day, seconds since midnight
