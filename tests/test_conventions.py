@@ -512,3 +512,24 @@ def test_learnopengl_multiple_lights_take_the_scene_light_and_a_camera_flashligh
     pixels, warnings = _render(_scene(tmp_path, "m.vert", "m.frag"))
     assert warnings == []
     assert tuple(pixels[SIZE[1] // 2, SIZE[0] // 2]) == (0, 0, 128)  # the camera looks down -z
+
+
+def test_an_array_longer_than_the_driver_kept_but_as_declared_loads(tmp_path: Path, ctx) -> None:
+    """The driver keeps only the elements a shader reads (lights[0..2] of 8): a scene giving all 8
+    still works; 9 are an error naming the uniform."""
+    from shaderlab.errors import UniformError
+
+    _write(tmp_path, "a.vert", FAMILIES["learnopengl"][0])
+    _write(tmp_path, "a.frag", """
+        #version 330 core
+        uniform vec3 lights[8];
+        out vec4 c;
+        void main() { c = vec4(lights[0] + lights[2], 1.0); }
+        """)
+    rows = [[0.0, 0.0, 0.0]] * 8
+    rows[0], rows[2] = [0.4, 0.0, 0.0], [0.0, 0.2, 0.6]
+    pixels, warnings = _render(_scene(tmp_path, "a.vert", "a.frag", f"uniforms = {{ lights = {rows} }}"))
+    assert warnings == []
+    assert tuple(pixels[SIZE[1] // 2, SIZE[0] // 2]) == (102, 51, 153)
+    with pytest.raises(UniformError, match="lights"):
+        _render(_scene(tmp_path, "a.vert", "a.frag", f"uniforms = {{ lights = {rows + [[0.0, 0.0, 0.0]]} }}"))

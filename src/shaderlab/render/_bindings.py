@@ -9,6 +9,8 @@ values and writes bytes.
 
 from __future__ import annotations
 
+import math
+import re
 from dataclasses import dataclass, field
 
 import moderngl
@@ -45,6 +47,9 @@ class ProgramBindings:
     aliases: dict[str, str] = field(default_factory=dict)  # sampler -> the texture role it also takes
     blocks: list[BlockBinding] = field(default_factory=list)
     problems: list[str] = field(default_factory=list)  # blocks that could not be laid out
+    # Uniform arrays as declared (name -> elements): the driver keeps only the elements a shader
+    # uses, so a scene may give more than the active uniform has.
+    declared_lengths: dict[str, int] = field(default_factory=dict)
 
     @property
     def node_semantics(self) -> frozenset[str]:
@@ -75,6 +80,11 @@ def bind_program(ctx: moderngl.Context, prog: Program) -> ProgramBindings:
         scope = SEMANTICS[row.semantic].scope
         (out.frame if scope == "frame" else out.node).append((info, row.semantic))
     _bind_blocks(ctx, prog, out)
+    for source in prog.sources or ():
+        for d in declarations(source).named("uniform"):
+            sizes = re.findall(r"\[(\d+)\]", d.type)
+            if sizes:
+                out.declared_lengths.setdefault(d.name, math.prod(int(n) for n in sizes))
     return out
 
 

@@ -438,7 +438,7 @@ class Renderer(Releasable):
             if info is None or info.is_sampler:
                 return
             try:
-                data = _packed(info, value, node, prog, where)
+                data = _packed(info, _active_part(info, value, b.declared_lengths.get(name)), node, prog, where)
                 # A uniform array given fewer elements than it has (pack_uniform allows that):
                 # moderngl writes whole arrays only, so the rest are zeros. (element_size is
                 # missing from moderngl's type stubs.)
@@ -600,6 +600,22 @@ def _without_translation(frame: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     view = frame["view"].copy()
     view[:3, 3] = 0.0
     return {**frame, "view": view, "view_projection": frame["projection"] @ view}
+
+
+def _active_part(info: UniformInfo, value: Any, declared: int | None) -> Any:
+    """The elements of an array value the driver kept: it drops a uniform array's unused tail (and
+    reports ``vec3 lights[8]`` read up to lights[2] as 3 long), so a value that fits the declared
+    length is cut to the active one. A value longer than declared is left for pack_uniform to refuse."""
+    if declared is None or declared <= info.array_length:
+        return value
+    arr = np.asarray(value)
+    per = info.components
+    if arr.ndim == 1 and per * info.array_length < arr.size <= per * declared:
+        return arr[: per * info.array_length]
+    if arr.ndim >= 2 and info.array_length < arr.shape[0] <= declared and (
+            arr.ndim == 3 or arr[0].size == per):
+        return arr[: info.array_length]
+    return value
 
 
 def _material_key(node: Node) -> tuple[Any, ...]:
