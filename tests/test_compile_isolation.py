@@ -36,9 +36,14 @@ def test_a_shader_that_crashes_the_driver_is_an_error_and_the_last_good_program_
     assert str(error).startswith(f"program 'a' failed to compile: the driver crashed (signal 11) compiling {vert} "
                                  f"and {frag}; the last good program stays")
     assert prog.gl is good and prog.generation == 1
+    crashing = frag.read_text()
     frag.write_text(FRAG.replace("vec4(u)", "vec4(u * 2.0)"))  # the next save works: a fresh worker
     assert prog.reload() is None and prog.generation == 2
     prog.release()
+    frag.write_text(crashing)  # with no good program yet (a one-shot render), none is promised
+    first = Program(ctx, vert, frag, strict=False)
+    assert not first.ok and str(first.error).startswith(
+        f"program 'a' failed to compile: the driver crashed (signal 11) compiling {vert} and {frag}. Something")
 
 
 def test_a_worker_over_its_time_limit_is_killed_and_replaced() -> None:

@@ -243,8 +243,9 @@ class Program(Releasable):
         outcome = isolated_build_logs(stages)  # a driver crash or hang ends the worker, not us
         if isinstance(outcome, WorkerFailure):
             files = f"{vs.files[0]} and {fs.files[0]}"
-            message = (f"the driver {outcome.describe()} compiling {files}; the last good program stays. Something in "
-                       "them is too much for it (a very long expression, a huge array, deep nesting): simplify it")
+            kept = "; the last good program stays" if self._gl is not None else ""
+            message = (f"the driver {outcome.describe()} compiling {files}{kept}. Something in them is too much "
+                       "for it (a very long expression, a huge array, deep nesting): simplify it")
             d = Diagnostic("error", message, vs.files[0], None, None, 0, message, None)
             raise ShaderError(f"program '{self.name}' failed to compile: {message}", [d])
         # Where the worker cannot tell, the same GL calls here: a failure then costs no GL objects
