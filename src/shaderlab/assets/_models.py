@@ -189,10 +189,8 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
         indices.append(f + offset)
         offset += len(p)
 
-    pos = np.concatenate(positions)
-    nrm = np.concatenate(normals)
-    tex = np.concatenate(texcoords)
-    idx = np.concatenate(indices)
+    # One part (most files): its arrays as they are, not copies of them.
+    pos, nrm, tex, idx = (_joined(positions), _joined(normals), _joined(texcoords), _joined(indices))
     if not (np.isfinite(pos).all() and np.isfinite(tex).all()):
         raise AssetError(f"model {path}: vertex positions or texture coordinates hold NaN or infinite values")
     if np.abs(pos).max(initial=0.0) > 3.4028234663852886e38 or np.abs(tex).max(initial=0.0) > 3.4028234663852886e38:
@@ -288,6 +286,10 @@ def _gltf_missing_images(path: Path) -> list[ModelTexture]:
 
 
 _IDENTITY = np.eye(4)
+
+
+def _joined(arrays: list[np.ndarray]) -> np.ndarray:
+    return arrays[0] if len(arrays) == 1 else np.concatenate(arrays)
 
 
 def _file_normals(geom: Any) -> np.ndarray | None:
