@@ -66,7 +66,7 @@ def generate_tangents(
         raise GeometryError(f"indices must be (M, 3) integers, got {idx.shape} {idx.dtype}")
     if idx.size and (int(idx.min()) < 0 or int(idx.max()) >= p.shape[0]):
         raise GeometryError(f"indices must lie in 0..{p.shape[0] - 1}, got {int(idx.min())}..{int(idx.max())}")
-    idx = idx.astype(np.intp)
+    idx = idx.astype(np.intp, copy=False)  # the caller's array, when it is one already
 
     t_sum, b_sum, weight_sum = _angle_weighted_sums(p, uv, idx)
 
