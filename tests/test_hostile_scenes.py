@@ -123,6 +123,7 @@ def test_well_formed_obj_indices_still_load(tmp_path: Path) -> None:
     assert load_model(tmp_path / "ok.obj").mesh.indices.size == 6
 
 
+@pytest.mark.gpu
 def test_a_gltf_texture_file_that_is_missing_is_an_error_unless_the_scene_binds_one(tmp_path: Path, capsys) -> None:
     _gltf(tmp_path / "m", [0, 1, 2], image="skin%20tone.png")
     path = scene(tmp_path / "m", 'shape = { type = "model", file = "m.gltf" }')
