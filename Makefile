@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT := shaderlab-out
 
-.PHONY: fuzz setup run render test stress lowest lint package-check bench references assets readme-image clean
+.PHONY: fuzz setup run render test test-nogpu stress lowest lint package-check bench references assets readme-image clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -28,6 +28,11 @@ render: run
 
 test: setup
 	$(PY) -m pytest -q
+
+# The tests not marked gpu, with EGL hidden (glvnd finds no vendor): each must pass with no OpenGL
+# context at all, so `-m "not gpu"` stays a real subset (a test that renders but is unmarked fails).
+test-nogpu: setup
+	__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json SHADERLAB_REQUIRE_GPU= $(PY) -m pytest -q -m "not gpu"
 
 # The window tests, RUNS times in a row, while one CPU hog per core keeps the machine busy.
 RUNS ?= 5
