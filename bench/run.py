@@ -4,7 +4,9 @@
 
 Cases, measured in one run on the same headless context:
 - the default scene at 1280 x 720 (fill-bound: the GPU's share dominates);
-- a 1000-node scene at 64 x 64 (Python's per-draw cost dominates);
+- a 1000-node scene at 64 x 64, each node its own material (Python's per-draw cost dominates);
+- the same grid with one material and the built-in ``diffuse`` program: the renderer batches it
+  into one instanced draw, against the plain loop's one draw per node ("draws" shows before->after);
 - sphere generation at 1000 x 1000 (pure numpy).
 
 The plain loop compiles the same shader text with ``ctx.program``, uploads the same meshes, and
@@ -120,16 +122,19 @@ class PlainLoop:
             vao.render()
 
 
-def grid_scene(count: int = 1000) -> Scene:
-    """``count`` small Phong spheres on a grid facing the camera, each its own material."""
+def grid_scene(count: int = 1000, program: str = "phong", shared_material: bool = False,
+               shape: ShapeSpec | None = None) -> Scene:
+    """``count`` small spheres (or ``shape``) on a grid facing the camera, each its own material (or
+    one for all, so that the renderer batches them)."""
     side = int(np.ceil(np.sqrt(count)))
     nodes = []
     rng = np.random.default_rng(7)
     for i in range(count):
         x, y = i % side - (side - 1) / 2, i // side - (side - 1) / 2
-        colour = tuple(float(c) for c in rng.uniform(0.2, 0.9, 3))
-        nodes.append(Node(name=f"n{i}", program="phong", translate=(x * 0.5, y * 0.5, 0.0),
-                          shape=ShapeSpec("sphere", (("radius", 0.2), ("longitude_splits", 12), ("latitude_splits", 6))),
+        colour = (0.6, 0.3, 0.2) if shared_material else tuple(float(c) for c in rng.uniform(0.2, 0.9, 3))
+        nodes.append(Node(name=f"n{i}", program=program, translate=(x * 0.5, y * 0.5, 0.0),
+                          shape=shape or ShapeSpec("sphere", (("radius", 0.2), ("longitude_splits", 12),
+                                                              ("latitude_splits", 6))),
                           material=Material(diffuse=colour)))
     scene = Scene(name=f"grid{count}", nodes=nodes)
     scene.camera.position = (0.0, 0.0, side * 0.6)
@@ -168,12 +173,16 @@ def compare(ctx: moderngl.Context, scene: Scene, frames: int, rounds: int = 20) 
         ours += time_frames(ours_draw, ctx, per_round)
         base += time_frames(plain_draw, ctx, per_round)
     stats = renderer.draw(fbo)
+    unbatched = Renderer(ctx, scene, batching=False)
+    calls_one_each = unbatched.draw(fbo).draw_calls
+    unbatched.release()
     target.release()
     renderer.release()
     med_ours, med_base = statistics.median(ours), statistics.median(base)
     return {
         "size": list(scene.render.size),
         "draw_calls": stats.draw_calls,
+        "draw_calls_unbatched": calls_one_each,
         "frames": len(ours),
         "shaderlab_ms": {"median": round(med_ours, 3), "p95": round(float(np.percentile(ours, 95)), 3)},
         "moderngl_ms": {"median": round(med_base, 3), "p95": round(float(np.percentile(base, 95)), 3)},
@@ -201,13 +210,23 @@ def main(argv: list[str] | None = None) -> int:
     results = {"device": describe_context(ctx), "cases": {}}
     results["cases"]["default_1280x720"] = compare(ctx, load_scene("default"), max(20, args.frames // 4))
     results["cases"]["grid1000_64x64"] = compare(ctx, grid_scene(1000), args.frames)
+    # Batching saves per-draw cost, not vertex work: llvmpipe's vertex and raster work for 1000
+    # spheres (156 triangles each) is the same in one call or a thousand, so the case where draws
+    # dominate is a grid of tiles (2 triangles each); the spheres are shown too.
+    tile = ShapeSpec("quad", (("width", 0.4), ("height", 0.4)))
+    results["cases"]["diffuse_tiles1000_64x64"] = compare(
+        ctx, grid_scene(1000, "diffuse", shared_material=True, shape=tile), args.frames)
+    results["cases"]["diffuse_grid1000_64x64"] = compare(ctx, grid_scene(1000, "diffuse", shared_material=True),
+                                                         args.frames)
     results["sphere_1000x1000"] = sphere_generation()
-    targets = {"default_1280x720": 1.05, "grid1000_64x64": 1.3}
+    targets = {"default_1280x720": 1.05, "grid1000_64x64": 1.3, "diffuse_tiles1000_64x64": 0.8,
+               "diffuse_grid1000_64x64": 1.0}
 
     print(f"device: {results['device']}")
-    print(f"{'case':<20} {'draws':>6} {'shaderlab ms':>13} {'moderngl ms':>12} {'ratio':>6} {'target':>7}")
+    print(f"{'case':<24} {'draws':>11} {'shaderlab ms':>13} {'moderngl ms':>12} {'ratio':>6} {'target':>7}")
     for name, case in results["cases"].items():
-        print(f"{name:<20} {case['draw_calls']:>6} {case['shaderlab_ms']['median']:>13.3f} "
+        draws = f"{case['draw_calls_unbatched']}->{case['draw_calls']}"  # one per node -> batched
+        print(f"{name:<24} {draws:>11} {case['shaderlab_ms']['median']:>13.3f} "
               f"{case['moderngl_ms']['median']:>12.3f} {case['ratio']:>6.3f} {'<= ' + str(targets[name]):>7}"
               + ("" if case["max_pixel_difference"] <= 1 else f"  (pictures differ by {case['max_pixel_difference']})"))
     sg = results["sphere_1000x1000"]

@@ -19,9 +19,10 @@ def test_renderer_benchmark_runs_and_draws_what_the_baseline_draws(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     result = json.loads(out.read_text())
-    for name, draws in (("default_1280x720", 2), ("grid1000_64x64", 1000)):
+    for name, draws, unbatched in (("default_1280x720", 2, 2), ("grid1000_64x64", 1000, 1000),
+                                   ("diffuse_tiles1000_64x64", 1, 1000), ("diffuse_grid1000_64x64", 1, 1000)):
         case = result["cases"][name]
-        assert case["draw_calls"] == draws
+        assert (case["draw_calls"], case["draw_calls_unbatched"]) == (draws, unbatched)
         # The plain moderngl loop must draw the same picture, or the ratio means nothing.
         assert case["max_pixel_difference"] <= 1
         assert case["shaderlab_ms"]["median"] > 0 and case["moderngl_ms"]["median"] > 0

@@ -125,13 +125,14 @@ def test_shared_shapes_upload_one_mesh(ctx):
     nodes = [_ball(f"b{i}", translate=(i * 0.7 - 1.0, 0.0, 0.0)) for i in range(4)]
     scene = one_node_scene(nodes[0], SIZE)
     scene.nodes = nodes
-    renderer = Renderer(ctx, scene)
-    assert len(renderer.meshes) == 1
-    target = Offscreen(ctx, SIZE)
-    stats = renderer.draw(target.framebuffer)
-    assert stats.draw_calls == 4 and stats.triangles == 4 * renderer.meshes[nodes[0].shape].triangle_count
-    target.release()
-    renderer.release()
+    for batching, calls in ((False, 4), (True, 1)):  # batched, the four alike nodes are one instanced call
+        renderer = Renderer(ctx, scene, batching=batching)
+        assert len(renderer.meshes) == 1
+        target = Offscreen(ctx, SIZE)
+        stats = renderer.draw(target.framebuffer)
+        assert stats.draw_calls == calls and stats.triangles == 4 * renderer.meshes[nodes[0].shape].triangle_count
+        target.release()
+        renderer.release()
 
 
 def test_zero_size_framebuffer_is_not_an_error(ctx):

@@ -44,6 +44,17 @@ class GpuMesh(Releasable):
         self._vaos[key] = (program.generation, vao)
         return vao
 
+    def instanced_array(self, program: Program, instances: moderngl.Buffer,
+                        attributes: tuple[str, str]) -> moderngl.VertexArray:
+        """A vertex array of this mesh for ``program`` that also reads two mat4 inputs per instance
+        (``attributes``, inactive ones skipped) from ``instances``: 128 bytes an instance."""
+        content: list[tuple[moderngl.Buffer, str, *tuple[str, ...]]] = [
+            (self.buffers[slot], "3f", name) for name, slot in program.attribute_slots.items()]
+        active = [name in program.gl for name in attributes]
+        fmt = " ".join("16f" if on else "64x" for on in active) + "/i"
+        content.append((instances, fmt, *(name for name, on in zip(attributes, active) if on)))
+        return self.ctx.vertex_array(program.gl, content, index_buffer=self.index_buffer, index_element_size=4)
+
     def release(self) -> None:
         for _, vao in self._vaos.values():
             vao.release()

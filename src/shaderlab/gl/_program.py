@@ -338,7 +338,8 @@ class Program(Releasable):
         self.unfed_inputs = []
         for name in glprog:
             member = glprog[name]
-            if not isinstance(member, moderngl.Attribute) or name.startswith("gl_"):
+            # shaderlab_instance_*: per-instance matrices of a batched built-in, fed by the renderer.
+            if not isinstance(member, moderngl.Attribute) or name.startswith(("gl_", "shaderlab_instance_")):
                 continue
             # A name that says what it is wins over its location: tutorials number their inputs
             # their own way (LearnOpenGL's aTexCoords is location 2 in one chapter, 1 in another).

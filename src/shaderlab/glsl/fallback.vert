@@ -7,8 +7,7 @@ layout (location = 2) in vec3 texcoord;
 layout (location = 3) in vec3 tangent;
 layout (location = 4) in vec3 binormal;
 
-uniform mat4 vertex_model_to_world;
-uniform mat4 normal_model_to_world;
+#include "shaderlab/model_to_world.glsl"  // vertex_model_to_world, normal_model_to_world
 uniform mat4 vertex_world_to_clip;
 
 out VS_OUT {

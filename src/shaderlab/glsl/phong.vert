@@ -5,8 +5,7 @@ layout (location = 0) in vec3 vertex;
 layout (location = 1) in vec3 normal;
 layout (location = 2) in vec3 texcoord;
 
-uniform mat4 vertex_model_to_world;
-uniform mat4 normal_model_to_world;
+#include "shaderlab/model_to_world.glsl"  // vertex_model_to_world, normal_model_to_world
 uniform mat4 vertex_world_to_clip;
 
 out VS_OUT {

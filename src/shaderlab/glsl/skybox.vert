@@ -4,7 +4,7 @@
 
 layout (location = 0) in vec3 vertex;
 
-uniform mat4 vertex_model_to_world;
+#include "shaderlab/model_to_world.glsl"  // vertex_model_to_world, normal_model_to_world
 uniform mat4 vertex_world_to_clip;
 
 out vec3 direction;

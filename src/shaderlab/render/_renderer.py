@@ -29,6 +29,7 @@ from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError,
 from shaderlab.gl import GpuMesh, Program, UniformInfo, cube_map, pack_uniform, texture_2d, upload
 from shaderlab.gl._lifetime import Releasable
 from shaderlab.math import compose
+from shaderlab.render._batching import INSTANCE_ATTRIBUTES, Batch, alike, instance_bytes
 from shaderlab.render._bindings import (
     BlockBinding,
     ProgramBindings,
@@ -71,6 +72,29 @@ class _NodeState:
     frame_overrides: frozenset[str] = frozenset()
     # Per uniform block: its node-scope bytes, then the members the node's uniforms set.
     blocks: dict[str, tuple[bytes, list[tuple[int, bytes]], frozenset[int]]] = field(default_factory=dict)
+    instance_bytes: bytes = b""  # model and normal matrices for an instanced draw
+    instance_version: int = -1
+
+
+@dataclass
+class _Run:
+    """One ``draw``'s state shared by its nodes: the frame's values and the GL state set so far."""
+
+    framebuffer: moderngl.Framebuffer
+    frame: dict[str, np.ndarray]
+    mode: int
+    diagnose: bool
+    samples: list[tuple[Node, int]] | None
+    stats: FrameStats
+    restore: dict[int, dict[str, tuple[moderngl.Uniform, bytes]]] = field(default_factory=dict)
+    overridden: dict[int, frozenset[str]] = field(default_factory=dict)
+    fixed_frame: dict[str, np.ndarray] | None = None  # the frame seen from a view without translation
+    queried: list[tuple[Node, str]] = field(default_factory=list)  # (node, program) per query, in draw order
+    batches: set[Any] = field(default_factory=set)  # the keys of the runs drawn batched
+    cull: str | None = None
+    blend: str = "none"
+    depth_write: bool = True
+    bound: dict[int, Any] = field(default_factory=dict)  # texture unit -> what this frame bound there
 
 
 class Renderer(Releasable):
@@ -83,6 +107,7 @@ class Renderer(Releasable):
     ``strict=False`` is the live viewer's mode: a program whose first compile fails draws its nodes
     with the built-in ``fallback`` program until it compiles, and a node uniform that does not fit
     its program's type is skipped; each such problem goes to ``report`` once instead of raising.
+    ``batching=False`` draws every node with a call of its own (the batched picture is the same).
     """
 
     def __init__(
@@ -92,10 +117,12 @@ class Renderer(Releasable):
         *,
         strict: bool = True,
         report: Callable[[str], None] | None = None,
+        batching: bool = True,
     ) -> None:
         self.ctx = ctx
         self.scene = scene
         self.strict = strict
+        self.batching = batching
         self._report = report or (lambda message: log.warning("%s", message))
         self._reported: set[str] = set()
         self._blanks: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
@@ -104,7 +131,13 @@ class Renderer(Releasable):
         self.meshes: dict[ShapeSpec, GpuMesh] = {}
         self._states: dict[int, _NodeState] = {}
         self._bindings: dict[int, ProgramBindings] = {}
-        self._query: moderngl.Query | None = None
+        self._queries: list[moderngl.Query] = []
+        self._frame_key: Any = None
+        self._frame: dict[str, np.ndarray] = {}
+        self._builtin_names = frozenset(builtin_programs())
+        self._variants: dict[str, Program] = {}  # built-in program -> its instanced variant
+        self._unbatchable: set[str] = set()
+        self._batches: dict[Any, Batch] = {}
         for node in scene.all_nodes():
             self._prepare(node)
 
@@ -214,6 +247,12 @@ class Renderer(Releasable):
             tex.release()
         for prog in self.programs.values():
             prog.release()
+        for variant in self._variants.values():
+            variant.release()
+        self._variants.clear()
+        for batch in self._batches.values():
+            batch.release()
+        self._batches.clear()
         for bindings in self._bindings.values():
             bindings.release()
         self._bindings.clear()
@@ -259,112 +298,217 @@ class Renderer(Releasable):
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.depth_func = "<="
 
-        frame = frame_values(cam, scene.light, (width, height), inputs or FrameInputs())
-        restore: dict[int, dict[str, tuple[moderngl.Uniform, bytes]]] = {}  # program -> its frame writes
-        overridden: dict[int, frozenset[str]] = {}
-        fixed_frame: dict[str, np.ndarray] | None = None  # the frame seen from a view without translation
-        silent: list[tuple[Node, str]] = []  # (node, program) that drew no samples
-
-        cull: str | None = None
-        blend = "none"
-        depth_write = True
-        bound: dict[int, Any] = {}  # texture unit -> what this frame bound there
+        inputs = inputs or FrameInputs()
+        light = scene.light
+        # The frame's values are computed again only when the camera, light, size or clock change.
+        frame_key = (cam.position, cam.target, cam.up, cam.fov_y, cam.near, cam.far, light.position, light.colour,
+                     light.ambient, light.diffuse, light.specular, light.direction, light.constant, light.linear,
+                     light.quadratic, width, height, inputs)
+        if frame_key != self._frame_key:
+            self._frame = frame_values(cam, light, (width, height), inputs)
+            self._frame_key = frame_key
+        run = _Run(framebuffer, self._frame, mode, diagnose, samples, stats)
+        # Runs of consecutive nodes that share everything but their transforms are drawn as one
+        # instanced call (built-in programs only): never across another node, so the picture is
+        # the same as one draw per node. Diagnosis and the inspector count samples per node.
+        batching = self.batching and not diagnose and samples is None and mode == moderngl.TRIANGLES
+        pending: list[tuple[Node, _NodeState]] = []
+        leader: Node | None = None
+        chosen: dict[str, tuple[Program, bool]] = {}  # program name -> (what draws it, batchable)
         for node, state in self._ordered(cam):
-            prog = self.programs.get(node.program) or self.program(node.program)
-            if not prog.ok:  # never compiled (non-strict only): show the silhouette meanwhile
-                prog = self.program("fallback")
-            b = self.bindings(prog)
-            key = id(prog)
-            writes = restore.get(key)
-            if writes is None:
-                writes = restore[key] = self._frame_writes(b, frame)
-                for member, data in writes.values():
-                    member.write(data)
-                overridden[key] = frozenset()
-                if diagnose:
-                    self._diagnose_program(prog, b)
-            draw_key = (prog.generation, prog.name, node.shape, _material_key(node),
-                        tuple(node.uniforms.items()), tuple(node.textures.items()), state.version)
-            if draw_key != state.draw_key and self.strict and b.wrong_type:
-                self._refuse_wrong_types(prog)
-            if draw_key != state.draw_key:
-                self._pack(node, state, prog, b)
-                state.draw_key = draw_key
-            # Frame uniforms an earlier node of this program set from its own uniforms (or from
-            # a view without translation) come back; this node's own take their place.
-            node_frame = frame
-            own = state.frame_overrides
-            if not node.view_translation:
-                if fixed_frame is None:
-                    fixed_frame = _without_translation(frame)
-                node_frame = fixed_frame
-                fixed = self._frame_writes(b, fixed_frame, only=_VIEW_SEMANTICS, skip=own)
-                own = own | frozenset(fixed)
-            if overridden[key] or own:
-                for name in overridden[key] - own:
-                    member, data = writes[name]
-                    member.write(data)
-                if not node.view_translation:
-                    for member, data in fixed.values():
-                        member.write(data)
-                overridden[key] = own
-            if node.cull != cull:
-                if node.cull == "none":
-                    ctx.disable(moderngl.CULL_FACE)
-                else:
-                    ctx.enable(moderngl.CULL_FACE)
-                    ctx.cull_face = "back" if node.cull == "back" else "front"
-                cull = node.cull
-            if node.blend != blend:
-                if node.blend == "none":
-                    ctx.disable(moderngl.BLEND)
-                else:
-                    ctx.enable(moderngl.BLEND)
-                    ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA) if node.blend == "alpha" \
-                        else (moderngl.SRC_ALPHA, moderngl.ONE)
-                blend = node.blend
-            if node.depth_write != depth_write:
-                framebuffer.depth_mask = node.depth_write
-                depth_write = node.depth_write
-            for tex, unit in state.textures:
-                if bound.get(unit) is not tex:  # nodes sharing textures skip the rebind
-                    tex.use(unit)
-                    bound[unit] = tex
-            for member, data in state.writes:
-                member.write(data)
-            if state.view_writes:
-                values = node_values(state.world, node_frame, frozenset(s for _, s in state.view_writes))
-                for info, semantic in state.view_writes:
-                    view_data = uniform_bytes(values[semantic], info)
-                    if view_data is not None:
-                        info.member.write(view_data)
-            for block in b.blocks:
-                self._write_block(block, state, node_frame)
-            assert state.vao is not None
-            if diagnose or samples is not None:
-                # One query, read after each draw: a one-off frame, so the wait costs nothing that matters.
-                if self._query is None:
-                    self._query = ctx.query(samples=True)
-                with self._query:
-                    state.vao.render(mode, instances=node.instances)
-                if diagnose and self._query.samples == 0:
-                    silent.append((node, prog.name))
-                if samples is not None:
-                    samples.append((node, self._query.samples))
-            else:
-                state.vao.render(mode, instances=node.instances)
-            stats.draw_calls += 1
-            stats.triangles += state.triangles * node.instances
+            found = chosen.get(node.program)
+            if found is None:
+                prog = self.programs.get(node.program) or self.program(node.program)
+                if not prog.ok:  # never compiled (non-strict only): show the silhouette meanwhile
+                    prog = self.program("fallback")
+                found = chosen[node.program] = (prog, batching and self._batchable(prog))
+            prog, batchable = found
+            if batchable and node.instances == 1:
+                if leader is not None and alike(node, leader):
+                    pending.append((node, state))
+                    continue
+                self._flush(run, pending)
+                pending, leader = [(node, state)], node
+                continue
+            self._flush(run, pending)
+            pending, leader = [], None
+            self._draw_node(run, node, state, prog)
+        self._flush(run, pending)
         ctx.disable(moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
         framebuffer.depth_mask = True
-        for node, prog_name in silent:
-            self.report_once(self._no_pixels(node, prog_name, cam, width / height))
+        for (node, prog_name), query in zip(run.queried, self._queries):
+            count = query.samples
+            if run.samples is not None:
+                run.samples.append((node, count))
+            if diagnose and count == 0:
+                self.report_once(self._no_pixels(node, prog_name, cam, width / height))
+        for key in [k for k in self._batches if k not in run.batches]:  # runs that are gone (an edit)
+            self._batches.pop(key).release()
         return stats
+
+    # -- one draw -----------------------------------------------------------------------------
+
+    def _use_program(self, run: _Run, prog: Program) -> tuple[ProgramBindings, dict[str, tuple[moderngl.Uniform, bytes]]]:
+        """``prog``'s bindings and frame writes, writing the frame uniforms on its first use this frame."""
+        b = self.bindings(prog)
+        key = id(prog)
+        writes = run.restore.get(key)
+        if writes is None:
+            writes = run.restore[key] = self._frame_writes(b, run.frame)
+            for member, data in writes.values():
+                member.write(data)
+            run.overridden[key] = frozenset()
+            if run.diagnose:
+                self._diagnose_program(prog, b)
+        return b, writes
+
+    def _setup_draw(self, run: _Run, node: Node, state: _NodeState, prog: Program) -> tuple[ProgramBindings, dict[str, np.ndarray]]:
+        """Everything but the draw call: uniforms, overrides, draw state, textures. Returns the
+        program's bindings and the frame this node sees."""
+        ctx = self.ctx
+        b, writes = self._use_program(run, prog)
+        key = id(prog)
+        draw_key = (prog.generation, prog.name, node.shape, _material_key(node),
+                    tuple(node.uniforms.items()), tuple(node.textures.items()), state.version)
+        if draw_key != state.draw_key and self.strict and b.wrong_type:
+            self._refuse_wrong_types(prog)
+        if draw_key != state.draw_key:
+            self._pack(node, state, prog, b)
+            state.draw_key = draw_key
+        # Frame uniforms an earlier node of this program set from its own uniforms (or from
+        # a view without translation) come back; this node's own take their place.
+        node_frame = run.frame
+        own = state.frame_overrides
+        fixed: dict[str, tuple[moderngl.Uniform, bytes]] = {}
+        if not node.view_translation:
+            if run.fixed_frame is None:
+                run.fixed_frame = _without_translation(run.frame)
+            node_frame = run.fixed_frame
+            fixed = self._frame_writes(b, node_frame, only=_VIEW_SEMANTICS, skip=own)
+            own = own | frozenset(fixed)
+        if run.overridden[key] or own:
+            for name in run.overridden[key] - own:
+                member, data = writes[name]
+                member.write(data)
+            for member, data in fixed.values():
+                member.write(data)
+            run.overridden[key] = own
+        if node.cull != run.cull:
+            if node.cull == "none":
+                ctx.disable(moderngl.CULL_FACE)
+            else:
+                ctx.enable(moderngl.CULL_FACE)
+                ctx.cull_face = "back" if node.cull == "back" else "front"
+            run.cull = node.cull
+        if node.blend != run.blend:
+            if node.blend == "none":
+                ctx.disable(moderngl.BLEND)
+            else:
+                ctx.enable(moderngl.BLEND)
+                ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA) if node.blend == "alpha" \
+                    else (moderngl.SRC_ALPHA, moderngl.ONE)
+            run.blend = node.blend
+        if node.depth_write != run.depth_write:
+            run.framebuffer.depth_mask = node.depth_write
+            run.depth_write = node.depth_write
+        for tex, unit in state.textures:
+            if run.bound.get(unit) is not tex:  # nodes sharing textures skip the rebind
+                tex.use(unit)
+                run.bound[unit] = tex
+        for member, data in state.writes:
+            member.write(data)
+        return b, node_frame
+
+    def _draw_node(self, run: _Run, node: Node, state: _NodeState, prog: Program) -> None:
+        b, node_frame = self._setup_draw(run, node, state, prog)
+        if state.view_writes:
+            values = node_values(state.world, node_frame, frozenset(s for _, s in state.view_writes))
+            for info, semantic in state.view_writes:
+                view_data = uniform_bytes(values[semantic], info)
+                if view_data is not None:
+                    info.member.write(view_data)
+        for block in b.blocks:
+            self._write_block(block, state, node_frame)
+        assert state.vao is not None
+        if run.diagnose or run.samples is not None:
+            # A query per draw from a pool (moderngl cannot release one), read after the frame so
+            # that no draw waits for the one before it.
+            if len(run.queried) == len(self._queries):
+                self._queries.append(self.ctx.query(samples=True))
+            query = self._queries[len(run.queried)]
+            with query:
+                state.vao.render(run.mode, instances=node.instances)
+            run.queried.append((node, prog.name))
+        else:
+            state.vao.render(run.mode, instances=node.instances)
+        run.stats.draw_calls += 1
+        run.stats.triangles += state.triangles * node.instances
+
+    # -- batches ------------------------------------------------------------------------------
+
+    def _batchable(self, prog: Program) -> bool:
+        """Whether nodes of ``prog`` may be batched: a built-in program whose instanced variant
+        works (user programs keep one draw per node; so do nodes with instances of their own)."""
+        name = prog.name
+        return name in self._builtin_names and name not in self._unbatchable and name not in self.scene.programs
+
+    @staticmethod
+    def _batch_key(node: Node, prog: Program) -> Any:
+        """What the nodes of one batch share (see :func:`_alike`), for finding its buffers again."""
+        return (prog.name, prog.generation, node.shape, _material_key(node), tuple(node.uniforms.items()),
+                tuple(node.textures.items()), node.cull, node.blend, node.depth_write, node.view_translation)
+
+    def _flush(self, run: _Run, items: list[tuple[Node, _NodeState]]) -> None:
+        if not items:
+            return
+        prog = self.programs.get(items[0][0].program) or self.program(items[0][0].program)
+        batched = self._instanced(prog) if len(items) > 1 else None
+        if batched is None:
+            for node, state in items:
+                self._draw_node(run, node, state, self.programs.get(node.program) or self.program(node.program))
+            return
+        leader, _ = items[0]
+        key = self._batch_key(leader, prog)
+        batch = self._batches.get(key)
+        if batch is None:
+            batch = self._batches[key] = Batch(_NodeState())
+        run.batches.add(key)
+        b, _ = self._setup_draw(run, leader, batch.state, batched)
+        data = b"".join(instance_bytes(state) for _, state in items)
+        mesh = self.mesh(leader.shape, leader.name)
+        batch.upload(self.ctx, mesh, batched, data)
+        assert batch.vao is not None
+        batch.vao.render(moderngl.TRIANGLES, instances=len(items))
+        run.stats.draw_calls += 1
+        run.stats.triangles += mesh.triangle_count * len(items)
+
+    def _instanced(self, prog: Program) -> Program | None:
+        """The instanced variant of built-in ``prog`` (``SHADERLAB_INSTANCED`` defined: matrices per
+        instance), compiled on first use; None where it does not compile or still reads the
+        matrices as uniforms (normal_mapping's fragment stage does)."""
+        variant = self._variants.get(prog.name)
+        if variant is None and prog.name not in self._unbatchable:
+            spec = self.program_specs()[prog.name]
+            try:
+                variant = Program(self.ctx, spec.vertex, spec.fragment, prog.name, strict=True,
+                                  include_dirs=spec.include_dirs,
+                                  defines={**dict(spec.defines), "SHADERLAB_INSTANCED": "1"})
+            except ShaderError as exc:
+                log.debug("program '%s' draws one node per call: its instanced variant fails: %s", prog.name, exc)
+                variant = None
+            if variant is None or INSTANCE_ATTRIBUTES[0] not in variant.gl or any(
+                    name in variant.uniforms for name in ("vertex_model_to_world", "normal_model_to_world")):
+                self._unbatchable.add(prog.name)
+                if variant is not None:
+                    variant.release()
+                return None
+            self._variants[prog.name] = variant
+        return variant
 
     def _ordered(self, camera: Camera) -> list[tuple[Node, _NodeState]]:
         """Visible nodes, opaque ones first in scene order, then blended ones farthest first."""
-        visible = list(self._visible(self.scene.nodes))
+        visible = self._visible(self.scene.nodes)
         if all(node.blend == "none" for node, _ in visible):
             return visible
         eye = np.asarray(camera.position, dtype=np.float64)
@@ -404,25 +548,33 @@ class Renderer(Releasable):
         block.buffer.write(bytes(data))
         block.buffer.bind_to_uniform_block(block.binding)
 
-    def _visible(self, nodes: Iterable[Node], parent: _NodeState | None = None) -> Iterable[tuple[Node, _NodeState]]:
+    def _visible(self, nodes: Iterable[Node], parent: _NodeState | None = None,
+                 out: list[tuple[Node, _NodeState]] | None = None) -> list[tuple[Node, _NodeState]]:
         """Visible nodes with their states, world matrices brought up to date, parents first."""
+        out = [] if out is None else out
+        states = self._states
+        parent_version = parent.version if parent is not None else 0
         for node in nodes:
             if not node.visible:
                 continue
-            state = self._states.get(id(node))
+            state = states.get(id(node))
             if state is None:
-                state = self._states[id(node)] = _NodeState()
-            key = (node.translate, node.rotate, node.scale)
-            parent_version = parent.version if parent is not None else 0
-            if key != state.transform_key or parent_version != state.parent_version:
+                state = states[id(node)] = _NodeState()
+            key = state.transform_key
+            # Identity first: a transform nobody touched is the same tuple as last frame.
+            if key is None or parent_version != state.parent_version or not (
+                    (node.translate is key[0] or node.translate == key[0])
+                    and (node.rotate is key[1] or node.rotate == key[1])
+                    and (node.scale is key[2] or node.scale == key[2])):
                 local = compose(node.translate, node.rotate, node.scale)
                 state.world = parent.world @ local if parent is not None else local
-                state.transform_key = key
+                state.transform_key = (node.translate, node.rotate, node.scale)
                 state.parent_version = parent_version
                 state.version += 1
-            yield node, state
+            out.append((node, state))
             if node.children:
-                yield from self._visible(node.children, state)
+                self._visible(node.children, state, out)
+        return out
 
     def _pack(self, node: Node, state: _NodeState, prog: Program, b: ProgramBindings) -> None:
         """Pack everything this node writes per draw, for the current program generation."""

@@ -1,0 +1,99 @@
+"""Runs of nodes that share mesh, program, textures, material and uniforms are drawn as one
+instanced call (built-in programs), and the picture is bit-identical to one draw per node."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from shaderlab.render import Offscreen, Renderer
+from shaderlab.scene import Material, Node, Scene, ShapeSpec, load_scene
+
+pytestmark = pytest.mark.gpu
+
+BALL = ShapeSpec("sphere", (("radius", 0.2), ("longitude_splits", 12), ("latitude_splits", 6)))
+
+
+def grid(program: str, count: int = 64, **node) -> Scene:
+    side = int(np.ceil(np.sqrt(count)))
+    nodes = [Node(name=f"n{i}", shape=BALL, program=program, material=Material(diffuse=(0.6, 0.3, 0.2)),
+                  translate=((i % side - side / 2) * 0.45, (i // side - side / 2) * 0.45, 0.1 * (i % 3)),
+                  rotate=(10.0 * i, 5.0 * i, 0.0), scale=(1.0, 1.0 + 0.05 * (i % 4), 1.0), **node)
+             for i in range(count)]
+    scene = Scene(name="grid", nodes=nodes)
+    scene.camera.position = (0.0, 0.0, side * 0.7)
+    scene.render.size = (96, 96)
+    return scene
+
+
+def draw(ctx, scene: Scene, *, batching: bool) -> tuple[np.ndarray, int]:
+    renderer = Renderer(ctx, scene, batching=batching)
+    target = Offscreen(ctx, scene.render.size)
+    try:
+        stats = renderer.draw(target.framebuffer)
+        return target.read(), stats.draw_calls
+    finally:
+        target.release()
+        renderer.release()
+
+
+@pytest.mark.parametrize("program", ["diffuse", "phong", "normal", "texcoord", "fallback", "skybox"])
+def test_a_batch_draws_the_same_picture_in_one_call(ctx, program: str) -> None:
+    scene = grid(program)
+    one_each, calls = draw(ctx, scene, batching=False)
+    batched, batched_calls = draw(ctx, scene, batching=True)
+    assert calls == 64 and batched_calls == 1
+    assert one_each.max() > 0
+    np.testing.assert_array_equal(batched, one_each)
+
+
+def test_only_consecutive_alike_nodes_batch(ctx) -> None:
+    scene = grid("diffuse", 12)
+    scene.nodes[4].material = Material(diffuse=(0.1, 0.9, 0.1))  # splits the run: 0-3, 4, 5-11
+    scene.nodes.append(Node(name="mine", shape=BALL, program="phong", instances=2))  # instances of its own
+    one_each, _ = draw(ctx, scene, batching=False)
+    batched, calls = draw(ctx, scene, batching=True)
+    assert calls == 4
+    np.testing.assert_array_equal(batched, one_each)
+
+
+def test_programs_that_read_the_matrices_per_fragment_are_not_batched(ctx) -> None:
+    """normal_mapping's fragment stage reads normal_model_to_world: one draw per node."""
+    scene = grid("normal_mapping", 9)
+    _, calls = draw(ctx, scene, batching=True)
+    assert calls == 9
+
+
+def test_user_programs_keep_one_draw_per_node(ctx, tmp_path) -> None:
+    from shaderlab.scene import builtin_programs
+
+    phong = builtin_programs()["phong"]
+    scene = grid("mine", 9)
+    scene.programs["mine"] = type(phong)("mine", phong.vertex, phong.fragment)
+    _, calls = draw(ctx, scene, batching=True)
+    assert calls == 9
+
+
+def test_moving_a_node_moves_it_in_the_batch(ctx) -> None:
+    scene = grid("diffuse", 16)
+    renderer = Renderer(ctx, scene)
+    target = Offscreen(ctx, scene.render.size)
+    try:
+        renderer.draw(target.framebuffer)
+        scene.nodes[5].translate = (5.0, 5.0, 0.0)  # off screen
+        renderer.draw(target.framebuffer)
+        moved = target.read()
+    finally:
+        target.release()
+        renderer.release()
+    expected, _ = draw(ctx, scene, batching=False)
+    np.testing.assert_array_equal(moved, expected)
+
+
+def test_shipped_scenes_look_the_same_batched(ctx) -> None:
+    for name in ("default", "shapes", "sphere"):
+        scene = load_scene(name)
+        scene.render.size = (96, 64)
+        a, _ = draw(ctx, scene, batching=False)
+        b, _ = draw(ctx, scene, batching=True)
+        np.testing.assert_array_equal(a, b)
