@@ -14,7 +14,7 @@ from shaderlab.errors import ShaderlabError, what_is
 if TYPE_CHECKING:
     from shaderlab.scene import Scene
 
-__all__ = ["DEFAULT_OUT_DIR", "add_common_flags", "add_scene_arguments", "check_png", "define_arg", "include_dir",
+__all__ = ["DEFAULT_OUT_DIR", "add_common_flags", "add_scene_arguments", "check_png", "define_arg", "include_dir", "levels",
            "load_scene_from_args", "positive_int", "shader_dir", "single_file_args", "size"]
 
 DEFAULT_OUT_DIR = Path("shaderlab-out")
@@ -31,6 +31,17 @@ def size(text: str) -> tuple[int, int]:
     if not (1 <= width <= 16384 and 1 <= height <= 16384):
         raise argparse.ArgumentTypeError(f"size must be between 1x1 and 16384x16384; got {text!r}")
     return width, height
+
+
+def levels(text: str) -> int:
+    """An argparse type: a whole number of levels of 255 (a pixel difference)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number of levels 0-255, got {text!r}") from None
+    if not 0 <= value <= 255:
+        raise argparse.ArgumentTypeError(f"must be between 0 and 255 levels, got {value}")
+    return value
 
 
 def positive_int(text: str) -> int:

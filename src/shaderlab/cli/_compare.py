@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.cli._common import add_common_flags
+from shaderlab.cli._common import add_common_flags, levels
 from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
@@ -43,7 +43,7 @@ _DEFAULT_MAX_DIFF_TEXT = "1"
 
 
 def add_tolerance_flags(parser: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
-    parser.add_argument("--max-diff", type=_levels, metavar="N",
+    parser.add_argument("--max-diff", type=levels, metavar="N",
                         help=f"largest allowed difference of any channel, 0-255 levels (default: "
                              f"{_DEFAULT_MAX_DIFF_TEXT}, unless only --min-psnr is given)")
     parser.add_argument("--min-psnr", type=_decibels, metavar="DB",
@@ -104,16 +104,6 @@ def report_comparison(actual: np.ndarray, expected: np.ndarray, args: argparse.N
 def _bad_input(exc: Exception) -> int:
     print(f"shaderlab: error: {exc}", file=sys.stderr)
     return EXIT_BAD_INPUT
-
-
-def _levels(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number of levels 0-255, got {text!r}") from None
-    if not 0 <= value <= 255:
-        raise argparse.ArgumentTypeError(f"must be between 0 and 255 levels, got {value}")
-    return value
 
 
 def _decibels(text: str) -> float:

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from shaderlab._atomic import atomic_file
-from shaderlab.cli._common import add_common_flags, positive_int
+from shaderlab.cli._common import add_common_flags, levels, positive_int
 from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
@@ -51,7 +51,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                         help="wall-clock seconds each technique may take before it is killed (default: 60)")
     parser.add_argument("--memory", type=positive_int, default=4096, metavar="MB",
                         help="address-space limit of each grading process in MiB (default: 4096)")
-    parser.add_argument("--off-levels", type=_levels, metavar="N",
+    parser.add_argument("--off-levels", type=levels, metavar="N",
                         help="a pixel is off when a channel differs by more than N levels of 255 (default: 10)")
     parser.add_argument("--max-off", type=_percent, metavar="PERCENT",
                         help="a view passes with at most this share of its pixels off (default: 1)")
@@ -192,16 +192,6 @@ def _seconds(text: str) -> float:
         raise argparse.ArgumentTypeError(f"must be a number of seconds, like 30, got {text!r}") from None
     if not math.isfinite(value) or value <= 0:
         raise argparse.ArgumentTypeError(f"must be more than 0 seconds, got {text!r}")
-    return value
-
-
-def _levels(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number of levels 0-255, got {text!r}") from None
-    if not 0 <= value <= 255:
-        raise argparse.ArgumentTypeError(f"must be between 0 and 255 levels, got {value}")
     return value
 
 
