@@ -82,8 +82,12 @@ class Program(Releasable):
         root: os.PathLike[str] | str | None = None,
         style: str = "",
         vertex_mode: str = "",
+        trusted: bool = False,
     ) -> None:
         self.ctx = ctx
+        # shaderlab's own shaders cannot crash the driver: they skip the compile worker (a process
+        # and a context of its own, a quarter of a second of a cold render).
+        self.trusted = trusted
         self.vertex_path = Path(vertex)
         self.fragment_path = Path(fragment)
         self.name = name or self.vertex_path.stem
@@ -240,7 +244,8 @@ class Program(Releasable):
             raise ShaderError(f"program '{self.name}' failed to link:\n{format_diagnostics([mismatch], (vs, fs))}",
                               [mismatch])
         stages = [("vertex", _for_driver(vs.text)), ("fragment", _for_driver(fs.text))]
-        outcome = isolated_build_logs(stages)  # a driver crash or hang ends the worker, not us
+        # A driver crash or hang ends the worker, not us.
+        outcome = None if self.trusted else isolated_build_logs(stages)
         if isinstance(outcome, WorkerFailure):
             files = f"{vs.files[0]} and {fs.files[0]}"
             kept = "; the last good program stays" if self._gl is not None else ""

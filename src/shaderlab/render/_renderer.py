@@ -157,7 +157,8 @@ class Renderer(Releasable):
                 raise SceneError(f"program '{name}' is not defined; known programs: {known}")
             prog = Program(self.ctx, spec.vertex, spec.fragment, name, strict=self.strict,
                            include_dirs=spec.include_dirs, defines=dict(spec.defines), root=spec.root,
-                           style=spec.style, vertex_mode=spec.vertex_mode)
+                           style=spec.style, vertex_mode=spec.vertex_mode,
+                           trusted=spec.builtin and not spec.defines)
             self.programs[name] = prog
         return prog
 
@@ -492,7 +493,7 @@ class Renderer(Releasable):
             spec = self.program_specs()[prog.name]
             try:
                 variant = Program(self.ctx, spec.vertex, spec.fragment, prog.name, strict=True,
-                                  include_dirs=spec.include_dirs,
+                                  include_dirs=spec.include_dirs, trusted=True,
                                   defines={**dict(spec.defines), "SHADERLAB_INSTANCED": "1"})
             except ShaderError as exc:
                 log.debug("program '%s' draws one node per call: its instanced variant fails: %s", prog.name, exc)
