@@ -194,3 +194,53 @@ def test_cmd_is_a_shortcut_key_on_macos_only():
     assert is_command(glfw.MOD_CONTROL, "linux") and is_command(glfw.MOD_CONTROL, "darwin")
     assert is_command(glfw.MOD_SUPER, "darwin") and not is_command(glfw.MOD_SUPER, "linux")
     assert not is_command(glfw.MOD_SHIFT, "darwin") and not is_command(glfw.MOD_SUPER, "win32")
+
+
+# -- the window on macOS, and Retina displays (simulated) -----------------------------------------
+
+
+def test_macos_gets_a_forward_compatible_core_context_and_a_retina_framebuffer():
+    pytest.importorskip("glfw")
+    from shaderlab.app._window import context_hints
+
+    mac = dict(context_hints("darwin"))
+    assert (mac["CONTEXT_VERSION_MAJOR"], mac["CONTEXT_VERSION_MINOR"], mac["OPENGL_PROFILE"]) == (
+        4, 1, "OPENGL_CORE_PROFILE")
+    assert mac["OPENGL_FORWARD_COMPAT"] is True and mac["COCOA_RETINA_FRAMEBUFFER"] is True
+    for platform in ("linux", "win32"):
+        hints = dict(context_hints(platform))
+        assert "OPENGL_FORWARD_COMPAT" not in hints and hints["OPENGL_PROFILE"] == "OPENGL_CORE_PROFILE"
+
+
+def test_a_retina_view_draws_twice_the_pixels_and_maps_the_cursor_into_them():
+    pytest.importorskip("imgui_bundle")
+    from shaderlab.app._layout import view_region
+
+    # A view at (250, 0) of 640 x 360 window units, on a display with 2 framebuffer pixels a unit.
+    retina = view_region((250.0, 0.0), (640.0, 360.0), (2.0, 2.0))
+    assert (retina.x, retina.y, retina.size) == (500, 0, (1280, 720))
+    plain = view_region((250.0, 0.0), (640.0, 360.0), (1.0, 1.0))
+    assert plain.size == (640, 360)
+    # The cursor is in window units: the view's centre is the centre pixel either way.
+    assert retina.pixel((570.0, 180.0), (2.0, 2.0)) == (640.0, 360.0)
+    assert plain.pixel((570.0, 180.0), (1.0, 1.0)) == (320.0, 180.0)
+    assert view_region((0.0, 0.0), (10.0, 10.0), (0.0, 0.0)).size == (10, 10)  # an unknown scale is 1
+
+
+# -- paths typed on the command line -----------------------------------------------------------------
+
+
+def test_windows_separators_on_the_command_line_work_and_drive_paths_are_clear_errors(tmp_path, monkeypatch):
+    from shaderlab.cli import main
+    from shaderlab.scene._paths import command_line_path
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "my course").mkdir()
+    scene = tmp_path / "my course" / "scene.toml"
+    scene.write_text('[[nodes]]\nname = "a"\nshape = { type = "sphere" }\n')
+    assert command_line_path("my course\\scene.toml", "linux") == "my course/scene.toml"
+    assert command_line_path("my course\\scene.toml", "win32") == "my course\\scene.toml"  # Windows reads it natively
+    assert main(["check", "my course\\scene.toml"]) == 0
+    with pytest.raises(ValueError, match="Windows drive or network path"):
+        command_line_path("C:\\Users\\me\\scene.toml", "linux")
+    assert main(["render", "D:\\course\\scene.toml"]) == 1

@@ -16,7 +16,7 @@ from pathlib import Path
 import platformdirs
 from imgui_bundle import ImVec2, imgui
 
-__all__ = ["DOCKED_PANELS", "MIN_GUI_SIZE", "Layout", "ViewRect", "config_dir", "initial_window_size"]
+__all__ = ["DOCKED_PANELS", "MIN_GUI_SIZE", "Layout", "ViewRect", "config_dir", "initial_window_size", "view_region"]
 
 log = logging.getLogger(__name__)
 
@@ -53,6 +53,12 @@ class ViewRect:
     @property
     def size(self) -> tuple[int, int]:
         return self.width, self.height
+
+    def pixel(self, cursor: tuple[float, float], scale: tuple[float, float]) -> tuple[float, float]:
+        """A point in window coordinates (glfw's cursor) as a pixel of this view, origin at its top
+        left. ``scale`` is framebuffer pixels per window unit: 2 on a Retina display, where the
+        framebuffer is twice the window's size; 1 elsewhere."""
+        return cursor[0] * (scale[0] or 1.0) - self.x, cursor[1] * (scale[1] or 1.0) - self.y
 
     def contains(self, px: float, py: float) -> bool:
         return self.x <= px < self.x + self.width and self.y <= py < self.y + self.height
@@ -104,11 +110,10 @@ class Layout:
 
     def view_rect(self) -> ViewRect:
         io = imgui.get_io()
-        sx, sy = io.display_framebuffer_scale.x or 1.0, io.display_framebuffer_scale.y or 1.0
         vp = imgui.get_main_viewport()
         pos, size = self.view
-        x, y = round((pos.x - vp.pos.x) * sx), round((pos.y - vp.pos.y) * sy)
-        return ViewRect(x, y, max(1, round(size.x * sx)), max(1, round(size.y * sy)))
+        return view_region((pos.x - vp.pos.x, pos.y - vp.pos.y), (size.x, size.y),
+                           (io.display_framebuffer_scale.x, io.display_framebuffer_scale.y))
 
     def _build(self, vp: imgui.Viewport) -> None:
         """The first layout (no layout file yet, or one without ours): panels at fixed sizes, so
@@ -134,3 +139,10 @@ class Layout:
                             ("Log", bottom)):
             internal.dock_builder_dock_window(name, where)
         internal.dock_builder_finish(self.dock_id)
+
+
+def view_region(pos: tuple[float, float], size: tuple[float, float], scale: tuple[float, float]) -> ViewRect:
+    """The view's region in framebuffer pixels from its place and size in window coordinates:
+    on a Retina display (``scale`` 2) the renderer draws twice as many pixels each way."""
+    sx, sy = scale[0] or 1.0, scale[1] or 1.0
+    return ViewRect(round(pos[0] * sx), round(pos[1] * sy), max(1, round(size[0] * sx)), max(1, round(size[1] * sy)))

@@ -371,9 +371,9 @@ class Viewer:
         down = win.mouse_down(0)
         if down and not self._mouse_held and (not self.layout.in_view(cx, cy) or io.want_capture_mouse):
             return  # a click on a panel; not tracked until released
-        sx, sy = io.display_framebuffer_scale.x or 1.0, io.display_framebuffer_scale.y or 1.0
         view = self.view
-        px, py = cx * sx - view.x, view.height - (cy * sy - view.y)
+        px, py = view.pixel((cx, cy), (io.display_framebuffer_scale.x, io.display_framebuffer_scale.y))
+        py = view.height - py  # Shadertoy's origin is the bottom left
         inside = 0.0 <= px <= view.width and 0.0 <= py <= view.height
         self.mouse = shadertoy_mouse((px, py) if inside or self._mouse_held else None, down, self._mouse_held,
                                      self.mouse)
@@ -570,8 +570,8 @@ class Viewer:
             if state.inspector and self.layout.in_view(*cursor) and not imgui.get_io().want_capture_mouse \
                     and self._draw_error is None:
                 scale = imgui.get_io().display_framebuffer_scale
-                x = int(cursor[0] * (scale.x or 1.0)) - self.view.x
-                y = int(cursor[1] * (scale.y or 1.0)) - self.view.y
+                fx, fy = self.view.pixel(cursor, (scale.x, scale.y))
+                x, y = int(fx), int(fy)
                 if 0 <= x < target.size[0] and 0 <= y < target.size[1]:
                     mode = moderngl.POINTS if state.polygon_mode == "point" else moderngl.TRIANGLES
                     self.ctx.wireframe = state.polygon_mode == "line"

@@ -19,7 +19,7 @@ import glfw  # isort: skip
 
 from shaderlab.errors import ShaderlabError
 
-__all__ = ["Window", "WindowEvents", "is_command"]
+__all__ = ["Window", "WindowEvents", "context_hints", "is_command"]
 
 log = logging.getLogger(__name__)
 
@@ -35,6 +35,19 @@ def _init_glfw() -> bool:
         if glfw.init():
             return True
     return False
+
+
+def context_hints(platform: str | None = None) -> list[tuple[str, int | bool | str]]:
+    """The glfw window hints (names of glfw's constants, and values) for an OpenGL 4.1 core context:
+    macOS gives 4.1 core only to a forward-compatible context, and a Retina framebuffer (twice the
+    window's size) only when asked; elsewhere neither is needed."""
+    hints: list[tuple[str, int | bool | str]] = [
+        ("CONTEXT_VERSION_MAJOR", 4), ("CONTEXT_VERSION_MINOR", 1), ("OPENGL_PROFILE", "OPENGL_CORE_PROFILE"),
+        ("SCALE_TO_MONITOR", True),
+    ]
+    if (platform or sys.platform) == "darwin":
+        hints += [("OPENGL_FORWARD_COMPAT", True), ("COCOA_RETINA_FRAMEBUFFER", True)]
+    return hints
 
 
 def is_command(mods: int, platform: str | None = None) -> bool:
@@ -85,11 +98,8 @@ class Window:
             _x, _y, work_w, work_h = glfw.get_monitor_workarea(monitor)
             if work_w > 0 and work_h > 0:
                 size = (min(size[0], work_w), min(size[1], work_h))
-        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 4)
-        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 1)
-        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
-        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
-        glfw.window_hint(glfw.SCALE_TO_MONITOR, True)
+        for hint, value in context_hints():
+            glfw.window_hint(getattr(glfw, hint), int(getattr(glfw, value) if isinstance(value, str) else value))
         self.handle = glfw.create_window(size[0], size[1], title, None, None)
         if not self.handle:
             glfw.terminate()

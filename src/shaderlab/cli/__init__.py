@@ -37,6 +37,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _native_paths(args: argparse.Namespace) -> None:
+    """Scene and shader paths typed with Windows separators work on every system (see
+    :func:`shaderlab.scene._paths.command_line_path`); a drive path off Windows is a clear error."""
+    from shaderlab.scene._paths import command_line_path
+
+    for attr in ("scene", "targets"):
+        values = getattr(args, attr, None)
+        if isinstance(values, list):
+            try:
+                setattr(args, attr, [command_line_path(v) if isinstance(v, str) else v for v in values])
+            except ValueError as exc:
+                raise ShaderlabError(str(exc)) from None
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -46,6 +60,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
+        _native_paths(args)
         return int(args.run(args))
     except ShaderlabError as exc:
         if args.debug:

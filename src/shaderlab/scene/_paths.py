@@ -12,7 +12,7 @@ import re
 import sys
 from pathlib import Path, PurePosixPath, PureWindowsPath
 
-__all__ = ["scene_path"]
+__all__ = ["command_line_path", "scene_path"]
 
 _WINDOWS_ONLY = re.compile(r"^(?:[A-Za-z]:|\\\\)")  # C:..., or \\server\share
 
@@ -27,3 +27,17 @@ def scene_path(value: str, platform: str | None = None) -> Path:
         raise ValueError(f"'{value}' is a Windows drive or network path, which names nothing on this system; "
                          "give the path relative to the scene file (e.g. shaders/phong.frag)")
     return Path(str(PurePosixPath(*PureWindowsPath(value).parts) if "\\" in value else value)).expanduser()
+
+
+def command_line_path(value: str, platform: str | None = None) -> str:
+    """A path typed on the command line, read as a scene file's path is where it names nothing as
+    typed: off Windows, ``shaders\\phong.vert`` becomes ``shaders/phong.vert`` (instructions
+    written for Windows), and a drive path raises ValueError saying so. Anything that exists as
+    typed, and any path on Windows, is returned unchanged."""
+    windows = (platform or sys.platform).startswith("win")
+    if windows or Path(value).exists():
+        return value
+    if _WINDOWS_ONLY.match(value):
+        raise ValueError(f"'{value}' is a Windows drive or network path, which names nothing on this system; "
+                         "give a path of this system (relative paths start at the current folder)")
+    return str(scene_path(value, platform)) if "\\" in value else value
