@@ -2,7 +2,7 @@
 
     .venv/bin/python bench/scale.py [--quick] [--out FILE] [--plot PNG]     (also part of ``make bench``)
 
-Scenes of 1, 10, 100, 1000 and 10000 nodes (``bench/loading.py``'s grid, 64 x 64 pixels: the CPU's
+Scenes of 1, 10, 100, 1000, 10000 and 20000 nodes (``bench/loading.py``'s grid, 64 x 64 pixels: the CPU's
 share dominates) and models of 10k, 100k and 1M triangles (``bench/models.py``'s torus, OBJ without
 normals, one node), each measured three ways against its baseline in the same run:
 - load: ``load_scene`` against ``tomllib.loads`` of the same text; ``load_model`` against
@@ -245,7 +245,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=RESULTS)
     parser.add_argument("--plot", type=Path, default=PLOT)
     args = parser.parse_args(argv)
-    counts = (1, 10, 100) if args.quick else (1, 10, 100, 1000, 10000)
+    # 20000 nodes: the issue's bound on the first frame (within 2x the plain loop's set-up and frame).
+    counts = (1, 10, 100) if args.quick else (1, 10, 100, 1000, 10000, 20000)
     sizes = (2000, 10_000) if args.quick else (10_000, 100_000, 1_000_000)
     with tempfile.TemporaryDirectory() as tmp:
         result = {"scenes": scene_rows(counts, 3 if args.quick else args.frames, Path(tmp)),
