@@ -196,9 +196,7 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     if np.abs(pos).max(initial=0.0) > 3.4028234663852886e38 or np.abs(tex).max(initial=0.0) > 3.4028234663852886e38:
         raise AssetError(f"model {path}: vertex positions or texture coordinates beyond 3.4e38, which 32-bit floats "
                          f"cannot hold; scale the model down in a modeller and re-export it")
-    corners = pos[idx]
-    doubled_area = np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1)
-    if not (doubled_area > 0.0).any():
+    if not _some_area(pos, idx):
         raise AssetError(f"model {path}: all of its {len(idx)} triangle(s) have zero area (their corners lie on one "
                          "line or point), so nothing of it would be drawn; re-export it with real faces")
     length = np.linalg.norm(nrm, axis=1)
@@ -221,6 +219,17 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     except GeometryError as exc:
         raise AssetError(f"model {path}: {exc}") from None
     return mesh, has_uv
+
+
+def _some_area(pos: np.ndarray, idx: np.ndarray, block: int = 1 << 16) -> bool:
+    """Whether any triangle has a non-zero area: block by block, stopping at the first (in a real
+    model, the first block), so a million triangles cost neither the time nor the 72 MB of corners."""
+    for start in range(0, len(idx), block):
+        corners = pos[idx[start:start + block]]
+        cross = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+        if (np.linalg.norm(cross, axis=1) > 0.0).any():
+            return True
+    return False
 
 
 _OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t][^\n#]*?(?<![^ \t/])0(?![^/ \t\r\n])", re.MULTILINE)
