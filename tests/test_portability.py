@@ -230,6 +230,7 @@ def test_a_retina_view_draws_twice_the_pixels_and_maps_the_cursor_into_them():
 # -- paths typed on the command line -----------------------------------------------------------------
 
 
+@pytest.mark.gpu  # check compiles the scene's programs
 def test_windows_separators_on_the_command_line_work_and_drive_paths_are_clear_errors(tmp_path, monkeypatch):
     from shaderlab.cli import main
     from shaderlab.scene._paths import command_line_path
