@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from shaderlab.render import Offscreen, Renderer
-from shaderlab.scene import Material, Node, Scene, ShapeSpec, load_scene
+from shaderlab.scene import Material, Node, Scene, ShapeSpec
 
 pytestmark = pytest.mark.gpu
 
@@ -90,10 +90,16 @@ def test_moving_a_node_moves_it_in_the_batch(ctx) -> None:
     np.testing.assert_array_equal(moved, expected)
 
 
-def test_shipped_scenes_look_the_same_batched(ctx) -> None:
-    for name in ("default", "shapes", "sphere"):
-        scene = load_scene(name)
-        scene.render.size = (96, 64)
-        a, _ = draw(ctx, scene, batching=False)
-        b, _ = draw(ctx, scene, batching=True)
-        np.testing.assert_array_equal(a, b)
+def test_textured_nodes_batch_with_their_textures(ctx) -> None:
+    """phong with a diffuse and a specular map: the batch binds the run's textures once."""
+    from shaderlab.assets import BUILTIN_PREFIX, resolve_builtin
+    from shaderlab.scene import TextureSpec
+
+    scene = grid("phong", 25, textures={"diffuse_texture": "bricks", "specular_texture": "shine"})
+    scene.textures["bricks"] = TextureSpec("bricks", "2d", file=resolve_builtin(BUILTIN_PREFIX + "textures/brick_diffuse.png"))
+    scene.textures["shine"] = TextureSpec("shine", "2d", file=resolve_builtin(BUILTIN_PREFIX + "textures/brick_specular.png"))
+    one_each, calls = draw(ctx, scene, batching=False)
+    batched, batched_calls = draw(ctx, scene, batching=True)
+    assert (calls, batched_calls) == (25, 1)
+    assert len(np.unique(one_each.reshape(-1, 3), axis=0)) > 50  # textured, not flat
+    np.testing.assert_array_equal(batched, one_each)

@@ -80,38 +80,32 @@ def draw(viewer: Viewer) -> None:
 def _banner(viewer: Viewer) -> None:
     """The red banner across the top of the 3D view; a long message wraps inside the view."""
     text = viewer.banner()
-    if text is None:
-        return
-    pos, size = viewer.layout.view
-    width = max(80.0, size.x - 16.0)
-    imgui.set_next_window_pos(ImVec2(pos.x + 8, pos.y + 8))
-    imgui.set_next_window_size_constraints(ImVec2(0, 0), ImVec2(width, max(40.0, size.y - 16.0)))
-    imgui.push_style_color(imgui.Col_.window_bg, ImVec4(0.7, 0.05, 0.05, 0.92))
-    flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
-             | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move
-             | imgui.WindowFlags_.no_docking | imgui.WindowFlags_.no_inputs)
-    imgui.begin("##error banner", None, flags)
-    imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width - 2 * imgui.get_style().window_padding.x)
-    imgui.text_unformatted(text)
-    imgui.pop_text_wrap_pos()
-    imgui.end()
-    imgui.pop_style_color()
+    if text is not None:
+        _view_message(viewer, "##error banner", text, ImVec4(0.7, 0.05, 0.05, 0.92), top=True)
 
 
 def _notice(viewer: Viewer) -> None:
     """A yellow line at the bottom of the 3D view (the Esc guard's question)."""
     text = viewer.state.notice
-    if text is None:
-        return
+    if text is not None:
+        _view_message(viewer, "##notice", text, ImVec4(0.45, 0.35, 0.0, 0.92), top=False)
+
+
+def _view_message(viewer: Viewer, name: str, text: str, colour: ImVec4, *, top: bool) -> None:
+    """``text`` in a box of ``colour`` at the top or bottom of the 3D view, wrapped inside it, taking
+    no input (the view stays usable under it)."""
     pos, size = viewer.layout.view
     width = max(80.0, size.x - 16.0)
-    imgui.set_next_window_pos(ImVec2(pos.x + 8, pos.y + size.y - 8), 0, ImVec2(0.0, 1.0))
+    if top:
+        imgui.set_next_window_pos(ImVec2(pos.x + 8, pos.y + 8))
+    else:
+        imgui.set_next_window_pos(ImVec2(pos.x + 8, pos.y + size.y - 8), 0, ImVec2(0.0, 1.0))
     imgui.set_next_window_size_constraints(ImVec2(0, 0), ImVec2(width, max(40.0, size.y - 16.0)))
-    imgui.push_style_color(imgui.Col_.window_bg, ImVec4(0.45, 0.35, 0.0, 0.92))
+    imgui.push_style_color(imgui.Col_.window_bg, colour)
     flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
              | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move
              | imgui.WindowFlags_.no_docking | imgui.WindowFlags_.no_inputs)
-    imgui.begin("##notice", None, flags)
+    imgui.begin(name, None, flags)
     imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width - 2 * imgui.get_style().window_padding.x)
     imgui.text_unformatted(text)
     imgui.pop_text_wrap_pos()

@@ -21,8 +21,9 @@ the fix. The ``gl`` package uploads the arrays.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from shaderlab._lazy import lazy_attributes
 from shaderlab.assets._builtin import (
     BUILTIN_PREFIX,
     builtin_root,
@@ -57,15 +58,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'shaderlab.assets' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"shaderlab.assets.{module}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, _LAZY)
 
 
 __all__ = [

@@ -315,6 +315,7 @@ class Renderer(Releasable):
         batching = self.batching and not diagnose and samples is None and mode == moderngl.TRIANGLES
         pending: list[tuple[Node, _NodeState]] = []
         leader: Node | None = None
+        leader_prog: Program | None = None  # what the run's nodes are drawn with
         chosen: dict[str, tuple[Program, bool]] = {}  # program name -> (what draws it, batchable)
         for node, state in self._ordered(cam):
             found = chosen.get(node.program)
@@ -328,13 +329,13 @@ class Renderer(Releasable):
                 if leader is not None and alike(node, leader):
                     pending.append((node, state))
                     continue
-                self._flush(run, pending)
-                pending, leader = [(node, state)], node
+                self._flush(run, pending, leader_prog)
+                pending, leader, leader_prog = [(node, state)], node, prog
                 continue
-            self._flush(run, pending)
-            pending, leader = [], None
+            self._flush(run, pending, leader_prog)
+            pending, leader, leader_prog = [], None, None
             self._draw_node(run, node, state, prog)
-        self._flush(run, pending)
+        self._flush(run, pending, leader_prog)
         ctx.disable(moderngl.CULL_FACE)
         ctx.disable(moderngl.BLEND)
         framebuffer.depth_mask = True
@@ -460,14 +461,14 @@ class Renderer(Releasable):
         return (prog.name, prog.generation, node.shape, _material_key(node), tuple(node.uniforms.items()),
                 tuple(node.textures.items()), node.cull, node.blend, node.depth_write, node.view_translation)
 
-    def _flush(self, run: _Run, items: list[tuple[Node, _NodeState]]) -> None:
-        if not items:
+    def _flush(self, run: _Run, items: list[tuple[Node, _NodeState]], prog: Program | None) -> None:
+        """Draw a run of alike nodes, all drawn with ``prog``: batched, or one by one."""
+        if not items or prog is None:
             return
-        prog = self.programs.get(items[0][0].program) or self.program(items[0][0].program)
         batched = self._instanced(prog) if len(items) > 1 else None
         if batched is None:
             for node, state in items:
-                self._draw_node(run, node, state, self.programs.get(node.program) or self.program(node.program))
+                self._draw_node(run, node, state, prog)
             return
         leader, _ = items[0]
         key = self._batch_key(leader, prog)

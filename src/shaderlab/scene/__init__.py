@@ -6,8 +6,9 @@ that the renderer turns into GPU objects.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from shaderlab._lazy import lazy_attributes
 from shaderlab.scene._builtins import (
     builtin_program_names,
     builtin_programs,
@@ -47,15 +48,7 @@ _LAZY = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'shaderlab.scene' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(f"shaderlab.scene.{module}"), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_attributes(__name__, _LAZY)
 
 
 __all__ = [
