@@ -11,7 +11,6 @@ framebuffer. The names below are the common entry points::
 
 from __future__ import annotations
 
-from importlib import metadata as _metadata
 from typing import TYPE_CHECKING, Any
 
 from shaderlab.errors import (
@@ -23,11 +22,6 @@ from shaderlab.errors import (
     ShaderlabError,
     UniformError,
 )
-
-try:  # one source of truth: the version in pyproject.toml, as installed
-    __version__ = _metadata.version("shaderlab")
-except _metadata.PackageNotFoundError:  # a source tree on sys.path without an install
-    __version__ = "0+unknown"
 
 __all__ = [
     "AssetError",
@@ -50,8 +44,23 @@ if TYPE_CHECKING:
     from shaderlab.scene import load_scene, save_scene
 
 
+def _installed_version() -> str:
+    # One source of truth: the version in pyproject.toml, as installed. importlib.metadata costs
+    # ~35 ms of imports (email, zipfile...), so it is asked only when __version__ is.
+    from importlib import metadata
+
+    try:
+        return metadata.version("shaderlab")
+    except metadata.PackageNotFoundError:  # a source tree on sys.path without an install
+        return "0+unknown"
+
+
 def __getattr__(name: str) -> Any:
     # Lazy, so `import shaderlab` costs nothing and pure code never pulls in moderngl.
+    if name == "__version__":
+        version = _installed_version()
+        globals()["__version__"] = version
+        return version
     if name in ("load_scene", "save_scene"):
         from shaderlab import scene
 

@@ -14,6 +14,7 @@ import logging
 import os
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from shaderlab.cli import _check, _compare, _grade, _init, _render, _report, _view
 from shaderlab.cli._common import add_common_flags
@@ -25,11 +26,24 @@ __all__ = ["build_parser", "main"]
 _COMMANDS = (_render, _view, _compare, _report, _init, _check, _grade)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from shaderlab import __version__
+class _VersionAction(argparse.Action):
+    """``--version``, reading the installed version only when asked (see shaderlab.__version__)."""
 
+    def __init__(self, option_strings: Sequence[str], dest: str = argparse.SUPPRESS, **kwargs: Any) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="show the version and exit", **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: Any,
+                 option_string: str | None = None) -> None:
+        import shaderlab
+
+        print(f"shaderlab {shaderlab.__version__}")
+        parser.exit()
+
+
+def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.")
-    parser.add_argument("--version", action="version", version=f"shaderlab {__version__}")
+    parser.add_argument("--version", action=_VersionAction)
     add_common_flags(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in _COMMANDS:
@@ -52,6 +66,9 @@ def _native_paths(args: argparse.Namespace) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    # numpy's OpenBLAS starts a thread pool per core as it is imported (25-50 ms of CPU on a 2-core
+    # machine) for the 4x4 products shaderlab does; a single thread unless the user asks for more.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     parser = build_parser()
     args = parser.parse_args(argv)
     level = logging.DEBUG if args.debug else logging.INFO if args.verbose else logging.WARNING

@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import moderngl
+import numpy as np
 
 from shaderlab.assets import CubeFaces, ImageData
+from shaderlab.assets._mipmaps import mip_chain
 from shaderlab.errors import AssetError
+from shaderlab.gl._levels import upload_levels
 
 __all__ = ["cube_map", "texture_2d"]
 
@@ -23,7 +26,7 @@ def texture_2d(
     if image.components in _SWIZZLE:
         tex.swizzle = _SWIZZLE[image.components]
     if mipmaps:
-        tex.build_mipmaps()
+        _build_mipmaps(ctx, tex, [image.pixels])
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         tex.anisotropy = min(float(anisotropy), float(ctx.max_anisotropy))
     else:
@@ -42,11 +45,20 @@ def cube_map(ctx: moderngl.Context, faces: CubeFaces, *, mipmaps: bool = True) -
     if faces.components in _SWIZZLE:
         tex.swizzle = _SWIZZLE[faces.components]
     if mipmaps:
-        tex.build_mipmaps()
+        _build_mipmaps(ctx, tex, [face.pixels for face in faces.faces])
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
     else:
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
     return tex
+
+
+def _build_mipmaps(ctx: moderngl.Context, tex: moderngl.Texture | moderngl.TextureCube,
+                   faces: list[np.ndarray]) -> None:
+    """Levels 1..n of ``tex`` from its level-0 ``faces``: built on the CPU where the sides halve
+    exactly (:mod:`shaderlab.assets._mipmaps` says why), else, or if the upload fails, by the driver."""
+    chains = [mip_chain(face) for face in faces]
+    if any(chain is None for chain in chains) or not upload_levels(ctx, tex, [c for c in chains if c is not None]):
+        tex.build_mipmaps()
 
 
 def _check_size(ctx: moderngl.Context, limit_name: str, width: int, height: int, path: str) -> None:
