@@ -32,6 +32,7 @@ from shaderlab.errors import GeometryError
 __all__ = ["generate_tangents", "orthonormal_basis", "vertex_normals"]
 
 _F64 = NDArray[np.float64]
+_Vec = tuple[_F64, ...]  # the x, y, z (or u, v) columns of K rows
 
 # A texture-space triangle counts as degenerate when the sine of the angle between its two uv edges
 # is below this: scale-free, so tiny triangles of a finely meshed model still count.
@@ -68,26 +69,39 @@ def generate_tangents(
         raise GeometryError(f"indices must lie in 0..{p.shape[0] - 1}, got {int(idx.min())}..{int(idx.max())}")
     idx = idx.astype(np.intp, copy=False)  # the caller's array, when it is one already
 
-    t_sum, b_sum, weight_sum = _angle_weighted_sums(p, uv, idx)
-
-    t = t_sum - n * np.einsum("ij,ij->i", n, t_sum)[:, None]
-    t_len = np.linalg.norm(t, axis=1)
-    b_perp = b_sum - n * np.einsum("ij,ij->i", n, b_sum)[:, None]
-    b_len = np.linalg.norm(b_perp, axis=1)
+    sums = _angle_weighted_columns(p, uv, idx)
+    # Per vertex, one coordinate column at a time (x, y, z as separate arrays): the very operations
+    # of the (N, 3) formulas (einsum, norm, cross), several times faster.
+    nc, ts, bs, weight_sum = _columns(n), (sums[0], sums[1], sums[2]), (sums[3], sums[4], sums[5]), sums[6]
+    t = _sub(ts, _scaled(nc, _dot(nc, ts)))
+    t_len = _length(t)
+    b_perp = _sub(bs, _scaled(nc, _dot(nc, bs)))
+    b_len = _length(b_perp)
     weight_sum = np.maximum(weight_sum, 1e-300)
     good_t = t_len > _CANCELLED * weight_sum
     # Where dp/du cancelled or lies along the normal but dp/dv is usable, t follows from b = n x t.
     from_b = ~good_t & (b_len > _CANCELLED * weight_sum)
-    t[good_t] /= t_len[good_t, None]
-    t[from_b] = np.cross(b_perp[from_b] / b_len[from_b, None], n[from_b])
-    fallback = ~(good_t | from_b)
-    if fallback.any():
-        t[fallback] = orthonormal_basis(n[fallback])[0]
+    for k in range(3):
+        np.divide(t[k], t_len, out=t[k], where=good_t)
+    rest = np.flatnonzero(~good_t)
+    if rest.size:  # rare: the (N, 3) formulas on those vertices only
+        fixed = np.stack([x[rest] for x in t], axis=1)
+        fb, fall = from_b[rest], ~from_b[rest]
+        bp = np.stack([x[rest[fb]] for x in b_perp], axis=1)
+        fixed[fb] = np.cross(bp / b_len[rest[fb], None], n[rest[fb]])
+        if fall.any():
+            fixed[fall] = orthonormal_basis(n[rest[fall]])[0]
+        for k in range(3):
+            t[k][rest] = fixed[:, k]
 
-    cross = np.cross(n, t)
-    sign = np.where(np.einsum("ij,ij->i", cross, b_sum) < 0.0, -1.0, 1.0)
-    b = sign[:, None] * cross
-    return t.astype(np.float32), b.astype(np.float32)
+    cross = _cross(nc, t)
+    sign = np.where(_dot(cross, bs) < 0.0, -1.0, 1.0)
+    out_t = np.empty((p.shape[0], 3), dtype=np.float32)
+    out_b = np.empty((p.shape[0], 3), dtype=np.float32)
+    for k in range(3):
+        out_t[:, k] = t[k]
+        np.multiply(sign, cross[k], out=out_b[:, k], casting="same_kind")
+    return out_t, out_b
 
 
 def vertex_normals(positions: NDArray[np.floating], indices: NDArray[np.integer]) -> NDArray[np.float64]:
@@ -98,15 +112,17 @@ def vertex_normals(positions: NDArray[np.floating], indices: NDArray[np.integer]
     """
     p = _as_rows(positions, "positions", 3)
     idx = np.asarray(indices).astype(np.intp)
-    sums = np.zeros((3, p.shape[0]))
+    sums = _Sums(p.shape[0], 3)
+    pc = _columns(p)
     for start in range(0, idx.shape[0], _BLOCK):
         i = idx[start:start + _BLOCK]
-        p0, p1, p2 = p[i[:, 0]], p[i[:, 1]], p[i[:, 2]]
-        face = np.cross(p1 - p0, p2 - p0)
-        length = np.linalg.norm(face, axis=1)
-        face = np.where(length[:, None] > 0.0, face / np.where(length > 0.0, length, 1.0)[:, None], 0.0)
-        _add_weighted(sums, i, face, _corner_angles(p0, p1, p2))
-    return _unit_normals(np.ascontiguousarray(sums.T))
+        c = _gather(pc, i)
+        angles, face, length = _corner_angles(c, _sub(c[1], c[0]), _sub(c[2], c[0]))
+        keep = np.flatnonzero(length > 0.0)  # a face without area adds zeros: leave it out
+        if keep.size < length.size:
+            i, angles, face, length = i[keep], angles[keep], tuple(x[keep] for x in face), length[keep]
+        sums.add(i, angles, _divided(face, length))
+    return _unit_normals(np.stack(sums.columns(), axis=1))
 
 
 def orthonormal_basis(normals: NDArray[np.floating]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -133,67 +149,156 @@ def _angle_weighted_sums(p: _F64, uv: _F64, idx: NDArray[np.intp]) -> tuple[_F64
     A block of triangles at a time, so the temporaries stay small (and in cache) however large the
     mesh: each block's terms are added in triangle order onto the running sums (``np.add.at`` adds
     one term at a time, in order), which gives bit for bit what one ``np.bincount`` over every
-    corner of the mesh gives."""
-    sums = np.zeros((7, p.shape[0]))
+    corner of the mesh gives. An unusable triangle's terms are zeros and are left out: adding zero
+    to a sum that starts at +0 changes no bit."""
+    out = _angle_weighted_columns(p, uv, idx)
+    return np.stack(out[0:3], axis=1), np.stack(out[3:6], axis=1), np.ascontiguousarray(out[6])
+
+
+def _angle_weighted_columns(p: _F64, uv: _F64, idx: NDArray[np.intp]) -> list[_F64]:
+    """:func:`_angle_weighted_sums` as seven columns: t x, y, z, b x, y, z, weight."""
+    sums = _Sums(p.shape[0], 7)
+    pc, wc = _columns(p), _columns(uv[:, :2])
     for start in range(0, idx.shape[0], _BLOCK):
         i = idx[start:start + _BLOCK]
-        p0, p1, p2 = p[i[:, 0]], p[i[:, 1]], p[i[:, 2]]
-        tri_t, tri_b, usable = _triangle_directions(p0, p1, p2, uv[i[:, 0]], uv[i[:, 1]], uv[i[:, 2]])
-        weights = _corner_angles(p0, p1, p2) * usable[:, None]
-        _add_weighted(sums[0:3], i, tri_t, weights)
-        _add_weighted(sums[3:6], i, tri_b, weights)
-        np.add.at(sums[6], i.ravel(), weights.ravel())
-    return np.ascontiguousarray(sums[0:3].T), np.ascontiguousarray(sums[3:6].T), sums[6]
+        c, w = _gather(pc, i), _gather(wc, i)
+        e1, e2 = _sub(c[1], c[0]), _sub(c[2], c[0])
+        tri_t, tri_b, usable = _triangle_directions(e1, e2, _sub(w[1], w[0]), _sub(w[2], w[0]))
+        keep = np.flatnonzero(usable)
+        if keep.size < usable.size:
+            i, c, e1, e2, tri_t, tri_b = (i[keep], tuple(_pick(x, keep) for x in c), _pick(e1, keep),
+                                          _pick(e2, keep), _pick(tri_t, keep), _pick(tri_b, keep))
+        sums.add(i, _corner_angles(c, e1, e2)[0], (*tri_t, *tri_b, None))
+    return sums.columns()
 
 
-def _add_weighted(sums: _F64, idx: NDArray[np.intp], per_triangle: _F64, weights: _F64) -> None:
-    """Add ``weights[f, c] * per_triangle[f]`` to vertex ``idx[f, c]`` of ``sums`` (3, N), in the
-    order of the corners (one column at a time)."""
-    flat = idx.ravel()
-    for k in range(3):
-        np.add.at(sums[k], flat, (weights * per_triangle[:, k, None]).ravel())
+class _Sums:
+    """Running per-vertex sums of ``count`` quantities, added to corner by corner in the order of
+    the triangles. Two quantities share one complex array (complex addition adds the real and the
+    imaginary parts on their own, so the bits are those of two real sums), which halves the
+    scattered adds."""
+
+    def __init__(self, vertices: int, count: int) -> None:
+        self.count = count
+        self.pairs = np.zeros(((count + 1) // 2, vertices), dtype=np.complex128)
+        self._terms = np.zeros((0, 3), dtype=np.complex128)  # reused from block to block
+
+    def add(self, idx: NDArray[np.intp], weights: _F64, per_triangle: tuple[_F64 | None, ...]) -> None:
+        """Add ``weights[f, c] * per_triangle[q][f]`` to quantity q of vertex ``idx[f, c]``; a None
+        quantity adds the weights themselves."""
+        k = idx.shape[0]
+        if self._terms.shape[0] < k:
+            self._terms = np.zeros((k, 3), dtype=np.complex128)  # an odd count's last half stays 0
+        terms = self._terms[:k]
+        parts = terms.view(np.float64).reshape(k, 3, 2)
+        flat = idx.ravel()
+        for q, value in enumerate(per_triangle):
+            if value is None:
+                parts[:, :, q % 2] = weights
+            else:
+                np.multiply(weights, value[:, None], out=parts[:, :, q % 2])
+            if q % 2 or q == len(per_triangle) - 1:
+                np.add.at(self.pairs[q // 2], flat, terms.ravel())
+
+    def columns(self) -> list[_F64]:
+        """The sums, ``count`` arrays (N,) float64 (views: x, y, z of a vector are columns of it)."""
+        both = self.pairs.view(np.float64).reshape(self.pairs.shape[0], -1, 2)
+        return [both[q // 2, :, q % 2] for q in range(self.count)]
 
 
-def _triangle_directions(
-    p0: _F64, p1: _F64, p2: _F64, w0: _F64, w1: _F64, w2: _F64
-) -> tuple[_F64, _F64, NDArray[np.bool_]]:
-    """Unit dp/du and dp/dv per triangle (K, 3) each, and whether the triangle's UVs have area,
-    from its corners' positions and texcoords (K, 3) and (K, 2)."""
-    e1, e2 = p1 - p0, p2 - p0
-    d1, d2 = w1 - w0, w2 - w0
-    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    scale = np.linalg.norm(d1, axis=1) * np.linalg.norm(d2, axis=1)
+def _triangle_directions(e1: _Vec, e2: _Vec, d1: _Vec, d2: _Vec) -> tuple[_Vec, _Vec, NDArray[np.bool_]]:
+    """Unit dp/du and dp/dv per triangle (x, y, z columns of K each), and whether the triangle's
+    UVs have area, from its position edges ``e1 = p1 - p0``, ``e2 = p2 - p0`` and texcoord steps
+    ``d1 = w1 - w0``, ``d2 = w2 - w0`` (u, v columns). Where not usable the directions are zero."""
+    (d1u, d1v), (d2u, d2v) = d1, d2
+    det = d1u * d2v - d2u * d1v
+    scale = np.sqrt(d1u * d1u + d1v * d1v) * np.sqrt(d2u * d2u + d2v * d2v)
     usable = np.abs(det) > _UV_PARALLEL * scale
     # Only directions matter, so multiply by sign(det) instead of dividing by det.
-    sgn = np.sign(det)[:, None]
-    tri_t = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * sgn
-    tri_b = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * sgn
-    t_len = np.linalg.norm(tri_t, axis=1)
-    b_len = np.linalg.norm(tri_b, axis=1)
+    sgn = np.sign(det)
+    tri_t = tuple((a * d2v - b * d1v) * sgn for a, b in zip(e1, e2))
+    tri_b = tuple((b * d1u - a * d2u) * sgn for a, b in zip(e1, e2))
+    t_len, b_len = _length(tri_t), _length(tri_b)
     usable &= (t_len > 0.0) & (b_len > 0.0)  # zero-area geometry with UV area
-    tri_t = np.where(usable[:, None], tri_t / np.where(t_len > 0.0, t_len, 1.0)[:, None], 0.0)
-    tri_b = np.where(usable[:, None], tri_b / np.where(b_len > 0.0, b_len, 1.0)[:, None], 0.0)
-    return tri_t, tri_b, usable
+    with np.errstate(divide="ignore", invalid="ignore"):  # the unusable ones are left out
+        return _divided(tri_t, t_len), _divided(tri_b, b_len), usable
 
 
-def _corner_angles(p0: _F64, p1: _F64, p2: _F64) -> _F64:
+def _corner_angles(c: tuple[_Vec, ...], e1: _Vec, e2: _Vec) -> tuple[_F64, _Vec, _F64]:
     """The interior angle (radians) of each triangle at each of its corners, (K, 3), from the
-    corners' positions (K, 3) each."""
-    out = np.empty((p0.shape[0], 3), dtype=np.float64)
-    corners = (p0, p1, p2)
-    for corner in range(3):
-        a = corners[(corner + 1) % 3] - corners[corner]
-        b = corners[(corner + 2) % 3] - corners[corner]
-        # atan2 of |a x b| and a . b is accurate for angles near 0 and pi, unlike arccos.
-        out[:, corner] = np.arctan2(np.linalg.norm(np.cross(a, b), axis=1), np.einsum("ij,ij->i", a, b))
+    corners' positions ``c`` (three (x, y, z) columns of K) and the edges ``e1 = p1 - p0`` and
+    ``e2 = p2 - p0``; also the face's cross product ``e1 x e2`` and its length.
+
+    Corner k's angle is ``atan2(|a x b|, a . b)`` with ``a = p[k+1] - p[k]``, ``b = p[k+2] - p[k]``
+    (atan2 is accurate for angles near 0 and pi, unlike arccos). The three corners share edges:
+    ``p0 - p1`` is ``-(p1 - p0)`` bit for bit but for the sign of a zero, and a length (a sum of
+    squares) or a dot product (but where it is zero) has the same bits either way. Only an angle of
+    a zero-length edge (``atan2(0, ±0)``: 0 or pi) sees that sign: those few are redone as written."""
+    e3 = _sub(c[2], c[1])
+    face = _cross(e1, e2)
+    length = _length(face)
+    out = np.empty((length.shape[0], 3), dtype=np.float64)
+    for corner, (y, x) in enumerate(((length, _dot(e1, e2)),
+                                     (_length(_cross(e3, e1)), -_dot(e3, e1)),
+                                     (_length(_cross(e2, e3)), _dot(e2, e3)))):
+        np.arctan2(y, x, out=out[:, corner])
+        zero = np.flatnonzero((y == 0.0) & (x == 0.0))
+        if zero.size:
+            a = np.stack([s[zero] - t[zero] for s, t in zip(c[(corner + 1) % 3], c[corner])], axis=1)
+            b = np.stack([s[zero] - t[zero] for s, t in zip(c[(corner + 2) % 3], c[corner])], axis=1)
+            out[zero, corner] = np.arctan2(y[zero], np.einsum("ij,ij->i", a, b))
+    return out, face, length
+
+
+def _columns(a: _F64) -> _Vec:
+    """The columns of ``a`` (N, C) as contiguous 1-D arrays."""
+    return tuple(np.ascontiguousarray(a[:, k]) for k in range(a.shape[1]))
+
+
+def _gather(columns: _Vec, idx: NDArray[np.intp]) -> tuple[_Vec, ...]:
+    """Each corner's coordinates, columns[k][idx[:, corner]]."""
+    return tuple(tuple(col.take(idx[:, corner]) for col in columns) for corner in range(3))
+
+
+def _pick(vec: _Vec, keep: NDArray[np.intp]) -> _Vec:
+    return (vec[0][keep], vec[1][keep], vec[2][keep])
+
+
+def _sub(a: _Vec, b: _Vec) -> _Vec:
+    return tuple(x - y for x, y in zip(a, b))
+
+
+def _scaled(vec: _Vec, s: _F64) -> _Vec:
+    return (vec[0] * s, vec[1] * s, vec[2] * s)
+
+
+def _divided(vec: _Vec, s: _F64) -> _Vec:
+    return (vec[0] / s, vec[1] / s, vec[2] / s)
+
+
+def _dot(a: _Vec, b: _Vec) -> _F64:
+    # The order einsum("ij,ij->i") adds its three products in (numpy 2.x; tests/test_geometry_exact.py
+    # pins the bits against einsum), so the sums keep its bits.
+    out: _F64 = a[0] * b[0] + a[2] * b[2] + a[1] * b[1]
     return out
 
 
+def _length(a: _Vec) -> _F64:
+    # As np.linalg.norm(axis=1): the squares added left to right.
+    out: _F64 = np.sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2])
+    return out
+
+
+def _cross(a: _Vec, b: _Vec) -> _Vec:
+    # As np.cross: each component one difference of two products.
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
 def _unit_normals(n: _F64) -> _F64:
-    length = np.linalg.norm(n, axis=1)
+    length = _length(_columns(n))
     ok = length > 1e-12
     out = np.empty_like(n)
-    out[ok] = n[ok] / length[ok, None]
+    np.divide(n, length[:, None], out=out, where=ok[:, None])
     out[~ok] = (0.0, 0.0, 1.0)
     return out
 
