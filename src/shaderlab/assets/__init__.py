@@ -8,7 +8,7 @@
   in :data:`CUBE_FACES` order (``GL_TEXTURE_CUBE_MAP_POSITIVE_X + i``), checked square and equally
   sized.
 - :func:`load_model` reads an OBJ, glTF/GLB, PLY or STL file (through trimesh) into
-  :class:`ModelData`: one :class:`shaderlab.geometry.MeshData` with generated tangents, and the
+  :class:`ModelData`: one :class:`shaderlab.geometry.MeshData` (tangents generated when first read), and the
   :class:`ModelMaterial` and :class:`ModelTexture` list the file names, keyed by sampler;
   :func:`model_files` lists the other files a model file names (``.mtl``, glTF buffers and images).
 - ``builtin:`` references name shipped assets: :func:`resolve_builtin` turns one into a path,

@@ -3,8 +3,8 @@
 No GL here. :func:`load_model` gives a :class:`ModelData`: one indexed triangle mesh in model space
 with unit normals (the file's, or angle-weighted face normals where it has none),
 texcoords as (u, v, 0) with (0, 0) at the bottom-left of the texture (trimesh flips glTF's v), and
-tangents and binormals generated from the texture coordinates
-(:func:`shaderlab.geometry.generate_tangents`: trimesh keeps no tangents from any of these formats).
+tangents and binormals generated from the texture coordinates when first read
+(:class:`shaderlab.geometry.MeshData` does it; trimesh keeps no tangents from any of these formats).
 A file holding several meshes (a glTF scene, an OBJ with several materials) is concatenated with
 each part's transform applied; parts mirrored by their transform get their winding flipped so the
 front faces stay counter-clockwise.
@@ -31,7 +31,7 @@ import numpy as np
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
 from shaderlab.assets._materials import ModelMaterial, ModelTexture, material_from_pbr, read_obj_materials
 from shaderlab.errors import AssetError, GeometryError
-from shaderlab.geometry import MeshData, crease_normals, generate_tangents
+from shaderlab.geometry import MeshData, crease_normals
 
 __all__ = ["MODEL_FORMATS", "ModelData", "load_model"]
 
@@ -204,16 +204,14 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     nrm = np.where(bad[:, None], 0.0, nrm / np.where(bad, 1.0, length)[:, None])
     if bad.any():
         nrm[bad] = _face_normal_fallback(pos, idx, bad)
-    # Parts without texture coordinates have all-zero UVs: their triangles have no UV area, so
-    # generate_tangents gives them an arbitrary orthonormal frame, which keeps normal mapping finite.
-    tangents, binormals = generate_tangents(pos, nrm, tex, idx)
+    # Tangents are left to MeshData, which generates them when something first reads them. Parts
+    # without texture coordinates have all-zero UVs: their triangles have no UV area, so they get
+    # an arbitrary orthonormal frame, which keeps normal mapping finite.
     try:
         mesh = MeshData(
             positions=pos.astype(np.float32),
             normals=nrm.astype(np.float32),
             texcoords=tex.astype(np.float32),
-            tangents=np.asarray(tangents, dtype=np.float32),
-            binormals=np.asarray(binormals, dtype=np.float32),
             indices=idx.astype(np.uint32),
         )
     except GeometryError as exc:

@@ -1,54 +1,102 @@
-"""MeshData: the vertex arrays of one triangle mesh, checked once where they are made."""
+"""MeshData: the vertex arrays of one triangle mesh, checked once where they are made.
+
+Tangents and binormals may be left out: they are then generated from the mesh's own positions,
+normals, texcoords and indices (:func:`shaderlab.geometry.generate_tangents`) the first time either
+is read, and kept. A loaded model pays for them only when something reads them (a normal-mapping
+program, the basis overlay), not on every load.
+"""
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 
 from shaderlab.errors import GeometryError
+from shaderlab.geometry._tangents import generate_tangents
 
 __all__ = ["MeshData"]
 
 _VERTEX_ARRAYS = ("positions", "normals", "texcoords", "tangents", "binormals")
 
 
-@dataclass(frozen=True, eq=False)
 class MeshData:
-    """One indexed triangle mesh in model space.
+    """One indexed triangle mesh in model space; immutable, its arrays read-only.
 
     Every vertex array is (N, 3) float32: ``positions`` (model space), unit ``normals``, ``texcoords``
     (u, v, 0 as in the course framework: vec3 at attribute location 2), unit ``tangents`` (along
     dp/du) and unit ``binormals`` (along dp/dv). ``indices`` is (M, 3) uint32, counter-clockwise
-    seen from outside (the side the normals point to).
+    seen from outside (the side the normals point to). Arguments are keywords.
+
+    ``tangents`` and ``binormals`` are given together or not at all; when not, they are generated
+    on first access of either (one :func:`~shaderlab.geometry.generate_tangents` call for both) and
+    checked as given ones are. :attr:`tangents_ready` says whether that has happened.
     """
+
+    __slots__ = ("positions", "normals", "texcoords", "indices", "_frame")
 
     positions: np.ndarray
     normals: np.ndarray
     texcoords: np.ndarray
-    tangents: np.ndarray
-    binormals: np.ndarray
     indices: np.ndarray
+    _frame: tuple[np.ndarray, np.ndarray] | None
 
-    def __post_init__(self) -> None:
-        n = None
-        for name in _VERTEX_ARRAYS:
-            a = getattr(self, name)
-            if not isinstance(a, np.ndarray) or a.ndim != 2 or a.shape[1] != 3 or a.dtype != np.float32:
-                raise GeometryError(f"{name} must be (N, 3) float32, got {_describe(a)}")
-            if n is None:
-                n = a.shape[0]
-            elif a.shape[0] != n:
-                raise GeometryError(f"{name} has {a.shape[0]} rows but positions has {n}")
-            if not np.isfinite(a).all():
-                raise GeometryError(f"{name} holds NaN or infinite values")
-        idx = self.indices
+    def __init__(
+        self,
+        *,
+        positions: np.ndarray,
+        normals: np.ndarray,
+        texcoords: np.ndarray,
+        indices: np.ndarray,
+        tangents: np.ndarray | None = None,
+        binormals: np.ndarray | None = None,
+    ) -> None:
+        if (tangents is None) != (binormals is None):
+            given = "tangents" if binormals is None else "binormals"
+            raise GeometryError(f"{given} given without {'binormals' if given == 'tangents' else 'tangents'}; "
+                                "give both, or neither to have them generated from the texcoords")
+        n = _check("positions", positions, None)
+        for name, a in (("normals", normals), ("texcoords", texcoords)):
+            _check(name, a, n)
+        idx = indices
         if not isinstance(idx, np.ndarray) or idx.ndim != 2 or idx.shape[1] != 3 or idx.dtype != np.uint32:
             raise GeometryError(f"indices must be (M, 3) uint32, got {_describe(idx)}")
-        if idx.size and int(idx.max()) >= (n or 0):
+        if idx.size and int(idx.max()) >= n:
             raise GeometryError(f"indices refer to vertex {int(idx.max())} but the mesh has {n} vertices")
-        for name in (*_VERTEX_ARRAYS, "indices"):
-            getattr(self, name).setflags(write=False)
+        frame = None
+        if tangents is not None and binormals is not None:
+            _check("tangents", tangents, n)
+            _check("binormals", binormals, n)
+            frame = (tangents, binormals)
+        for a in (positions, normals, texcoords, indices, *(frame or ())):
+            a.setflags(write=False)
+        for name, value in (("positions", positions), ("normals", normals), ("texcoords", texcoords),
+                            ("indices", indices), ("_frame", frame)):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        raise AttributeError(f"MeshData is immutable: cannot set '{name}' (make a new MeshData)")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError(f"MeshData is immutable: cannot delete '{name}'")
+
+    def __repr__(self) -> str:
+        return (f"MeshData({self.vertex_count} vertices, {self.triangle_count} triangles, "
+                f"tangents {'ready' if self.tangents_ready else 'not yet generated'})")
+
+    @property
+    def tangents(self) -> np.ndarray:
+        """Unit tangents (N, 3) float32, along dp/du; generated on first access if not given."""
+        return self._tangent_frame()[0]
+
+    @property
+    def binormals(self) -> np.ndarray:
+        """Unit binormals (N, 3) float32, along dp/dv; generated on first access if not given."""
+        return self._tangent_frame()[1]
+
+    @property
+    def tangents_ready(self) -> bool:
+        """Whether the tangents and binormals exist yet (given, or generated by a read): reading
+        this costs nothing and generates nothing."""
+        return self._frame is not None
 
     @property
     def vertex_count(self) -> int:
@@ -57,6 +105,30 @@ class MeshData:
     @property
     def triangle_count(self) -> int:
         return int(self.indices.shape[0])
+
+    def _tangent_frame(self) -> tuple[np.ndarray, np.ndarray]:
+        frame = self._frame
+        if frame is None:
+            t, b = generate_tangents(self.positions, self.normals, self.texcoords, self.indices)
+            n = self.vertex_count
+            _check("tangents", t, n)
+            _check("binormals", b, n)
+            t.setflags(write=False)
+            b.setflags(write=False)
+            frame = (t, b)
+            object.__setattr__(self, "_frame", frame)
+        return frame
+
+
+def _check(name: str, a: object, rows: int | None) -> int:
+    """Check one vertex array; returns its row count."""
+    if not isinstance(a, np.ndarray) or a.ndim != 2 or a.shape[1] != 3 or a.dtype != np.float32:
+        raise GeometryError(f"{name} must be (N, 3) float32, got {_describe(a)}")
+    if rows is not None and a.shape[0] != rows:
+        raise GeometryError(f"{name} has {a.shape[0]} rows but positions has {rows}")
+    if not np.isfinite(a).all():
+        raise GeometryError(f"{name} holds NaN or infinite values")
+    return int(a.shape[0])
 
 
 def _describe(a: object) -> str:

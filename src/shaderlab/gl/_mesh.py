@@ -15,7 +15,9 @@ class GpuMesh(Releasable):
     """A mesh's vertex buffers (one per attribute slot) and index buffer.
 
     Vertex arrays are made per program on first use and kept until that program recompiles,
-    because the attribute locations can change with the source.
+    because the attribute locations can change with the source. A slot's vertex buffer is uploaded
+    when the first program that reads it needs a vertex array, so a mesh whose tangents were left
+    to be generated (a loaded model) generates them only for a program that reads them.
     """
 
     def __init__(self, ctx: moderngl.Context, mesh: MeshData) -> None:
@@ -28,9 +30,27 @@ class GpuMesh(Releasable):
             (tuple(mesh.positions.min(axis=0).tolist()), tuple(mesh.positions.max(axis=0).tolist()))
             if mesh.vertex_count else None
         )
-        self.buffers = [ctx.buffer(getattr(mesh, slot).tobytes()) for slot in ATTRIBUTE_SLOTS]
+        self._mesh: MeshData | None = mesh  # until every slot is uploaded
+        self._buffers: dict[int, moderngl.Buffer] = {}
         self.index_buffer = ctx.buffer(mesh.indices.tobytes())
         self._vaos: dict[int, tuple[int, moderngl.VertexArray]] = {}
+
+    @property
+    def buffers(self) -> list[moderngl.Buffer]:
+        """The vertex buffers uploaded so far, in slot order."""
+        return [self._buffers[slot] for slot in sorted(self._buffers)]
+
+    def buffer(self, slot: int) -> moderngl.Buffer:
+        """The vertex buffer of attribute slot ``slot`` (an index into ``ATTRIBUTE_SLOTS``),
+        uploaded on first use."""
+        buf = self._buffers.get(slot)
+        if buf is None:
+            if self._mesh is None:
+                raise RuntimeError("GpuMesh was released: upload the mesh again")
+            buf = self._buffers[slot] = self.ctx.buffer(getattr(self._mesh, ATTRIBUTE_SLOTS[slot]).tobytes())
+            if len(self._buffers) == len(ATTRIBUTE_SLOTS):
+                self._mesh = None  # every slot is on the GPU: the arrays need not be kept alive here
+        return buf
 
     def vertex_array(self, program: Program) -> moderngl.VertexArray:
         key = id(program)
@@ -39,7 +59,7 @@ class GpuMesh(Releasable):
             return cached[1]
         if cached is not None:
             cached[1].release()
-        content = [(self.buffers[slot], "3f", name) for name, slot in program.attribute_slots.items()]
+        content = [(self.buffer(slot), "3f", name) for name, slot in program.attribute_slots.items()]
         vao = self.ctx.vertex_array(program.gl, content, index_buffer=self.index_buffer, index_element_size=4)
         self._vaos[key] = (program.generation, vao)
         return vao
@@ -49,7 +69,7 @@ class GpuMesh(Releasable):
         """A vertex array of this mesh for ``program`` that also reads two mat4 inputs per instance
         (``attributes``, inactive ones skipped) from ``instances``: 128 bytes an instance."""
         content: list[tuple[moderngl.Buffer, str, *tuple[str, ...]]] = [
-            (self.buffers[slot], "3f", name) for name, slot in program.attribute_slots.items()]
+            (self.buffer(slot), "3f", name) for name, slot in program.attribute_slots.items()]
         active = [name in program.gl for name in attributes]
         fmt = " ".join("16f" if on else "64x" for on in active) + "/i"
         content.append((instances, fmt, *(name for name, on in zip(attributes, active) if on)))
@@ -59,9 +79,10 @@ class GpuMesh(Releasable):
         for _, vao in self._vaos.values():
             vao.release()
         self._vaos.clear()
-        for buf in self.buffers:
+        for buf in self._buffers.values():
             buf.release()
         self.index_buffer.release()
+        self._mesh = None
 
 
 def upload(ctx: moderngl.Context, mesh: MeshData) -> GpuMesh:
