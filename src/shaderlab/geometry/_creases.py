@@ -26,67 +26,161 @@ def crease_normals(
     source)``: unit normals of the new vertices (K, 3), the faces re-indexed into them (M, 3), and
     for each new vertex the old vertex it copies (K,), so any per-vertex array ``a`` becomes
     ``a[source]``. Each face's contribution is weighted by its area; a face without area adds
-    nothing, and a vertex left with no normal gets its face's, else +z.
+    nothing, and a vertex left with no normal gets its face's, else +z. New vertices are numbered
+    by old vertex, then by rounded normal; a welded vertex keeps the normal of its first corner.
     """
     p = np.asarray(positions, dtype=np.float64)
     f = np.asarray(indices, dtype=np.intp)
-    cross = np.cross(p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]])  # length = 2 * area
-    length = np.linalg.norm(cross, axis=1)
-    unit = np.where(length[:, None] > 0.0, cross / np.where(length > 0.0, length, 1.0)[:, None], 0.0)
-
+    if not len(f):
+        return np.zeros((0, 3)), np.zeros((0, 3), dtype=np.intp), np.zeros(0, dtype=np.intp)
+    cross, unit = _face_normals(p, f)  # (3, M) each, one row per axis: cross's length = 2 * area
     corner_vertex = f.reshape(-1)
-    corner_face = np.repeat(np.arange(len(f)), 3)
-    # Group the corners by vertex. Each corner's normal sums the (area-weighted) normals of the faces
-    # at its vertex that lie within the crease angle of its own, in the corners' order. Vertices with
-    # the same number k of corners are taken together, a block at a time, as dense (groups, k)
-    # arrays: the j-th partner of every corner in one step. Memory stays bounded (not ~6x the
-    # corners, as every pair at once was), and each sum adds its terms in the same order as ever
-    # (adding 0.0 for a partner across a crease changes no sum: it never holds -0.0).
-    order = np.argsort(corner_vertex, kind="stable")
-    grouped = corner_vertex[order]
-    starts = np.flatnonzero(np.r_[True, grouped[1:] != grouped[:-1]])
-    sizes = np.diff(np.r_[starts, len(grouped)])
-    del grouped
-    face_of = corner_face[order]
-    cos_crease = np.cos(np.radians(crease_degrees))
-    summed = np.empty((len(corner_vertex), 3))
+    order, group_vertex, starts, sizes = _corners_by_vertex(corner_vertex)
+    cos_crease = float(np.cos(np.radians(crease_degrees)))
+    finite = bool(np.isfinite(cross).all())
+
+    # Vertices with the same number k of corners are taken together, a block at a time, as dense
+    # (groups, k) arrays: the j-th partner of every corner in one step, memory bounded; the same
+    # block then welds each vertex's corners whose rounded normals agree.
+    distinct = np.zeros(len(starts), dtype=np.intp)  # new vertices per old one
+    rank_of = np.empty(len(order), dtype=np.intp)  # per corner (in `order`): which of its vertex's new ones
+    run_groups, run_ranks, run_normals = [], [], []
     for k in np.unique(sizes).tolist():
-        group_starts = starts[sizes == k]
+        rows_k = np.flatnonzero(sizes == k)
         step = max(1, _BLOCK_CORNERS // k)
-        for begin in range(0, len(group_starts), step):
-            at = group_starts[begin:begin + step, None] + np.arange(k)  # (groups, k) positions in `order`
-            faces = face_of[at]
-            u, c = unit[faces], cross[faces]  # (groups, k, 3)
-            acc = np.zeros_like(c)
-            for j in range(k):
-                near = (u * u[:, j:j + 1, :]).sum(axis=2) >= cos_crease
-                acc += np.where(near[:, :, None], c[:, j:j + 1, :], 0.0)
-            summed[at] = acc
-    del face_of
-    normals = np.empty_like(summed)
-    normals[order] = summed
-    del summed, order
-    norm = np.linalg.norm(normals, axis=1)
-    own = unit[corner_face]
-    fallback = np.where(np.linalg.norm(own, axis=1)[:, None] > 0.0, own, (0.0, 0.0, 1.0))
-    del own
-    normals = np.where(norm[:, None] > 0.0, normals / np.where(norm > 0.0, norm, 1.0)[:, None], fallback)
+        for begin in range(0, len(rows_k), step):
+            rows = rows_k[begin:begin + step]
+            at = starts[rows, None] + np.arange(k)  # (groups, k) positions in `order`
+            faces = order[at] // 3
+            u = [axis[faces] for axis in unit]
+            normals = _unit_or_own(_partner_sums(u, [axis[faces] for axis in cross], cos_crease, finite), u)
+            rank, first, distinct[rows] = _weld(_packed(normals))
+            rank_of[at] = rank
+            run_groups.append(rows[first // k])
+            run_ranks.append(rank.ravel()[first])
+            run_normals.append(np.stack([n.ravel()[first] for n in normals], axis=1))
 
-    # Weld corners of one vertex whose normals agree (to 1e-6), so smooth regions stay shared: the
-    # rows (vertex, rounded normal) in sorted order, the first corner of each distinct row kept.
-    rounded = np.round(normals * 1e6).astype(np.int64) + _OFFSET
-    packed = (rounded[:, 0] * _SPAN + rounded[:, 1]) * _SPAN + rounded[:, 2]  # orders as the three columns do
-    perm = np.lexsort((packed, corner_vertex))
-    sorted_vertex, sorted_packed = corner_vertex[perm], packed[perm]
-    new = np.r_[True, (sorted_vertex[1:] != sorted_vertex[:-1]) | (sorted_packed[1:] != sorted_packed[:-1])]
-    first = perm[new]
-    inverse = np.empty(len(perm), dtype=np.intp)
-    inverse[perm] = np.cumsum(new) - 1
-    return normals[first], inverse.reshape(-1, 3), corner_vertex[first]
+    base = np.cumsum(distinct) - distinct  # number of the first new vertex of each old one
+    new_index = np.empty(len(order), dtype=np.intp)
+    new_index[order] = np.repeat(base, sizes) + rank_of
+    out = np.empty((int(distinct.sum()), 3))
+    out[base[np.concatenate(run_groups)] + np.concatenate(run_ranks)] = np.concatenate(run_normals)
+    return out, new_index.reshape(-1, 3), np.repeat(group_vertex, distinct)
 
 
-# Corners per block of the partner sums: a few MiB of temporaries.
-_BLOCK_CORNERS = 1 << 15
+def _face_normals(p: NDArray[np.float64], f: NDArray[np.intp]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Per face, the cross product of its edges (3, M) and that over its length, or 0 without area."""
+    p0 = p[f[:, 0]]
+    e1 = (p[f[:, 1]] - p0).T
+    e2 = (p[f[:, 2]] - p0).T
+    del p0
+    cross = np.empty((3, len(f)))
+    for a, (b, c) in enumerate(((1, 2), (2, 0), (0, 1))):  # as np.cross: e1[b] * e2[c] - e1[c] * e2[b]
+        np.multiply(e1[b], e2[c], out=cross[a])
+        cross[a] -= e1[c] * e2[b]
+    del e1, e2
+    length = np.sqrt(_squared_length(list(cross)))
+    has_area = length > 0.0
+    safe = np.where(has_area, length, 1.0)
+    unit = np.zeros_like(cross)
+    for a in range(3):
+        np.divide(cross[a], safe, out=unit[a], where=has_area)
+    return cross, unit
+
+
+def _corners_by_vertex(
+    corner_vertex: NDArray[np.intp],
+) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+    """The corners grouped by vertex, in corner order within each: ``order`` (positions of the
+    corners, grouped), each group's vertex, its start in ``order`` and its size."""
+    n = len(corner_vertex)
+    bits = max(1, (n - 1).bit_length())
+    low, high = int(corner_vertex.min()), int(corner_vertex.max())
+    if -(1 << (62 - bits)) <= low and high < (1 << (62 - bits)):
+        # A stable sort by vertex as one plain sort of (vertex, corner) keys: several times quicker.
+        key = (corner_vertex << bits) | np.arange(n)
+        key.sort()
+        order = key & ((1 << bits) - 1)
+        grouped = key >> bits
+        del key
+    else:
+        order = np.argsort(corner_vertex, kind="stable")
+        grouped = corner_vertex[order]
+    starts = np.flatnonzero(np.r_[True, grouped[1:] != grouped[:-1]])
+    sizes = np.diff(np.r_[starts, n])
+    return order, grouped[starts], starts, sizes
+
+
+def _partner_sums(
+    u: list[NDArray[np.float64]], c: list[NDArray[np.float64]], cos_crease: float, finite: bool
+) -> list[NDArray[np.float64]]:
+    """Per corner (row: a vertex, column: a corner of it; per axis), the sum of the cross products
+    ``c`` of the faces in its row whose unit normals ``u`` lie within the crease angle of its own, in
+    column order. Dot products and sums add as ``(u * v).sum(axis=-1)`` does, so the bits are the
+    same; a partner across the crease adds 0.0, which changes no sum (none holds -0.0)."""
+    acc = [np.zeros_like(c[0]) for _ in range(3)]
+    dot, near, term = np.empty_like(acc[0]), np.empty_like(acc[0]), np.empty_like(acc[0])
+    for j in range(c[0].shape[1]):
+        np.multiply(u[0], u[0][:, j:j + 1], out=dot)
+        dot += np.multiply(u[1], u[1][:, j:j + 1], out=term)
+        dot += np.multiply(u[2], u[2][:, j:j + 1], out=term)
+        np.greater_equal(dot, cos_crease, out=near)  # 1.0 or 0.0
+        for a in range(3):
+            # A finite term times 0.0 is +-0.0, which adds nothing, as the 0.0 of np.where does (at half
+            # its cost); an infinite or NaN one would give NaN, so those take the where.
+            acc[a] += np.multiply(near, c[a][:, j:j + 1], out=term) if finite else np.where(
+                near > 0.0, c[a][:, j:j + 1], 0.0)
+    return acc
+
+
+def _weld(packed: NDArray[np.int64]) -> tuple[NDArray[np.intp], NDArray[np.intp], NDArray[np.intp]]:
+    """For (groups, k) packed normals: each corner's rank among its row's distinct values (the
+    number of its new vertex within the row); the flat positions of the first corner of each
+    distinct value, in (row, value) order (that corner's normal is the new vertex's); and the
+    number of distinct values in each row."""
+    g, k = packed.shape
+    by_value = np.argsort(packed, axis=1, kind="stable")  # equal values keep the corners' order
+    by_value += (np.arange(g) * k)[:, None]
+    value = packed.ravel()[by_value]
+    starts_run = np.ones((g, k), dtype=bool)
+    np.not_equal(value[:, 1:], value[:, :-1], out=starts_run[:, 1:])
+    sorted_rank = np.zeros((g, k), dtype=np.intp)
+    for j in range(1, k):
+        np.add(sorted_rank[:, j - 1], starts_run[:, j], out=sorted_rank[:, j])
+    rank = np.empty(g * k, dtype=np.intp)
+    rank[by_value.ravel()] = sorted_rank.ravel()
+    return rank.reshape(g, k), by_value.ravel()[np.flatnonzero(starts_run)], sorted_rank[:, -1] + 1
+
+
+def _squared_length(v: list[NDArray[np.float64]]) -> NDArray[np.float64]:
+    out = v[0] * v[0]
+    out += v[1] * v[1]
+    out += v[2] * v[2]
+    return out
+
+
+def _unit_or_own(acc: list[NDArray[np.float64]], own: list[NDArray[np.float64]]) -> list[NDArray[np.float64]]:
+    """``acc`` over its length; where it has none, the corner's own face normal, else +z."""
+    norm = np.sqrt(_squared_length(acc))
+    some = norm > 0.0
+    safe = np.where(some, norm, 1.0)
+    own_ok = _squared_length(own) > 0.0  # the length of a unit (or zero) vector is > 0 when its square is
+    out = []
+    for a, z in enumerate((0.0, 0.0, 1.0)):
+        fallback = np.where(own_ok, own[a], z)
+        out.append(np.where(some, acc[a] / safe, fallback))
+    return out
+
+
+def _packed(normals: list[NDArray[np.float64]]) -> NDArray[np.int64]:
+    """Unit normals rounded to 1e-6, packed into one int64 per normal that orders as the three
+    rounded components would."""
+    r = [np.round(n * 1e6).astype(np.int64) + _OFFSET for n in normals]
+    return (r[0] * _SPAN + r[1]) * _SPAN + r[2]
+
+
+# Corners per block of the partner sums: temporaries that stay in the CPU's caches.
+_BLOCK_CORNERS = 1 << 14
 # Rounded unit-normal components lie in -1e6..1e6: shifted by _OFFSET into 0.._SPAN - 1, three pack
 # into one int64 (2000001 ** 3 < 2 ** 63) that sorts as the three columns would.
 _OFFSET = 1_000_000
