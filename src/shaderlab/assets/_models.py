@@ -150,6 +150,7 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
 
 def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshData, bool]:
     positions, normals, texcoords, indices = [], [], [], []
+    file_uv: list[np.ndarray] = []  # as the file gave them, for telling NaN from too large
     has_uv = True
     offset = 0
     for geom, transform in parts:
@@ -175,12 +176,17 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
                 raise AssetError(f"model {path}: a part's transform squashes it flat (its matrix is singular)") from None
             if np.linalg.det(m3) < 0.0:
                 f = f[:, ::-1]  # a mirroring transform turns counter-clockwise into clockwise
-        t = np.zeros((len(p), 3))  # texcoords (u, v, 0), as the course framework passes them
+        # Texcoords (u, v, 0), as the course framework passes them, made float32 at once (the very
+        # rounding of a float64 copy cast later); beyond 32-bit floats they become inf, refused below.
+        t = np.zeros((len(p), 3), dtype=np.float32)
         uv = getattr(geom.visual, "uv", None)
         if uv is not None and source is not None and len(uv) == len(geom.vertices):
             uv = np.asarray(uv)[source]
         if uv is not None and len(uv) == len(p):
-            t[:, :2] = np.asarray(uv, dtype=np.float64)[:, :2]
+            uv = np.asarray(uv, dtype=np.float64)[:, :2]
+            with np.errstate(over="ignore"):
+                t[:, :2] = uv
+            file_uv.append(uv)
         else:
             has_uv = False
         positions.append(p)
@@ -191,32 +197,40 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
 
     # One part (most files): its arrays as they are, not copies of them.
     pos, nrm, tex, idx = (_joined(positions), _joined(normals), _joined(texcoords), _joined(indices))
-    if not (np.isfinite(pos).all() and np.isfinite(tex).all()):
-        raise AssetError(f"model {path}: vertex positions or texture coordinates hold NaN or infinite values")
-    if np.abs(pos).max(initial=0.0) > 3.4028234663852886e38 or np.abs(tex).max(initial=0.0) > 3.4028234663852886e38:
+    with np.errstate(over="ignore"):
+        pos32 = pos.astype(np.float32)  # beyond 3.4e38 becomes inf: one finiteness check finds both
+    if not (np.isfinite(pos32).all() and np.isfinite(tex).all()):
+        if not (np.isfinite(pos).all() and all(np.isfinite(uv).all() for uv in file_uv)):
+            raise AssetError(f"model {path}: vertex positions or texture coordinates hold NaN or infinite values")
         raise AssetError(f"model {path}: vertex positions or texture coordinates beyond 3.4e38, which 32-bit floats "
                          f"cannot hold; scale the model down in a modeller and re-export it")
     if not _some_area(pos, idx):
         raise AssetError(f"model {path}: all of its {len(idx)} triangle(s) have zero area (their corners lie on one "
                          "line or point), so nothing of it would be drawn; re-export it with real faces")
-    length = np.linalg.norm(nrm, axis=1)
+    # Unit normals, divided in float64 and rounded once to float32, as a float64 copy cast later.
+    length = _row_lengths(nrm)
     bad = ~np.isfinite(length) | (length < 1e-12)
-    nrm = np.where(bad[:, None], 0.0, nrm / np.where(bad, 1.0, length)[:, None])
+    nrm32 = np.zeros(nrm.shape, dtype=np.float32)
+    np.divide(nrm, length[:, None], out=nrm32, where=~bad[:, None])
     if bad.any():
-        nrm[bad] = _face_normal_fallback(pos, idx, bad)
+        nrm32[bad] = _face_normal_fallback(pos, idx, bad)
     # Tangents are left to MeshData, which generates them when something first reads them. Parts
     # without texture coordinates have all-zero UVs: their triangles have no UV area, so they get
     # an arbitrary orthonormal frame, which keeps normal mapping finite.
     try:
-        mesh = MeshData(
-            positions=pos.astype(np.float32),
-            normals=nrm.astype(np.float32),
-            texcoords=tex.astype(np.float32),
-            indices=idx.astype(np.uint32),
-        )
+        # Every array was checked above (finite, in range, indices within the vertices): not again.
+        mesh = MeshData._checked_by_caller(positions=pos32, normals=nrm32, texcoords=tex, indices=idx.astype(np.uint32))
     except GeometryError as exc:
         raise AssetError(f"model {path}: {exc}") from None
     return mesh, has_uv
+
+
+def _row_lengths(a: np.ndarray) -> np.ndarray:
+    """np.linalg.norm(a, axis=1), the same bits (the squares added left to right), without its
+    (N, 3) temporaries."""
+    x, y, z = a[:, 0], a[:, 1], a[:, 2]
+    out: np.ndarray = np.sqrt(x * x + y * y + z * z)
+    return out
 
 
 def _some_area(pos: np.ndarray, idx: np.ndarray, block: int = 1 << 16) -> bool:
@@ -250,10 +264,12 @@ def _check_obj_zero_index(path: Path) -> None:
 def _gltf_json(path: Path) -> dict[str, Any] | None:
     """The JSON part of a .gltf or .glb file; None when it cannot be read (trimesh has read it already)."""
     try:
-        data = path.read_bytes()
-        if data[:4] == b"glTF":  # GLB: 12-byte header, then the JSON chunk (length, type, bytes)
-            length = int.from_bytes(data[12:16], "little")
-            data = data[20:20 + length]
+        with path.open("rb") as fh:
+            data = fh.read(20)
+            if data[:4] == b"glTF":  # GLB: 12-byte header, then the JSON chunk (length, type, bytes)
+                data = fh.read(int.from_bytes(data[12:16], "little"))  # not the binary buffers after it
+            else:
+                data += fh.read()
         found = json.loads(data)
     except (OSError, ValueError):
         return None

@@ -49,17 +49,30 @@ class MeshData:
         tangents: np.ndarray | None = None,
         binormals: np.ndarray | None = None,
     ) -> None:
+        self._init(positions, normals, texcoords, indices, tangents, binormals, scan=True)
+
+    @classmethod
+    def _checked_by_caller(cls, *, positions: np.ndarray, normals: np.ndarray, texcoords: np.ndarray,
+                           indices: np.ndarray) -> MeshData:
+        """For a loader (shaderlab's own) that has checked every value already: finite, indices
+        within the vertices. Shapes and dtypes are still checked; the values are not scanned again."""
+        mesh = cls.__new__(cls)
+        mesh._init(positions, normals, texcoords, indices, None, None, scan=False)
+        return mesh
+
+    def _init(self, positions: np.ndarray, normals: np.ndarray, texcoords: np.ndarray, indices: np.ndarray,
+              tangents: np.ndarray | None, binormals: np.ndarray | None, *, scan: bool) -> None:
         if (tangents is None) != (binormals is None):
             given = "tangents" if binormals is None else "binormals"
             raise GeometryError(f"{given} given without {'binormals' if given == 'tangents' else 'tangents'}; "
                                 "give both, or neither to have them generated from the texcoords")
-        n = _check("positions", positions, None)
+        n = _check("positions", positions, None, scan)
         for name, a in (("normals", normals), ("texcoords", texcoords)):
-            _check(name, a, n)
+            _check(name, a, n, scan)
         idx = indices
         if not isinstance(idx, np.ndarray) or idx.ndim != 2 or idx.shape[1] != 3 or idx.dtype != np.uint32:
             raise GeometryError(f"indices must be (M, 3) uint32, got {_describe(idx)}")
-        if idx.size and int(idx.max()) >= n:
+        if scan and idx.size and int(idx.max()) >= n:
             raise GeometryError(f"indices refer to vertex {int(idx.max())} but the mesh has {n} vertices")
         frame = None
         if tangents is not None and binormals is not None:
@@ -120,13 +133,13 @@ class MeshData:
         return frame
 
 
-def _check(name: str, a: object, rows: int | None) -> int:
-    """Check one vertex array; returns its row count."""
+def _check(name: str, a: object, rows: int | None, scan: bool = True) -> int:
+    """Check one vertex array (its values too, unless ``scan`` is False); returns its row count."""
     if not isinstance(a, np.ndarray) or a.ndim != 2 or a.shape[1] != 3 or a.dtype != np.float32:
         raise GeometryError(f"{name} must be (N, 3) float32, got {_describe(a)}")
     if rows is not None and a.shape[0] != rows:
         raise GeometryError(f"{name} has {a.shape[0]} rows but positions has {rows}")
-    if not np.isfinite(a).all():
+    if scan and not np.isfinite(a).all():
         raise GeometryError(f"{name} holds NaN or infinite values")
     return int(a.shape[0])
 
