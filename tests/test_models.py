@@ -307,6 +307,61 @@ def test_models_without_triangles_say_why(tmp_path: Path, name: str, text: str, 
     assert str(tmp_path / name) in str(info.value)
 
 
+# Ten vertices whose coordinates hold every lone "0" that is not a face index: 0, 0.5, -0, 10.
+_OBJ_HEAD = "".join(f"v {x} {y} 0\n" for x, y in [(0, 0), (1, 0), (0, 1), (0.5, 10), ("-0", 1), (2, 2), (3, 0),
+                                                 (0, 3), (1, 1), (10, 0)]) + "vt 0 0\nvt 1 0\nvt 0.5 1\nvn 0 0 1\n"
+_PAD = "v 1.5 2.5 3.5\n" * 6000  # 84 kB: the line lies past the first 64 kB chunk of the scan
+
+
+@pytest.mark.parametrize(("tail", "line"), [
+    ("f 1 2 0\n", 15),
+    ("f\t1\t0\t2\n", 15),
+    ("f 1/0/1 2/1/1 3/1/1\n", 15),
+    ("f 1/1/1 2/1/1 3/1/0\n", 15),
+    ("f 0//1 2//1 3//1\n", 15),
+    ("f 1//0 2//1 3//1\n", 15),
+    ("f 1/0 2/1 3/1\n", 15),
+    ("  f 1 0 2\n", 15),
+    ("f 1 2 3\r\nf 1 2 0\r\n", 16),
+    ("f 1 2 3\nf 1 2 0", 16),
+    ("f 1 2 3\nf 0 2 3 # 0\nf 1 0 3\n", 16),
+    (_PAD + "f 1 2 3\nf 1 0 3\n", 6016),
+    (_PAD[:-1] + " 0\nf 1 2 3\n" + _PAD + "f 1 0 3", 12016),
+    ("f 1 2 3 # 0 here\n", None),
+    ("f 10 2 3\nf -1 -2 -3\nf 1 2 -0\nf 1 2 00\nf 1 2 0.5\n", None),
+    ("l 1 0\np 0\nusemtl 0\no 0\ng 0\ns 0\n# f 1 2 0\nfo 0\nF 0 1 2\nf 1 2 3\n", None),
+    (_PAD + "v 0 0 0\nf 1 2 3", None),
+])
+def test_obj_face_index_zero_is_refused_naming_its_line(tmp_path: Path, tail: str, line: int | None) -> None:
+    from shaderlab.assets._models import _check_obj_zero_index
+
+    path = tmp_path / "m.obj"
+    path.write_bytes((_OBJ_HEAD + tail).encode())
+    if line is None:
+        _check_obj_zero_index(path)
+    else:
+        with pytest.raises(AssetError, match=rf"m\.obj:{line}: a face uses index 0"):
+            _check_obj_zero_index(path)
+
+
+def test_obj_index_zero_found_by_load_model_in_crlf_and_without_a_last_newline(tmp_path: Path) -> None:
+    for name, text, line in (("crlf.obj", _OBJ_HEAD.replace("\n", "\r\n") + "f 1 2 3\r\nf 1 0 3\r\n", 16),
+                             ("eof.obj", _OBJ_HEAD + _PAD + "f 1 2 3\nf 1 2 0", 6016)):
+        (tmp_path / name).write_bytes(text.encode())
+        with pytest.raises(AssetError, match=rf"{name}:{line}: a face uses index 0"):
+            load_model(tmp_path / name)
+
+
+def test_obj_mtllib_lines_in_any_case_anywhere_in_the_file(tmp_path: Path) -> None:
+    from shaderlab.assets._materials import _mtllib_files
+
+    (tmp_path / "with space.mtl").write_text("")
+    path = tmp_path / "m.obj"
+    path.write_bytes(("mtllib a.mtl\r\n" + _OBJ_HEAD + " mtllib indented.mtl\nmtl x\nMtlLib b.mtl  c.mtl\n" + _PAD
+                      + "MTLLIB with space.mtl\nmtllib\nusemtl m\nf 1 2 3\nmtllib sub\\d.mtl").encode())
+    assert _mtllib_files(path) == [tmp_path / n for n in ("a.mtl", "b.mtl", "c.mtl", "with space.mtl", "sub/d.mtl")]
+
+
 def test_a_broken_binary_file_is_an_asset_error(tmp_path: Path) -> None:
     (tmp_path / "broken.glb").write_bytes(b"glTF\x02\x00\x00\x00garbage")
     with pytest.raises(AssetError, match=r"cannot read glTF binary model .*broken\.glb: .*re-export it"):

@@ -25,8 +25,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shaderlab.assets._images import ImageData, _to_array
+from shaderlab.assets._scan import marked
 from shaderlab.errors import AssetError
 
 __all__ = ["ModelMaterial", "ModelTexture", "material_from_pbr", "read_obj_materials"]
@@ -131,21 +133,33 @@ def _factor(value: Any) -> Vec3 | None:
     return (r, g, b)
 
 
-# A line starting "mtllib" (any case): the rest of the line names the material files. One regex over
-# the file's bytes instead of a Python loop over its lines (a million-face OBJ has millions).
+# A line starting "mtllib" (any case): the rest of the line names the material files.
 _MTLLIB = re.compile(rb"^[mM][tT][lL][lL][iI][bB]([^\n]*)", re.MULTILINE)
 
 
+def _line_starting_m(w: NDArray[np.uint8]) -> NDArray[np.bool_]:
+    after_newline: NDArray[np.bool_] = w[:-2] == 10
+    m: NDArray[np.bool_] = (w[1:-1] | 32) == 109  # "m" or "M"
+    return after_newline & m
+
+
 def _mtllib_files(obj_path: Path) -> list[Path]:
+    data = obj_path.read_bytes()
     files: list[Path] = []
-    for found in _MTLLIB.finditer(obj_path.read_bytes()):
-        rest = found.group(1).decode("utf-8", "replace").strip()
-        if not rest:
-            continue
-        whole = obj_path.parent / rest
-        # One name with spaces, or several names separated by spaces.
-        names = [rest] if whole.is_file() else rest.split()
-        files.extend(obj_path.parent / n.replace("\\", "/") for n in names)
+    # Lines that begin with "m" are found by a numpy scan (a regex over every line of a million-face
+    # OBJ took a third of a second); only those are matched.
+    for hits in marked(data, _line_starting_m):
+        for start in hits.tolist():
+            found = _MTLLIB.match(data, start)
+            if found is None:
+                continue
+            rest = found.group(1).decode("utf-8", "replace").strip()
+            if not rest:
+                continue
+            whole = obj_path.parent / rest
+            # One name with spaces, or several names separated by spaces.
+            names = [rest] if whole.is_file() else rest.split()
+            files.extend(obj_path.parent / n.replace("\\", "/") for n in names)
     return files
 
 

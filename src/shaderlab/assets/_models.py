@@ -27,9 +27,11 @@ from typing import Any
 from urllib.parse import unquote
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
 from shaderlab.assets._materials import ModelMaterial, ModelTexture, material_from_pbr, read_obj_materials
+from shaderlab.assets._scan import marked
 from shaderlab.errors import AssetError, GeometryError
 from shaderlab.geometry import MeshData, crease_normals
 
@@ -245,20 +247,48 @@ def _some_area(pos: np.ndarray, idx: np.ndarray, block: int = 1 << 16) -> bool:
 
 
 _OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t][^\n#]*?(?<![^ \t/])0(?![^/ \t\r\n])", re.MULTILINE)
-_LONE_ZERO = re.compile(rb"(?<![^ \t/])0(?![^/ \t\r\n])")  # what _OBJ_ZERO_INDEX needs, found anywhere
 
 
 def _check_obj_zero_index(path: Path) -> None:
     """OBJ numbers vertices from 1 (negative numbers count back from the last); 0 means nothing,
     and trimesh would read it as "the last vertex", drawing a wrong triangle without a word."""
     data = path.read_bytes()
-    # A lone "0" token anywhere is rare (coordinates are written 0.0...): only then is the face-line
-    # search run, whose lazy scan of every line costs seconds on a million-face file.
-    found = _OBJ_ZERO_INDEX.search(data) if _LONE_ZERO.search(data) else None
-    if found is not None:
-        line = data.count(b"\n", 0, found.start()) + 1
+    start = _first_zero_index_line(data)
+    if start is not None:
+        line = data.count(b"\n", 0, start) + 1
         raise AssetError(f"model {path}:{line}: a face uses index 0, but OBJ numbers vertices, texture coordinates "
                          "and normals from 1; the file is broken or 0-based: re-export it (or add 1 to each index)")
+
+
+def _lone_zero(w: NDArray[np.uint8]) -> NDArray[np.bool_]:
+    """A "0" between separators: more than _OBJ_ZERO_INDEX's (any control byte counts), never fewer."""
+    sep: NDArray[np.bool_] = (w <= 32) | (w == 47)  # controls (tab, CR, LF...), space, "/"
+    zero: NDArray[np.bool_] = w[1:-1] == 48
+    return zero & sep[:-2] & sep[2:]
+
+
+def _first_zero_index_line(data: bytes) -> int | None:
+    """Where the first line that _OBJ_ZERO_INDEX matches begins, or None.
+
+    Only a line with a lone "0" can match, and only one that begins as a face line does ("f" and a
+    blank, or blanks first): in a real file few lines or none, found by a numpy scan (the regex
+    over the whole file took a second for a million faces). Those few are matched exactly.
+    """
+    a = np.frombuffer(data, dtype=np.uint8)
+    known, known_start = 0, 0  # a position seen, and where its line begins: bounds the search back
+    for hits in marked(data, _lone_zero):
+        first, last = int(hits[0]), int(hits[-1])
+        before = data.rfind(b"\n", known, first)
+        newlines = np.flatnonzero(a[first:last] == 10) + first
+        line_starts = np.concatenate([[before + 1 if before >= 0 else known_start], newlines + 1])
+        starts = line_starts[np.searchsorted(newlines, hits)]
+        known, known_start = last, int(starts[-1])
+        lead, second = a[starts], a[np.minimum(starts + 1, len(a) - 1)]
+        face_like = ((lead == 102) & ((second == 32) | (second == 9))) | (lead == 32) | (lead == 9)
+        for start in np.unique(starts[face_like]).tolist():
+            if _OBJ_ZERO_INDEX.match(data, start):
+                return int(start)
+    return None
 
 
 def _gltf_json(path: Path) -> dict[str, Any] | None:
