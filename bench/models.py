@@ -1,16 +1,27 @@
 """Model loading against ``trimesh.load``: time and peak memory, on files generated here.
 
-    .venv/bin/python bench/models.py [--triangles N ...] [--quick] [--out FILE]
+    .venv/bin/python bench/models.py [--triangles N ...] [--rounds R] [--quick] [--out FILE]
 
 The model is a torus of about N triangles with texture coordinates, its surface rippled so that
 some edges are sharper than the crease angle, written at run time (nothing is downloaded) as
-- an OBJ without normals (``v``/``vt``/``f``): shaderlab computes crease normals and tangents;
-- a GLB with normals and texcoords: shaderlab computes tangents.
-``load_model`` (trimesh's parse plus shaderlab's normals, tangents and checks) is timed against
-``trimesh.load`` of the same file with the same arguments the loader passes it (``force="scene",
-process=False``: the cheapest reading trimesh offers, so the strictest baseline), in alternating
-rounds, best round of each, in CPU time (the machine is shared; wall time is in the JSON too). Peak memory is traced separately (``tracemalloc``, which sees numpy's
+- an OBJ without normals (``v``/``vt``/``f``): shaderlab computes crease normals;
+- a GLB with normals and texcoords.
+Two things of shaderlab's are timed, each against ``trimesh.load`` of the same file with the
+arguments the loader passes it (``force="scene", process=False``: the cheapest reading trimesh
+offers, so the strictest baseline), in the same alternating rounds:
+- ``load``: ``load_model`` as it is (trimesh's parse plus shaderlab's normals and checks; tangents
+  are left until something reads them);
+- ``load_and_tangents``: ``load_model`` and then ``mesh.tangents``, what the first normal-mapped
+  draw of a model pays (a phong draw never generates them).
+The issue's bounds judge the OBJ on ``load_and_tangents`` ("normals, tangents and all") and the GLB
+on ``load``, the other printed beside it. Best round of each, in CPU time (the machine is shared;
+wall time is in the JSON too). Peak memory is traced separately (``tracemalloc``, which sees numpy's
 buffers) for each on its own: shaderlab's peak includes trimesh's, since it calls it.
+
+The JSON (``bench/results/models.json``) holds, per model (``obj_1000000``, ``glb_1000000``...):
+``load_model_ms``, ``load_and_tangents_ms`` and ``trimesh_ms`` (best, median, best_wall),
+``time_ratio`` and ``memory_ratio`` for both (``load``, ``load_and_tangents``), ``peak_mib``
+(``shaderlab`` is the plain load's), and ``judged_on`` with ``bounds`` and ``within_bounds``.
 """
 
 from __future__ import annotations
@@ -109,26 +120,43 @@ def model_case(path: Path, rounds: int) -> dict:
         _models._load.cache_clear()  # the loader remembers files: time a fresh read each round
         return load_model(path)
 
+    def ours_with_tangents() -> object:
+        model = ours()
+        model.mesh.tangents  # noqa: B018 (generated on this first read, binormals with them)
+        return model
+
     def base() -> object:
         return trimesh.load(str(path), force="scene", process=False)
 
     model = ours()
-    times = _timed({"shaderlab": ours, "trimesh": base}, rounds)
-    peaks = {"shaderlab": _peak_mib(ours), "trimesh": _peak_mib(base)}
+    fns = {"load": ours, "load_and_tangents": ours_with_tangents, "trimesh": base}
+    times = _timed(fns, rounds)
+    peaks = {name: _peak_mib(fn) for name, fn in fns.items()}
     cpu = {k: [t[0] for t in v] for k, v in times.items()}
     wall = {k: [t[1] for t in v] for k, v in times.items()}
+
+    def ms(name: str) -> dict:
+        return {"best": round(min(cpu[name]) * 1000, 1), "median": round(statistics.median(cpu[name]) * 1000, 1),
+                "best_wall": round(min(wall[name]) * 1000, 1)}
+
+    ours_names = ("load", "load_and_tangents")
+    time_ratio = {k: round(min(cpu[k]) / min(cpu["trimesh"]), 2) for k in ours_names}
+    memory_ratio = {k: round(peaks[k] / peaks["trimesh"], 2) for k in ours_names}
+    judged = "load_and_tangents" if path.suffix == ".obj" else "load"
+    bounds = {"time": BOUNDS["obj_time"] if path.suffix == ".obj" else BOUNDS["glb_time"],
+              "memory": BOUNDS["peak_memory"]}
     return {
         "file": path.name, "bytes": path.stat().st_size,
-        "triangles": int(model.mesh.triangle_count), "vertices": int(model.mesh.vertex_count),
-        "load_model_ms": {"best": round(min(cpu["shaderlab"]) * 1000, 1),
-                          "median": round(statistics.median(cpu["shaderlab"]) * 1000, 1),
-                          "best_wall": round(min(wall["shaderlab"]) * 1000, 1)},
-        "trimesh_ms": {"best": round(min(cpu["trimesh"]) * 1000, 1),
-                       "median": round(statistics.median(cpu["trimesh"]) * 1000, 1),
-                       "best_wall": round(min(wall["trimesh"]) * 1000, 1)},
-        "time_ratio": round(min(cpu["shaderlab"]) / min(cpu["trimesh"]), 2),
-        "wall_ratio": round(min(wall["shaderlab"]) / min(wall["trimesh"]), 2),
-        "peak_mib": peaks, "memory_ratio": round(peaks["shaderlab"] / peaks["trimesh"], 2),
+        "triangles": int(model.mesh.triangle_count), "vertices": int(model.mesh.vertex_count),  # type: ignore[attr-defined]
+        "load_model_ms": ms("load"), "load_and_tangents_ms": ms("load_and_tangents"), "trimesh_ms": ms("trimesh"),
+        "time_ratio": time_ratio,
+        "wall_ratio": {k: round(min(wall[k]) / min(wall["trimesh"]), 2) for k in ours_names},
+        "peak_mib": {"shaderlab": peaks["load"], "shaderlab_with_tangents": peaks["load_and_tangents"],
+                     "trimesh": peaks["trimesh"]},
+        "memory_ratio": memory_ratio,
+        "judged_on": judged, "bounds": bounds,
+        "within_bounds": {"time": time_ratio[judged] <= bounds["time"],
+                          "memory": memory_ratio[judged] <= bounds["memory"]},
     }
 
 
@@ -146,14 +174,24 @@ def model_cases(sizes: tuple[int, ...], rounds: int) -> dict:
 
 
 def print_models(cases: dict) -> None:
-    print("CPU time, best round:")
-    print(f"{'model':<12} {'triangles':>9} {'load_model ms':>14} {'trimesh ms':>11} {'ratio':>6} {'bound':>6} "
-          f"{'peak MiB':>9} {'trimesh':>8} {'ratio':>6}")
+    """One row per model and measure: the judged one marked with its bound."""
+    print("CPU time, best round; ratios to trimesh.load of the same file in the same run:")
+    print(f"{'model':<14} {'measure':<18} {'ms':>8} {'trimesh ms':>10} {'ratio':>6} {'bound':>7} "
+          f"{'peak MiB':>9} {'trimesh':>8} {'ratio':>6} {'bound':>7}")
     for name, c in cases.items():
-        bound = BOUNDS["obj_time"] if name.startswith("obj") else BOUNDS["glb_time"]
-        print(f"{name:<12} {c['triangles']:>9} {c['load_model_ms']['best']:>14.1f} {c['trimesh_ms']['best']:>11.1f} "
-              f"{c['time_ratio']:>6.2f} {'<= ' + str(bound):>6} {c['peak_mib']['shaderlab']:>9.1f} "
-              f"{c['peak_mib']['trimesh']:>8.1f} {c['memory_ratio']:>6.2f}")
+        for measure, key, peak in (("load", "load_model_ms", "shaderlab"),
+                                   ("load_and_tangents", "load_and_tangents_ms", "shaderlab_with_tangents")):
+            judged = c["judged_on"] == measure
+            t_bound = f"<= {c['bounds']['time']}" if judged else "-"
+            m_bound = f"<= {c['bounds']['memory']}" if judged else "-"
+            verdict = ""
+            if judged:
+                ok = c["within_bounds"]
+                verdict = "  ok" if ok["time"] and ok["memory"] else "  OVER: " + ", ".join(k for k, v in ok.items() if not v)
+            print(f"{name if measure == 'load' else '':<14} {measure:<18} {c[key]['best']:>8.1f} "
+                  f"{c['trimesh_ms']['best']:>10.1f} {c['time_ratio'][measure]:>6.2f} {t_bound:>7} "
+                  f"{c['peak_mib'][peak]:>9.1f} {c['peak_mib']['trimesh']:>8.1f} {c['memory_ratio'][measure]:>6.2f} "
+                  f"{m_bound:>7}{verdict}")
 
 
 def main(argv: list[str] | None = None) -> int:
