@@ -59,20 +59,21 @@ def generate_tangents(
     handedness. Contributions are angle-weighted (see the module docstring). Vertices without a
     usable triangle get an arbitrary orthonormal frame from :func:`orthonormal_basis`.
     """
-    p = _as_rows(positions, "positions", 3)
-    n = _unit_normals(_as_rows(normals, "normals", 3, count=p.shape[0]))
-    uv = _as_rows(texcoords, "texcoords", None, count=p.shape[0])[:, :2]
+    # Per vertex, one coordinate column at a time (x, y, z as separate float64 arrays): the very
+    # operations of the (N, 3) formulas (einsum, norm, cross), several times faster.
+    pc = _input_columns(positions, "positions", 3)
+    count = pc[0].shape[0]
+    nc = _unit_columns(_input_columns(normals, "normals", 3, count=count))
+    wc = _input_columns(texcoords, "texcoords", None, count=count)[:2]
     idx = np.asarray(indices)
     if idx.ndim != 2 or idx.shape[1] != 3 or not np.issubdtype(idx.dtype, np.integer):
         raise GeometryError(f"indices must be (M, 3) integers, got {idx.shape} {idx.dtype}")
-    if idx.size and (int(idx.min()) < 0 or int(idx.max()) >= p.shape[0]):
-        raise GeometryError(f"indices must lie in 0..{p.shape[0] - 1}, got {int(idx.min())}..{int(idx.max())}")
+    if idx.size and (int(idx.min()) < 0 or int(idx.max()) >= count):
+        raise GeometryError(f"indices must lie in 0..{count - 1}, got {int(idx.min())}..{int(idx.max())}")
     idx = idx.astype(np.intp, copy=False)  # the caller's array, when it is one already
 
-    sums = _angle_weighted_columns(p, uv, idx)
-    # Per vertex, one coordinate column at a time (x, y, z as separate arrays): the very operations
-    # of the (N, 3) formulas (einsum, norm, cross), several times faster.
-    nc, ts, bs, weight_sum = _columns(n), (sums[0], sums[1], sums[2]), (sums[3], sums[4], sums[5]), sums[6]
+    sums = _sums_of_columns(pc, wc, idx)
+    ts, bs, weight_sum = (sums[0], sums[1], sums[2]), (sums[3], sums[4], sums[5]), sums[6]
     t = _sub(ts, _scaled(nc, _dot(nc, ts)))
     t_len = _length(t)
     b_perp = _sub(bs, _scaled(nc, _dot(nc, bs)))
@@ -88,16 +89,16 @@ def generate_tangents(
         fixed = np.stack([x[rest] for x in t], axis=1)
         fb, fall = from_b[rest], ~from_b[rest]
         bp = np.stack([x[rest[fb]] for x in b_perp], axis=1)
-        fixed[fb] = np.cross(bp / b_len[rest[fb], None], n[rest[fb]])
+        fixed[fb] = np.cross(bp / b_len[rest[fb], None], np.stack([x[rest[fb]] for x in nc], axis=1))
         if fall.any():
-            fixed[fall] = orthonormal_basis(n[rest[fall]])[0]
+            fixed[fall] = orthonormal_basis(np.stack([x[rest[fall]] for x in nc], axis=1))[0]
         for k in range(3):
             t[k][rest] = fixed[:, k]
 
     cross = _cross(nc, t)
     sign = np.where(_dot(cross, bs) < 0.0, -1.0, 1.0)
-    out_t = np.empty((p.shape[0], 3), dtype=np.float32)
-    out_b = np.empty((p.shape[0], 3), dtype=np.float32)
+    out_t = np.empty((count, 3), dtype=np.float32)
+    out_b = np.empty((count, 3), dtype=np.float32)
     for k in range(3):
         out_t[:, k] = t[k]
         np.multiply(sign, cross[k], out=out_b[:, k], casting="same_kind")
@@ -110,10 +111,9 @@ def vertex_normals(positions: NDArray[np.floating], indices: NDArray[np.integer]
     Faces are counter-clockwise seen from the side their normal points to. A vertex that no face
     with area touches gets +z.
     """
-    p = _as_rows(positions, "positions", 3)
+    pc = _input_columns(positions, "positions", 3)
     idx = np.asarray(indices).astype(np.intp)
-    sums = _Sums(p.shape[0], 3)
-    pc = _columns(p)
+    sums = _Sums(pc[0].shape[0], 3)
     for start in range(0, idx.shape[0], _BLOCK):
         i = idx[start:start + _BLOCK]
         c = _gather(pc, i)
@@ -151,14 +151,14 @@ def _angle_weighted_sums(p: _F64, uv: _F64, idx: NDArray[np.intp]) -> tuple[_F64
     one term at a time, in order), which gives bit for bit what one ``np.bincount`` over every
     corner of the mesh gives. An unusable triangle's terms are zeros and are left out: adding zero
     to a sum that starts at +0 changes no bit."""
-    out = _angle_weighted_columns(p, uv, idx)
+    out = _sums_of_columns(_columns(p), _columns(uv[:, :2]), idx)
     return np.stack(out[0:3], axis=1), np.stack(out[3:6], axis=1), np.ascontiguousarray(out[6])
 
 
-def _angle_weighted_columns(p: _F64, uv: _F64, idx: NDArray[np.intp]) -> list[_F64]:
-    """:func:`_angle_weighted_sums` as seven columns: t x, y, z, b x, y, z, weight."""
-    sums = _Sums(p.shape[0], 7)
-    pc, wc = _columns(p), _columns(uv[:, :2])
+def _sums_of_columns(pc: _Vec, wc: _Vec, idx: NDArray[np.intp]) -> list[_F64]:
+    """:func:`_angle_weighted_sums` from the x, y, z columns of the positions and the u, v columns
+    of the texcoords, as seven columns: t x, y, z, b x, y, z, weight."""
+    sums = _Sums(pc[0].shape[0], 7)
     for start in range(0, idx.shape[0], _BLOCK):
         i = idx[start:start + _BLOCK]
         c, w = _gather(pc, i), _gather(wc, i)
@@ -294,6 +294,23 @@ def _cross(a: _Vec, b: _Vec) -> _Vec:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
+def _unit_columns(n: _Vec) -> _Vec:
+    """:func:`_unit_normals` of the columns x, y, z."""
+    length = _length(n)
+    ok = length > 1e-12
+    return tuple(np.divide(x, length, out=np.full(x.shape, fill), where=ok) for x, fill in zip(n, (0.0, 0.0, 1.0)))
+
+
+def _input_columns(a: NDArray[np.floating], name: str, columns: int | None, count: int | None = None) -> _Vec:
+    """:func:`_as_rows`, checked the same, as float64 columns: float32 arrays are checked as they
+    are and widened a column at a time, not copied whole first."""
+    arr = np.asarray(a)
+    if arr.dtype not in (np.float32, np.float64):
+        arr = np.asarray(arr, dtype=np.float64)
+    _check_rows(arr, name, columns, count)
+    return tuple(np.ascontiguousarray(arr[:, k], dtype=np.float64) for k in range(arr.shape[1]))
+
+
 def _unit_normals(n: _F64) -> _F64:
     length = _length(_columns(n))
     ok = length > 1e-12
@@ -305,6 +322,11 @@ def _unit_normals(n: _F64) -> _F64:
 
 def _as_rows(a: NDArray[np.floating], name: str, columns: int | None, count: int | None = None) -> _F64:
     arr = np.asarray(a, dtype=np.float64)
+    _check_rows(arr, name, columns, count)
+    return arr
+
+
+def _check_rows(arr: np.ndarray, name: str, columns: int | None, count: int | None) -> None:
     if arr.ndim != 2 or (columns is not None and arr.shape[1] != columns) or (columns is None and arr.shape[1] < 2):
         want = f"(N, {columns})" if columns else "(N, 2) or (N, 3)"
         raise GeometryError(f"{name} must be {want}, got {arr.shape}")
@@ -312,4 +334,3 @@ def _as_rows(a: NDArray[np.floating], name: str, columns: int | None, count: int
         raise GeometryError(f"{name} has {arr.shape[0]} rows but positions has {count}")
     if not np.isfinite(arr).all():
         raise GeometryError(f"{name} holds NaN or infinite values")
-    return arr
