@@ -58,6 +58,24 @@ def test_given_tangents_are_kept_and_checked():
         sphere.positions = sphere.normals  # type: ignore[misc]
 
 
+def test_a_mesh_survives_copies_and_pickles_with_or_without_its_tangents():
+    import copy
+    import pickle
+
+    from shaderlab.scene import Node, Scene
+
+    mesh = bare(geometry.sphere(1.0, 8, 8))
+    scene = Scene(name="m", nodes=[Node("blob", ShapeSpec.mesh(mesh))])
+    assert copy.deepcopy(scene).nodes[0].shape.params[0][1].mesh is mesh  # immutable: shared
+    assert copy.copy(mesh) is mesh
+    again = pickle.loads(pickle.dumps(mesh))
+    assert not again.tangents_ready and np.array_equal(again.positions, mesh.positions)
+    assert not again.positions.flags.writeable
+    mesh.tangents  # noqa: B018
+    again = pickle.loads(pickle.dumps(mesh))
+    assert again.tangents_ready and np.array_equal(again.binormals, mesh.binormals)
+
+
 def test_generated_tangents_are_checked_like_given_ones(monkeypatch):
     mesh = bare(geometry.sphere(1.0, 8, 8))
     nan = np.full(mesh.positions.shape, np.nan, dtype=np.float32)

@@ -91,6 +91,16 @@ class MeshData:
     def __delattr__(self, name: str) -> None:
         raise AttributeError(f"MeshData is immutable: cannot delete '{name}'")
 
+    def __copy__(self) -> MeshData:
+        return self  # immutable: a copy may be the mesh itself (as a deep copy of a scene shares it)
+
+    def __deepcopy__(self, memo: dict[int, object]) -> MeshData:
+        return self
+
+    def __reduce__(self) -> tuple[object, tuple[object, ...]]:
+        frame = self._frame or (None, None)
+        return _rebuild, (self.positions, self.normals, self.texcoords, self.indices, *frame)
+
     def __repr__(self) -> str:
         return (f"MeshData({self.vertex_count} vertices, {self.triangle_count} triangles, "
                 f"tangents {'ready' if self.tangents_ready else 'not yet generated'})")
@@ -131,6 +141,13 @@ class MeshData:
             frame = (t, b)
             object.__setattr__(self, "_frame", frame)
         return frame
+
+
+def _rebuild(positions: np.ndarray, normals: np.ndarray, texcoords: np.ndarray, indices: np.ndarray,
+             tangents: np.ndarray | None, binormals: np.ndarray | None) -> MeshData:
+    """A pickled MeshData made again (and checked again)."""
+    return MeshData(positions=positions, normals=normals, texcoords=texcoords, indices=indices,
+                    tangents=tangents, binormals=binormals)
 
 
 def _check(name: str, a: object, rows: int | None, scan: bool = True) -> int:
