@@ -143,6 +143,19 @@ def test_normal_mapping_generates_them_and_draws_what_eager_tangents_draw(ctx, t
     drawn = render_image(scene, size=(160, 120), ctx=ctx)
     assert (lazy != lazy[0, 0]).any(axis=-1).mean() > 0.2, "the model is in the picture"
     assert np.array_equal(lazy, drawn)
+    # Before tangents were deferred, the loader generated them from its float64 arrays (trimesh's,
+    # the normals made unit in float64); from the float32 mesh they may differ in the last bit,
+    # and on this model the picture does not change.
+    scene_glb = trimesh.load(str(model_file), force="scene", process=False)
+    part = next(iter(scene_glb.geometry.values()))
+    n64 = np.asarray(part.vertex_normals, dtype=np.float64)
+    n64 = n64 / np.linalg.norm(n64, axis=1)[:, None]
+    uv64 = np.c_[np.asarray(part.visual.uv, dtype=np.float64)[:, :2], np.zeros(len(n64))]
+    t_old, b_old = geometry.generate_tangents(np.asarray(part.vertices, dtype=np.float64), n64, uv64, part.faces)
+    before = MeshData(positions=mesh.positions, normals=mesh.normals, texcoords=mesh.texcoords,
+                      indices=mesh.indices, tangents=t_old, binormals=b_old)
+    scene.find_node("m").shape = ShapeSpec.mesh(before)
+    assert np.array_equal(lazy, render_image(scene, size=(160, 120), ctx=ctx))
     # And the normal map shows: without it (the phong program) the picture differs.
     plain = render_image(load_scene(model_scene(tmp_path, "phong")), size=(160, 120), ctx=ctx)
     assert np.abs(plain.astype(int) - lazy.astype(int)).max() > 20
