@@ -73,6 +73,7 @@ def generate_tangents(
     idx = idx.astype(np.intp, copy=False)  # the caller's array, when it is one already
 
     sums = _sums_of_columns(pc, wc, idx)
+    del pc, wc  # the per-vertex steps need none of them: less memory held at the peak
     ts, bs, weight_sum = (sums[0], sums[1], sums[2]), (sums[3], sums[4], sums[5]), sums[6]
     t = _sub(ts, _scaled(nc, _dot(nc, ts)))
     t_len = _length(t)
