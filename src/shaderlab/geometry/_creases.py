@@ -70,10 +70,9 @@ def crease_normals(
 
 def _face_normals(p: NDArray[np.float64], f: NDArray[np.intp]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Per face, the cross product of its edges (3, M) and that over its length, or 0 without area."""
-    p0 = p[f[:, 0]]
-    e1 = (p[f[:, 1]] - p0).T
-    e2 = (p[f[:, 2]] - p0).T
-    del p0
+    by_axis, corners = np.ascontiguousarray(p.T), np.ascontiguousarray(f.T)  # gathers of plain columns
+    e1 = [axis[corners[1]] - axis[corners[0]] for axis in by_axis]
+    e2 = [axis[corners[2]] - axis[corners[0]] for axis in by_axis]
     cross = np.empty((3, len(f)))
     for a, (b, c) in enumerate(((1, 2), (2, 0), (0, 1))):  # as np.cross: e1[b] * e2[c] - e1[c] * e2[b]
         np.multiply(e1[b], e2[c], out=cross[a])
@@ -81,10 +80,13 @@ def _face_normals(p: NDArray[np.float64], f: NDArray[np.intp]) -> tuple[NDArray[
     del e1, e2
     length = np.sqrt(_squared_length(list(cross)))
     has_area = length > 0.0
-    safe = np.where(has_area, length, 1.0)
     unit = np.zeros_like(cross)
-    for a in range(3):
-        np.divide(cross[a], safe, out=unit[a], where=has_area)
+    if has_area.all():
+        np.divide(cross, length, out=unit)
+    else:
+        safe = np.where(has_area, length, 1.0)
+        for a in range(3):
+            np.divide(cross[a], safe, out=unit[a], where=has_area)
     return cross, unit
 
 
@@ -163,6 +165,10 @@ def _unit_or_own(acc: list[NDArray[np.float64]], own: list[NDArray[np.float64]])
     """``acc`` over its length; where it has none, the corner's own face normal, else +z."""
     norm = np.sqrt(_squared_length(acc))
     some = norm > 0.0
+    if some.all():  # nearly always: only a corner whose faces all lack area has no normal
+        for a in acc:
+            a /= norm
+        return acc
     safe = np.where(some, norm, 1.0)
     own_ok = _squared_length(own) > 0.0  # the length of a unit (or zero) vector is > 0 when its square is
     out = []
