@@ -166,8 +166,8 @@ def _unit_or_own(acc: list[NDArray[np.float64]], own: list[NDArray[np.float64]])
     norm = np.sqrt(_squared_length(acc))
     some = norm > 0.0
     if some.all():  # nearly always: only a corner whose faces all lack area has no normal
-        for a in acc:
-            a /= norm
+        for axis in acc:
+            axis /= norm
         return acc
     safe = np.where(some, norm, 1.0)
     own_ok = _squared_length(own) > 0.0  # the length of a unit (or zero) vector is > 0 when its square is
