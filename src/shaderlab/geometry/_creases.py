@@ -40,8 +40,9 @@ def crease_normals(
     finite = bool(np.isfinite(cross).all())
 
     # Vertices with the same number k of corners are taken together, a block at a time, as dense
-    # (groups, k) arrays: the j-th partner of every corner in one step, memory bounded; the same
-    # block then welds each vertex's corners whose rounded normals agree.
+    # (k, groups) arrays, row j holding the j-th corner of each: the j-th partner of every corner in
+    # one step, memory bounded; the same block then welds each vertex's corners whose rounded normals
+    # agree.
     distinct = np.zeros(len(starts), dtype=np.intp)  # new vertices per old one
     rank_of = np.empty(len(order), dtype=np.intp)  # per corner (in `order`): which of its vertex's new ones
     run_groups, run_ranks, run_normals = [], [], []
@@ -50,15 +51,17 @@ def crease_normals(
         step = max(1, _BLOCK_CORNERS // k)
         for begin in range(0, len(rows_k), step):
             rows = rows_k[begin:begin + step]
-            at = starts[rows, None] + np.arange(k)  # (groups, k) positions in `order`
+            at = starts[rows] + np.arange(k)[:, None]  # (k, groups) positions in `order`
             faces = order[at] // 3
             u = [axis[faces] for axis in unit]
             normals = _unit_or_own(_partner_sums(u, [axis[faces] for axis in cross], cos_crease, finite), u)
-            rank, first, distinct[rows] = _weld(_packed(normals))
-            rank_of[at] = rank
-            run_groups.append(rows[first // k])
+            rank, first, distinct[rows] = _weld(np.ascontiguousarray(_packed(normals).T))
+            rank_of[at] = rank.T
+            row, col = np.divmod(first, k)  # in (groups, k), as _weld gives them
+            run_groups.append(rows[row])
             run_ranks.append(rank.ravel()[first])
-            run_normals.append(np.stack([n.ravel()[first] for n in normals], axis=1))
+            at_run = col * len(rows) + row
+            run_normals.append(np.stack([n.ravel()[at_run] for n in normals], axis=1))
 
     base = np.cumsum(distinct) - distinct  # number of the first new vertex of each old one
     new_index = np.empty(len(order), dtype=np.intp)
@@ -116,22 +119,21 @@ def _corners_by_vertex(
 def _partner_sums(
     u: list[NDArray[np.float64]], c: list[NDArray[np.float64]], cos_crease: float, finite: bool
 ) -> list[NDArray[np.float64]]:
-    """Per corner (row: a vertex, column: a corner of it; per axis), the sum of the cross products
-    ``c`` of the faces in its row whose unit normals ``u`` lie within the crease angle of its own, in
-    column order. Dot products and sums add as ``(u * v).sum(axis=-1)`` does, so the bits are the
+    """Per corner (column: a vertex, row j: its j-th corner; per axis), the sum of the cross products
+    ``c`` of the faces in its column whose unit normals ``u`` lie within the crease angle of its own,
+    in row order. Dot products and sums add as ``(u * v).sum(axis=-1)`` does, so the bits are the
     same; a partner across the crease adds 0.0, which changes no sum (none holds -0.0)."""
     acc = [np.zeros_like(c[0]) for _ in range(3)]
     dot, near, term = np.empty_like(acc[0]), np.empty_like(acc[0]), np.empty_like(acc[0])
-    for j in range(c[0].shape[1]):
-        np.multiply(u[0], u[0][:, j:j + 1], out=dot)
-        dot += np.multiply(u[1], u[1][:, j:j + 1], out=term)
-        dot += np.multiply(u[2], u[2][:, j:j + 1], out=term)
+    for j in range(len(c[0])):  # row j broadcast down the rows: contiguous, quick loops
+        np.multiply(u[0], u[0][j], out=dot)
+        dot += np.multiply(u[1], u[1][j], out=term)
+        dot += np.multiply(u[2], u[2][j], out=term)
         np.greater_equal(dot, cos_crease, out=near)  # 1.0 or 0.0
         for a in range(3):
             # A finite term times 0.0 is +-0.0, which adds nothing, as the 0.0 of np.where does (at half
             # its cost); an infinite or NaN one would give NaN, so those take the where.
-            acc[a] += np.multiply(near, c[a][:, j:j + 1], out=term) if finite else np.where(
-                near > 0.0, c[a][:, j:j + 1], 0.0)
+            acc[a] += np.multiply(near, c[a][j], out=term) if finite else np.where(near > 0.0, c[a][j], 0.0)
     return acc
 
 
