@@ -86,13 +86,17 @@ class ModelTexture:
     error: str | None = None
 
 
-def read_obj_materials(obj_path: Path) -> dict[str, tuple[ModelMaterial, tuple[ModelTexture, ...]]]:
+def read_obj_materials(
+    obj_path: Path, libraries: list[Path] | None = None
+) -> dict[str, tuple[ModelMaterial, tuple[ModelTexture, ...]]]:
     """Every material of the ``.mtl`` files an OBJ names, by material name (first definition wins).
 
-    A missing ``.mtl`` is logged and skipped: the model then draws with the scene's material.
+    ``libraries``: those files, when the caller has found them already (else the OBJ is read for
+    its ``mtllib`` lines). A missing ``.mtl`` is logged and skipped: the model then draws with the
+    scene's material.
     """
     out: dict[str, tuple[ModelMaterial, tuple[ModelTexture, ...]]] = {}
-    for mtl in _mtllib_files(obj_path):
+    for mtl in _mtllib_files(obj_path) if libraries is None else libraries:
         if not mtl.is_file():
             log.warning("%s: material library %s not found; drawing with the scene's material", obj_path, mtl)
             continue
@@ -143,8 +147,9 @@ def _line_starting_m(w: NDArray[np.uint8]) -> NDArray[np.bool_]:
     return after_newline & m
 
 
-def _mtllib_files(obj_path: Path) -> list[Path]:
-    data = obj_path.read_bytes()
+def _mtllib_files(obj_path: Path, text: bytes | None = None) -> list[Path]:
+    """The material files the ``mtllib`` lines of an OBJ name; ``text``: its bytes, if read already."""
+    data = obj_path.read_bytes() if text is None else text
     files: list[Path] = []
     # Lines that begin with "m" are found by a numpy scan (a regex over every line of a million-face
     # OBJ took a third of a second); only those are matched.

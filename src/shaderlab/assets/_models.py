@@ -30,7 +30,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
-from shaderlab.assets._materials import ModelMaterial, ModelTexture, material_from_pbr, read_obj_materials
+from shaderlab.assets._materials import (
+    ModelMaterial,
+    ModelTexture,
+    _mtllib_files,
+    material_from_pbr,
+    read_obj_materials,
+)
 from shaderlab.assets._scan import marked
 from shaderlab.errors import AssetError, GeometryError
 from shaderlab.geometry import MeshData, crease_normals
@@ -139,10 +145,14 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
     if skipped:
         log.warning("%s: skipped %d part(s) without triangles (%s)", path, len(skipped), ", ".join(sorted(set(skipped))))
 
+    libraries: list[Path] = []
     if fmt == "OBJ":
-        _check_obj_zero_index(path)
+        text = path.read_bytes()  # once for both scans: a million-face OBJ is some 70 MB
+        _check_obj_zero_index(path, text)
+        libraries = _mtllib_files(path, text)
+        del text
     mesh, has_uv = _concatenate(path, parts)
-    material, textures = _material(path, fmt, parts)
+    material, textures = _material(path, fmt, parts, libraries)
     if fmt.startswith("glTF"):  # trimesh drops an image it cannot find (or decode the name of) without a word
         have = {t.sampler for t in textures}
         textures += tuple(t for t in _gltf_missing_images(path) if t.sampler not in have)
@@ -249,10 +259,11 @@ def _some_area(pos: np.ndarray, idx: np.ndarray, block: int = 1 << 16) -> bool:
 _OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t][^\n#]*?(?<![^ \t/])0(?![^/ \t\r\n])", re.MULTILINE)
 
 
-def _check_obj_zero_index(path: Path) -> None:
+def _check_obj_zero_index(path: Path, text: bytes | None = None) -> None:
     """OBJ numbers vertices from 1 (negative numbers count back from the last); 0 means nothing,
-    and trimesh would read it as "the last vertex", drawing a wrong triangle without a word."""
-    data = path.read_bytes()
+    and trimesh would read it as "the last vertex", drawing a wrong triangle without a word.
+    ``text``: the file's bytes, when the caller has read them."""
+    data = path.read_bytes() if text is None else text
     start = _first_zero_index_line(data)
     if start is not None:
         line = data.count(b"\n", 0, start) + 1
@@ -377,9 +388,10 @@ def _face_normal_fallback(pos: np.ndarray, idx: np.ndarray, bad: np.ndarray) -> 
     return out
 
 
-def _material(path: Path, fmt: str, parts: list[tuple[Any, np.ndarray]]) -> tuple[ModelMaterial, tuple[ModelTexture, ...]]:
+def _material(path: Path, fmt: str, parts: list[tuple[Any, np.ndarray]],
+              libraries: list[Path]) -> tuple[ModelMaterial, tuple[ModelTexture, ...]]:
     """The material of the part with the most triangles, mapped onto Phong names and samplers."""
-    obj_materials = read_obj_materials(path) if fmt == "OBJ" else {}
+    obj_materials = read_obj_materials(path, libraries) if fmt == "OBJ" else {}
     mapped: list[tuple[int, str, tuple[ModelMaterial, tuple[ModelTexture, ...]]]] = []
     for order, (geom, _) in enumerate(parts):
         source = getattr(geom.visual, "material", None)
