@@ -98,7 +98,8 @@ def test_gpu_objects_are_context_managers(ctx):
     assert program._gl is None  # released
     with upload(ctx, geometry.sphere(1.0, 8, 8)) as mesh:
         assert mesh.vertex_count > 0
-    assert all(type(b.mglo).__name__ == "InvalidObject" for b in mesh.buffers)
+        mesh.buffer(0)  # vertex buffers are uploaded as programs need them
+    assert mesh.buffers and all(type(b.mglo).__name__ == "InvalidObject" for b in mesh.buffers)
     with Offscreen(ctx, (8, 8)) as target:
         assert target.read().shape == (8, 8, 3)
     assert type(target.framebuffer.mglo).__name__ == "InvalidObject"
