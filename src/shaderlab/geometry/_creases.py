@@ -55,6 +55,13 @@ def crease_normals(
             faces = order[at] // 3
             u = [axis[faces] for axis in unit]
             normals = _unit_or_own(_partner_sums(u, [axis[faces] for axis in cross], cos_crease, finite), u)
+            if k == 1:  # one corner (every vertex of an STL): one new vertex, nothing to weld
+                rank_of[at] = 0
+                distinct[rows] = 1
+                run_groups.append(rows)
+                run_ranks.append(np.zeros(len(rows), dtype=np.intp))
+                run_normals.append(np.stack([n[0] for n in normals], axis=1))
+                continue
             rank, first, distinct[rows] = _weld(np.ascontiguousarray(_packed(normals).T))
             rank_of[at] = rank.T
             row, col = np.divmod(first, k)  # in (groups, k), as _weld gives them
@@ -66,8 +73,10 @@ def crease_normals(
     base = np.cumsum(distinct) - distinct  # number of the first new vertex of each old one
     new_index = np.empty(len(order), dtype=np.intp)
     new_index[order] = np.repeat(base, sizes) + rank_of
-    out = np.empty((int(distinct.sum()), 3))
-    out[base[np.concatenate(run_groups)] + np.concatenate(run_ranks)] = np.concatenate(run_normals)
+    number = base[np.concatenate(run_groups)] + np.concatenate(run_ranks)
+    out = np.concatenate(run_normals)
+    if not (number[1:] > number[:-1]).all():  # blocks of several sizes came out interleaved
+        out[number] = out.copy()
     return out, new_index.reshape(-1, 3), np.repeat(group_vertex, distinct)
 
 
