@@ -87,7 +87,8 @@ def test_blocks_give_the_per_corner_definition_bit_for_bit():
     a = np.linspace(0.0, 2 * np.pi, 70, endpoint=False)  # a vertex of 70 corners, gently waved
     fan_p = np.vstack([[0.0, 0.0, 0.2], np.column_stack([np.cos(a), np.sin(a), 0.1 * np.sin(5 * a)])])
     fan_f = np.array([[0, 1 + i, 1 + (i + 1) % 70] for i in range(70)])
-    for p, f in ((soup_p, soup_f), (grid_p, grid_f), (fan_p, fan_f), (CUBE_P, CUBE_F)):
+    stl_p, stl_f = soup_p[soup_f.reshape(-1)], np.arange(soup_f.size).reshape(-1, 3)  # no vertex shared, as in STL
+    for p, f in ((soup_p, soup_f), (grid_p, grid_f), (fan_p, fan_f), (CUBE_P, CUBE_F), (stl_p, stl_f)):
         for degrees in (0.0, 10.0, 40.0, 120.0, 180.0):
             got = crease_normals(p, f, crease_degrees=degrees)
             want = _by_definition(p, f, degrees)
