@@ -102,3 +102,37 @@ def test_version_comes_from_the_installed_metadata(capsys):
         main(["--version"])
     assert info.value.code == 0
     assert capsys.readouterr().out.strip() == f"shaderlab {version('shaderlab')}" == f"shaderlab {shaderlab.__version__}"
+
+
+def test_the_viewer_modules_import_one_way():
+    """Within ``shaderlab.app`` no module imports another that imports it back, even for types
+    only: the panels and key bindings see the viewer through ``_state.ViewerApi``."""
+    import ast
+    from pathlib import Path
+
+    import shaderlab.app
+
+    folder = Path(shaderlab.app.__file__).parent
+    graph: dict[str, set[str]] = {}
+    for path in folder.glob("_*.py"):
+        if path.name == "__init__.py":
+            continue
+        deps = graph.setdefault(path.stem, set())
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module == "shaderlab.app":
+                deps.update(a.name for a in node.names)
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("shaderlab.app._"):
+                deps.add(node.module.rsplit(".", 1)[1])
+    assert "_viewer" in graph and "_panels" in graph["_viewer"]
+
+    def cycle_from(name: str, path: list[str]) -> list[str] | None:
+        if name in path:
+            return [*path[path.index(name):], name]
+        for dep in sorted(graph.get(name, ())):
+            found = cycle_from(dep, [*path, name])
+            if found:
+                return found
+        return None
+
+    cycles = [c for c in (cycle_from(m, []) for m in sorted(graph)) if c]
+    assert cycles == [], f"import circles in shaderlab.app: {cycles}"

@@ -7,12 +7,14 @@ value on the next frame. Only this module calls ImGui widgets.
 from __future__ import annotations
 
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import moderngl
 from imgui_bundle import ImVec2, ImVec4, imgui
 
+from shaderlab.app._keys import HELP
 from shaderlab.app._log import LogEntry, line_location, message_severity, split_messages
+from shaderlab.app._state import POLYGON_MODES, ViewerApi
 from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import (
     TEXTURE_FOR,
@@ -23,32 +25,11 @@ from shaderlab.app._uniform_widgets import (
     slider_range,
     widget_value,
 )
-from shaderlab.app._viewer import POLYGON_MODES
 from shaderlab.scene import Node
 from shaderlab.scene._save import camera_toml
 
-if TYPE_CHECKING:
-    from shaderlab.app._viewer import Viewer
-
 __all__ = ["HELP", "draw"]
 
-HELP = (
-    ("drag (left mouse)", "look around (fly) or orbit the target (orbit mode)"),
-    ("W / S, A / D, Q / E", "forward / back, left / right, down / up; orbit mode: dolly, orbit"),
-    ("Shift, Ctrl", "move x0.25, x4 (as in the course)"),
-    ("mouse wheel", "zoom (orbit) or step forward (fly)"),
-    ("O", "switch between fly and orbit camera"),
-    ("Home", "back to the scene's camera"),
-    ("R", "reload every program"),
-    ("P", "pause or resume the clock (time, iTime, u_time...; the Time panel)"),
-    ("F1", "this help"),
-    ("F2", "hide or show the panels (the 3D view takes the window)"),
-    ("F3", "hide or show the Log"),
-    ("F11", "fullscreen"),
-    ("F12", "save the 3D view (just the view) as a PNG under shaderlab-out/"),
-    ("Ctrl+S", "save the GUI's edits (and the camera) into the scene file"),
-    ("Esc", "close a popup; quit (twice with unsaved edits)"),
-)
 _COLOURS = {
     "error": ImVec4(1.0, 0.35, 0.3, 1.0),
     "warning": ImVec4(1.0, 0.8, 0.3, 1.0),
@@ -60,7 +41,7 @@ _FIRST = imgui.Cond_.first_use_ever
 _FLOATS = imgui.ColorEditFlags_.float  # colours as 0..1, as the scene file writes them
 
 
-def draw(viewer: Viewer) -> None:
+def draw(viewer: ViewerApi) -> None:
     _banner(viewer)
     _notice(viewer)
     _hint(viewer)
@@ -77,21 +58,21 @@ def draw(viewer: Viewer) -> None:
         _log_panel(viewer)
 
 
-def _banner(viewer: Viewer) -> None:
+def _banner(viewer: ViewerApi) -> None:
     """The red banner across the top of the 3D view; a long message wraps inside the view."""
     text = viewer.banner()
     if text is not None:
         _view_message(viewer, "##error banner", text, ImVec4(0.7, 0.05, 0.05, 0.92), top=True)
 
 
-def _notice(viewer: Viewer) -> None:
+def _notice(viewer: ViewerApi) -> None:
     """A yellow line at the bottom of the 3D view (the Esc guard's question)."""
     text = viewer.state.notice
     if text is not None:
         _view_message(viewer, "##notice", text, ImVec4(0.45, 0.35, 0.0, 0.92), top=False)
 
 
-def _view_message(viewer: Viewer, name: str, text: str, colour: ImVec4, *, top: bool) -> None:
+def _view_message(viewer: ViewerApi, name: str, text: str, colour: ImVec4, *, top: bool) -> None:
     """``text`` in a box of ``colour`` at the top or bottom of the 3D view, wrapped inside it, taking
     no input (the view stays usable under it)."""
     pos, size = viewer.layout.view
@@ -113,7 +94,7 @@ def _view_message(viewer: Viewer, name: str, text: str, colour: ImVec4, *, top: 
     imgui.pop_style_color()
 
 
-def _inspection(viewer: Viewer) -> None:
+def _inspection(viewer: ViewerApi) -> None:
     """The pixel inspector's tooltip beside the cursor."""
     found = viewer.state.inspection
     if found is None:
@@ -130,7 +111,7 @@ def _inspection(viewer: Viewer) -> None:
     imgui.end_tooltip()
 
 
-def _hint(viewer: Viewer) -> None:
+def _hint(viewer: ViewerApi) -> None:
     """``F1: keys`` in the 3D view's bottom right corner (drawn over the view, never saved by F12)."""
     pos, size = viewer.layout.view
     text = "F1: keys"
@@ -143,7 +124,7 @@ def _hint(viewer: Viewer) -> None:
     viewer.state.widget_rects["F1 hint"] = (at.x - 4, at.y - 2, at.x + extent.x + 4, at.y + extent.y + 2)
 
 
-def _help(viewer: Viewer) -> None:
+def _help(viewer: ViewerApi) -> None:
     pos, size = viewer.layout.view  # centred over the 3D view the first time it opens
     imgui.set_next_window_pos(ImVec2(pos.x + size.x * 0.5, pos.y + 40), _FIRST, ImVec2(0.5, 0.0))
     flags = imgui.WindowFlags_.always_auto_resize | imgui.WindowFlags_.no_docking
@@ -158,7 +139,7 @@ def _help(viewer: Viewer) -> None:
         viewer.state.show_help = False
 
 
-def _scene_panel(viewer: Viewer) -> None:
+def _scene_panel(viewer: ViewerApi) -> None:
     scene, state = viewer.scene, viewer.state
     if imgui.begin("Scene")[0]:
         _save_row(viewer)
@@ -201,7 +182,7 @@ def _scene_panel(viewer: Viewer) -> None:
     imgui.end()
 
 
-def _camera_readout(viewer: Viewer) -> None:
+def _camera_readout(viewer: ViewerApi) -> None:
     cam = viewer.camera.camera()
     for label, v in (("position", cam.position), ("target", cam.target)):
         imgui.text_colored(_COLOURS[None], f"camera {label}: [{v[0]:.3f}, {v[1]:.3f}, {v[2]:.3f}]")
@@ -211,7 +192,7 @@ def _camera_readout(viewer: Viewer) -> None:
     _mark(viewer, "copy camera")
 
 
-def _save_row(viewer: Viewer) -> None:
+def _save_row(viewer: ViewerApi) -> None:
     edits = viewer.unsaved_edits()
     if imgui.button("save (Ctrl+S)"):
         viewer.save()
@@ -224,7 +205,7 @@ def _save_row(viewer: Viewer) -> None:
     imgui.separator()
 
 
-def _node_controls(viewer: Viewer, node: Node) -> None:
+def _node_controls(viewer: ViewerApi, node: Node) -> None:
     programs = sorted(viewer.renderer.program_specs())
     current = programs.index(node.program) if node.program in programs else 0
     changed, current = imgui.combo("program", current, programs, len(programs))  # every one, no scrolling
@@ -264,7 +245,7 @@ def _node_controls(viewer: Viewer, node: Node) -> None:
         imgui.text_colored(_COLOURS[None], f"{sampler}: {texture}")
 
 
-def _uniforms_panel(viewer: Viewer) -> None:
+def _uniforms_panel(viewer: ViewerApi) -> None:
     if imgui.begin("Uniforms")[0]:
         node = viewer.scene.find_node(viewer.state.selected or "")
         prog = viewer.renderer.programs.get(node.program) if node is not None else None
@@ -289,7 +270,7 @@ def _driver_value(info: Any) -> Any:
         return None
 
 
-def _uniform_widget(viewer: Viewer, node: Node, prog: Any, name: str, spec: Any) -> None:
+def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: Any) -> None:
     info = prog.uniforms[name]
     if spec.kind == "sampler":
         binding = sampler_binding(name, node.textures)
@@ -352,7 +333,7 @@ def _uniform_widget(viewer: Viewer, node: Node, prog: Any, name: str, spec: Any)
         _wrapped(_COLOURS["warning"], f"{describe_value(stored)} does not fit {spec.type_name}; edit to replace it")
 
 
-def _mark(viewer: Viewer, name: str) -> None:
+def _mark(viewer: ViewerApi, name: str) -> None:
     """Remember where the last widget was drawn (window coordinates), for tests that click it."""
     lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     viewer.state.widget_rects[name] = (lo.x, lo.y, hi.x, hi.y)
@@ -377,7 +358,7 @@ def _matrix_rows(value: Any, type_name: str) -> list[list[float]]:
     return [[flat[c * n_rows + r] for c in range(n_cols)] for r in range(n_rows)]
 
 
-def _stats_panel(viewer: Viewer) -> None:
+def _stats_panel(viewer: ViewerApi) -> None:
     if imgui.begin("Stats")[0]:
         ms = viewer.state.frame_ms
         imgui.text(f"frame: {ms:.2f} ms ({1000.0 / ms if ms else 0.0:.0f} FPS)")
@@ -386,7 +367,7 @@ def _stats_panel(viewer: Viewer) -> None:
     imgui.end()
 
 
-def _log_panel(viewer: Viewer) -> None:
+def _log_panel(viewer: ViewerApi) -> None:
     state = viewer.state
     opened, keep = imgui.begin("Log", True)
     if opened:
@@ -415,7 +396,7 @@ def _log_panel(viewer: Viewer) -> None:
         state.show_log = False
 
 
-def _log_groups(viewer: Viewer, entries: list[LogEntry]) -> None:
+def _log_groups(viewer: ViewerApi, entries: list[LogEntry]) -> None:
     """One collapsible header per compile, the newest open (and scrolled to, when it arrives);
     each error shows its first message, the follow-on ones folded under it."""
     state = viewer.state
@@ -452,7 +433,7 @@ def _log_groups(viewer: Viewer, entries: list[LogEntry]) -> None:
     state.log_seen_count = len(viewer.log.entries)
 
 
-def _log_entry(viewer: Viewer, entry: LogEntry, *, first_error: bool) -> None:
+def _log_entry(viewer: ViewerApi, entry: LogEntry, *, first_error: bool) -> None:
     blocks = split_messages(entry.text)
     note = None  # "(program 'x' keeps drawing its last good version)": shown with the first message
     if len(blocks) > 1 and blocks[-1][-1].startswith("(") and line_location(blocks[-1][-1]) is None:
@@ -478,7 +459,7 @@ def _log_entry(viewer: Viewer, entry: LogEntry, *, first_error: bool) -> None:
             imgui.tree_pop()
 
 
-def _log_block(viewer: Viewer, block: list[str], severity: str, *, mark: bool) -> None:
+def _log_block(viewer: ViewerApi, block: list[str], severity: str, *, mark: bool) -> None:
     """A message: its first line wrapped and coloured (clickable when it names a file and line),
     the source line and caret under it as they are."""
     head, rest = block[0], block[1:]

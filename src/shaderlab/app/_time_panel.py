@@ -7,12 +7,10 @@ The clock itself is :class:`shaderlab.clock.Clock` (pure); this module only draw
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 from imgui_bundle import ImVec2, imgui
 
-if TYPE_CHECKING:
-    from shaderlab.app._viewer import Viewer
+from shaderlab.app._state import ViewerApi
 
 __all__ = ["SPEEDS", "draw_time_panel", "scrub_range"]
 
@@ -25,7 +23,7 @@ def scrub_range(seconds: float) -> float:
     return max(10.0, math.ceil((seconds + 1e-9) / 10.0) * 10.0)
 
 
-def draw_time_panel(viewer: Viewer) -> None:
+def draw_time_panel(viewer: ViewerApi) -> None:
     clock = viewer.clock
     if imgui.begin("Time")[0]:
         imgui.text(f"{clock.time:9.3f} s    frame {clock.frame}")
@@ -50,6 +48,6 @@ def draw_time_panel(viewer: Viewer) -> None:
     imgui.end()
 
 
-def _rect(viewer: Viewer, name: str) -> None:
+def _rect(viewer: ViewerApi, name: str) -> None:
     lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
     viewer.state.widget_rects[name] = (lo.x, lo.y, hi.x, hi.y)

@@ -1,0 +1,105 @@
+"""The mouse and the held keys: the camera's move input, the light marker's drag and ``iMouse``.
+
+A drag or a wheel turn that starts over a panel (or a splitter) is ImGui's, never the camera's or
+the shader's; held keys move the camera only while no widget is being typed into. Pressed keys
+(F1, R, Ctrl+S...) are :mod:`shaderlab.app._keys`.
+"""
+
+from __future__ import annotations
+
+from imgui_bundle import imgui
+
+import glfw  # isort: skip  (after imgui_bundle, see _window)
+import numpy as np
+
+from shaderlab.app._camera import MoveInput
+from shaderlab.app._session import Session
+from shaderlab.clock import shadertoy_mouse
+
+__all__ = ["PointerInput"]
+
+
+class PointerInput(Session):
+    """Reads the mouse and the held keys each frame, for the camera, the light and the shader."""
+
+    def light_in_view(self) -> tuple[float, float] | None:
+        """Where the light is drawn, in window coordinates; None when it is behind the camera."""
+        cam = self.camera.camera()
+        pos, size = self.layout.view
+        clip = cam.world_to_clip(size.x / max(size.y, 1.0)) @ np.array([*self.scene.light.position, 1.0])
+        if clip[3] <= 1e-9:
+            return None
+        ndc = clip[:3] / clip[3]
+        vp = imgui.get_main_viewport()
+        return (float(pos.x - vp.pos.x + (ndc[0] * 0.5 + 0.5) * size.x),
+                float(pos.y - vp.pos.y + (0.5 - ndc[1] * 0.5) * size.y))
+
+    def _near_light(self, cursor: tuple[float, float]) -> bool:
+        at = self.light_in_view()
+        return at is not None and (at[0] - cursor[0]) ** 2 + (at[1] - cursor[1]) ** 2 <= 12.0 ** 2
+
+    def _move_light(self, delta: tuple[float, float]) -> None:
+        """Move the light in the plane facing the camera through it, following the cursor."""
+        cam = self.camera
+        light = np.asarray(self.scene.light.position, dtype=np.float64)
+        depth = float(np.dot(light - cam.position, cam.forward))
+        if depth <= 1e-6:
+            return
+        height = max(self.layout.view[1].y, 1.0)
+        per_pixel = 2.0 * depth * float(np.tan(np.radians(cam.home.fov_y) / 2.0)) / height
+        moved = light + (delta[0] * cam.right - delta[1] * cam.view_up) * per_pixel
+        self.scene.light.position = (float(moved[0]), float(moved[1]), float(moved[2]))
+
+    def _move_input(self, scroll: float) -> MoveInput:
+        io = imgui.get_io()
+        win = self.window
+        look = (0.0, 0.0)
+        if win.mouse_down(0):
+            pos = win.cursor()
+            if self._drag_from is None:
+                # A drag that starts over a panel (or a splitter) belongs to ImGui for its whole length.
+                in_view = self.layout.in_view(*pos) and not io.want_capture_mouse
+                self._drag_from = pos if in_view else (float("nan"), 0.0)
+                # A drag that starts on the light marker moves the light, not the camera.
+                self._dragging_light = in_view and self.state.light_marker and self._near_light(pos)
+            elif self._drag_from[0] == self._drag_from[0]:  # not NaN
+                delta = (pos[0] - self._drag_from[0], pos[1] - self._drag_from[1])
+                if self._dragging_light:
+                    self._move_light(delta)
+                else:
+                    look = delta
+                self._drag_from = pos
+        else:
+            self._drag_from = None
+        wheel = scroll if self.layout.in_view(*win.cursor()) and not io.want_capture_mouse else 0.0
+        move = MoveInput(look=look, wheel=wheel)
+        if not io.want_capture_keyboard:
+            def axis(plus: int, minus: int) -> float:
+                return float(win.key_down(plus)) - float(win.key_down(minus))
+
+            ctrl = win.key_down(glfw.KEY_LEFT_CONTROL) or win.key_down(glfw.KEY_RIGHT_CONTROL)
+            # Ctrl+S saves: with Ctrl held, S does not also move the camera back.
+            move.forward = float(win.key_down(glfw.KEY_W)) - float(win.key_down(glfw.KEY_S) and not ctrl)
+            move.right = axis(glfw.KEY_D, glfw.KEY_A)
+            move.up = axis(glfw.KEY_E, glfw.KEY_Q)
+            move.slow = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
+            move.fast = ctrl  # as in the course: Shift slow, Ctrl fast
+        return move
+
+    def _track_mouse(self) -> None:
+        """``iMouse`` / ``u_mouse``: the left button's pointer in the 3D view's pixels, origin at
+        its bottom left, by Shadertoy's rule (:func:`shaderlab.clock.shadertoy_mouse`). A press
+        that starts over a panel is not the shader's."""
+        win = self.window
+        io = imgui.get_io()
+        cx, cy = win.cursor()
+        down = win.mouse_down(0)
+        if down and not self._mouse_held and (not self.layout.in_view(cx, cy) or io.want_capture_mouse):
+            return  # a click on a panel; not tracked until released
+        view = self.view
+        px, py = view.pixel((cx, cy), (io.display_framebuffer_scale.x, io.display_framebuffer_scale.y))
+        py = view.height - py  # Shadertoy's origin is the bottom left
+        inside = 0.0 <= px <= view.width and 0.0 <= py <= view.height
+        self.mouse = shadertoy_mouse((px, py) if inside or self._mouse_held else None, down, self._mouse_held,
+                                     self.mouse)
+        self._mouse_held = down

@@ -1,0 +1,73 @@
+"""The key bindings: what each pressed key does, and :data:`HELP`, the F1 panel's list of them.
+
+Esc, F1-F3, F11 and F12 work even while a panel has the keyboard (Esc first closes an open popup);
+the others only while no widget is being edited, so typing an "r" into the Log's filter does not
+reload. Held keys (W, A, S, D, Q, E, Shift, Ctrl) move the camera: :mod:`shaderlab.app._input`.
+"""
+
+from __future__ import annotations
+
+from imgui_bundle import imgui
+
+import glfw  # isort: skip  (after imgui_bundle, see _window)
+
+from shaderlab.app._state import ViewerApi
+from shaderlab.app._window import is_command
+
+__all__ = ["HELP", "handle_keys"]
+
+HELP = (
+    ("drag (left mouse)", "look around (fly) or orbit the target (orbit mode)"),
+    ("W / S, A / D, Q / E", "forward / back, left / right, down / up; orbit mode: dolly, orbit"),
+    ("Shift, Ctrl", "move x0.25, x4 (as in the course)"),
+    ("mouse wheel", "zoom (orbit) or step forward (fly)"),
+    ("O", "switch between fly and orbit camera"),
+    ("Home", "back to the scene's camera"),
+    ("R", "reload every program"),
+    ("P", "pause or resume the clock (time, iTime, u_time...; the Time panel)"),
+    ("F1", "this help"),
+    ("F2", "hide or show the panels (the 3D view takes the window)"),
+    ("F3", "hide or show the Log"),
+    ("F11", "fullscreen"),
+    ("F12", "save the 3D view (just the view) as a PNG under shaderlab-out/"),
+    ("Ctrl+S", "save the GUI's edits (and the camera) into the scene file"),
+    ("Esc", "close a popup; quit (twice with unsaved edits)"),
+)
+
+
+def handle_keys(viewer: ViewerApi, keys: list[tuple[int, int]]) -> None:
+    """Act on this frame's pressed keys, (glfw key, modifier bits) in the order they came."""
+    io = imgui.get_io()
+    for key, mods in keys:
+        typing = io.want_text_input
+        if key == glfw.KEY_ESCAPE and not typing:
+            # First an open popup (a combo's list, a colour picker) closes; only then Esc quits.
+            if imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
+                imgui.internal.close_popups_except_modals()
+            else:
+                viewer.request_quit()
+        elif key == glfw.KEY_F1:
+            viewer.state.show_help = not viewer.state.show_help
+        elif key == glfw.KEY_F2:
+            viewer.state.show_gui = not viewer.state.show_gui
+        elif key == glfw.KEY_F3:
+            viewer.state.show_log = not viewer.state.show_log
+        elif key == glfw.KEY_F11:
+            viewer.window.toggle_fullscreen()
+        elif key == glfw.KEY_F12:
+            viewer.request_screenshot()  # taken after this frame's 3D view is drawn
+        elif typing or io.want_capture_keyboard:
+            continue
+        elif key == glfw.KEY_S and is_command(mods):  # Ctrl+S; Cmd+S too on macOS
+            viewer.save()
+        elif key == glfw.KEY_R:
+            viewer.reload(group="R: reload every program")
+            viewer.log.add("info", "reloading every program (R)")
+        elif key == glfw.KEY_HOME:
+            viewer.camera.reset()
+        elif key == glfw.KEY_P:
+            viewer.toggle_clock()
+        elif key == glfw.KEY_O:
+            viewer.camera.orbit = not viewer.camera.orbit
+            viewer.log.add("info", f"camera: {'orbit' if viewer.camera.orbit else 'fly'} mode")
+

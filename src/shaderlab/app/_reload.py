@@ -1,0 +1,176 @@
+"""Live reload: recompiling programs and the scene when their files change, and logging what came of it.
+
+A failed compile keeps the program's last good version drawing (or 'fallback', if it never
+compiled) and a scene file with a mistake keeps the last good scene; either way every diagnostic
+goes to the Log and :meth:`Reloading.banner` says what is wrong until the next good save.
+"""
+
+from __future__ import annotations
+
+import copy
+import traceback
+from collections.abc import Sequence
+from pathlib import Path
+
+from shaderlab.app._camera import CameraController
+from shaderlab.app._session import Session, program_files
+from shaderlab.app._uniform_widgets import UniformWidgets
+from shaderlab.errors import ShaderlabError
+from shaderlab.gl import Program
+from shaderlab.render import Renderer
+from shaderlab.scene import Node, apply_edits, kept_edits
+
+__all__ = ["Reloading"]
+
+
+class Reloading(Session):
+    """The viewer's reloads: of programs (R, a saved shader file), of the scene file, of a node's program."""
+
+    def reload_scene(self) -> bool:
+        """Read the scene file again; on a mistake keep the scene as it was and say so."""
+        if self._load_scene is None:
+            return False
+        edits = {k: v for k, v in self.unsaved_edits().items() if k[0] != "camera"}
+        self.log.begin_group(f"scene file: {self.scene.path.name if self.scene.path else self.scene.name}")
+        try:
+            scene = self._load_scene()
+            file_scene = copy.deepcopy(scene)
+            # GUI edits to keys the file did not change stay; where the file changed a key, it wins.
+            kept = kept_edits(edits, self._file_scene, scene)
+            apply_edits(scene, kept)
+            renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
+        except ShaderlabError as exc:
+            self.state.scene_error = str(exc).splitlines()[0]
+            self.log.add("error", f"{exc}\n(the scene file has a mistake: still showing the last good scene)")
+            return False
+        except Exception as exc:  # a mistake the loader does not foresee must not end the session
+            self.state.scene_error = f"{type(exc).__name__}: {exc}".splitlines()[0]
+            self.log.add("error", f"could not reload the scene {self.scene.path}: {type(exc).__name__}: {exc}\n"
+                                  f"{traceback.format_exc().rstrip()}\n(still showing the last good scene)")
+            return False
+        self.renderer.release()
+        if scene.camera != self._file_scene.camera:  # the file moved the camera: go there
+            orbit = self.camera.orbit
+            self.camera = CameraController(scene.camera, orbit=orbit)
+        else:  # the view the user flew to stays; Home still goes to the file's camera
+            scene.camera = self.camera.home
+        self._file_scene = file_scene
+        if len(kept) < len(edits):
+            gone = sorted(".".join(k[1:]) if k[0] == "node" else ".".join(k) for k in edits if k not in kept)
+            self.log.add("info", f"the scene file changed {', '.join(gone)}: the file's values replace the GUI's edits")
+        if scene.name != self.scene.name:
+            self.window.set_title(f"shaderlab - {scene.name}")
+        self.scene, self.renderer = scene, renderer
+        self._diagnose_next = True
+        self.widgets = UniformWidgets()
+        self.state.scene_error = None
+        self.state.errors.clear()
+        if self.state.selected is None or scene.find_node(self.state.selected) is None:
+            nodes = scene.all_nodes()
+            self.state.selected = nodes[0].name if nodes else None
+        self.log.add("info", f"scene reloaded: {scene.path}" + (f" (kept {len(kept)} GUI edit(s))" if kept else ""))
+        for name, prog in renderer.programs.items():
+            self._log_compile(name, prog, None)
+        self._watch_program_files()
+        return True
+
+    def switch_program(self, node: Node, name: str) -> bool:
+        """The Scene panel's program combo: draw ``node`` with program ``name`` from now on
+        (compiling it on first use). Widget values whose uniform has another type in the new
+        program are dropped. False, with the reason in the Log, when there is no such program."""
+        try:
+            prog = self.renderer.program(name)
+        except ShaderlabError as exc:
+            self.log.add("error", str(exc))
+            return False
+        node.program = name
+        self.log.begin_group(f"program '{name}' for node '{node.name}'")
+        self._log_compile(name, prog, None)
+        self._reconcile_widgets(node, prog)
+        self._watch_program_files()
+        return True
+
+    def _reconcile_widgets(self, node: Node, prog: Program) -> None:
+        uniforms = {n: (u.type_name.split("[")[0], u.array_length) for n, u in prog.uniforms.items()}
+        for dropped in self.widgets.reconcile(node, uniforms):
+            self.log.add("info", f"node '{node.name}': uniform '{dropped}' changed type; its value was reset")
+
+    def _log_compile(self, name: str, prog: Program, before: int | None) -> None:
+        """Log a program's latest compile: its failure, or (on success) its warnings."""
+        if prog.error is not None:
+            self.state.errors[name] = prog.error
+            keeps = "keeps drawing its last good version" if prog.ok else "draws with 'fallback' until it compiles"
+            # An error whatever its diagnostics say: a missing file or an include that cannot be
+            # found has none, and the Log's error filter must still show it.
+            self.log.add("error", f"{prog.error}\n(program '{name}' {keeps})")
+            return
+        self.state.errors.pop(name, None)
+        if before is not None and prog.generation != before:
+            self.log.add("info", f"program '{name}' reloaded (generation {prog.generation})")
+        if prog.warnings:  # the driver's warnings and the interface checks, with source lines
+            self.log.add_diagnostics(prog.warnings, prog.format_warnings())
+
+    def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False,
+               group: str | None = None) -> None:
+        """Recompile programs (all, or ``names``); failures keep their last good version. What
+        the compile says goes under a new Log group (``group``, or one named after the programs)."""
+        if group is not None:
+            self.log.begin_group(group)
+        done: list[tuple[str, Program, int]] = []
+        for name in list(names if names is not None else self.renderer.programs):
+            prog = self.renderer.programs[name]
+            before = prog.generation
+            had_error = prog.error is not None
+            prog.reload(only_if_changed=only_if_changed)
+            if prog.generation != before or prog.error is not None or had_error or not only_if_changed:
+                done.append((name, prog, before))
+        if done and group is None:
+            self.log.begin_group(f"reload: {', '.join(n for n, _, _ in done)}")
+        for name, prog, before in done:
+            self._log_compile(name, prog, before)
+            if prog.generation != before:
+                for node in self.scene.all_nodes():
+                    if node.program == name:
+                        self._reconcile_widgets(node, prog)
+                self.renderer.diagnose_programs([name])
+        self._watch_program_files()
+
+    def _reload_changed_files(self) -> bool:
+        changed = self.watcher.poll()
+        if not changed:
+            return False
+        if self.scene.path is not None and self.scene.path.resolve() in changed:
+            if self._saved_text is not None and _read_text(self.scene.path) == self._saved_text:
+                changed.discard(self.scene.path.resolve())  # our own Ctrl+S: the scene already is so
+            elif self.reload_scene():
+                return True  # the new renderer compiled everything afresh
+        names = [n for n, p in self.renderer.programs.items() if changed & program_files(p)]
+        if names:
+            self.reload(names, only_if_changed=True)
+        return True
+
+    def banner(self) -> str | None:
+        """The red banner's text: the first error's place and message and what draws meanwhile,
+        or None when everything compiles."""
+        if self.state.scene_error is not None:
+            return f"scene: {self.state.scene_error} (not loaded: the last good scene is still showing)"
+        for name, err in self.state.errors.items():
+            prog = self.renderer.programs.get(name)
+            meanwhile = ("compile failed: the last good version is still drawing" if prog is not None and prog.ok
+                         else "never compiled: its nodes draw with 'fallback' until it compiles")
+            first = next((d for d in err.diagnostics if d.severity == "error"), None)
+            if first is not None and first.file:
+                where = f"{first.file}:{first.line}" if first.line else first.file
+                return f"{name}: {where}: {first.message.splitlines()[0]} ({meanwhile})"
+            if first is not None:  # a link error names no file: its message is the reason
+                return f"{name}: {first.stage or 'link'}: {first.message.splitlines()[0]} ({meanwhile})"
+            lines = [ln for ln in str(err).splitlines() if ln.strip() and not ln.rstrip().endswith(":")]
+            return f"{name}: {lines[0] if lines else str(err).strip()} ({meanwhile})"
+        return None
+
+
+def _read_text(path: Path) -> str | None:
+    try:
+        return path.read_bytes().decode("utf-8-sig")
+    except (OSError, UnicodeDecodeError):
+        return None

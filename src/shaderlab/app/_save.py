@@ -1,0 +1,88 @@
+"""Ctrl+S and the Esc guard: the GUI's edits measured against the scene file, written back into it.
+
+Saving keeps the file's comments and formatting (:func:`shaderlab.scene.save_scene`); a built-in
+scene (or one made in code) is saved as a new file in the working directory, which is the scene
+from then on. Quitting with unsaved edits asks first: the first Esc (or close) says so, the second quits.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+from shaderlab.app._session import Session
+from shaderlab.errors import ShaderlabError
+from shaderlab.scene import builtin_scenes, load_scene, save_scene, scene_edits
+
+__all__ = ["Saving"]
+
+
+class Saving(Session):
+    """Saving the scene file, and quitting only once the edits are saved or given up."""
+
+    def save_target(self) -> Path:
+        """Where Ctrl+S writes: the scene file, or for a built-in scene (or one made in code) a new
+        file in the working directory."""
+        path = self.scene.path
+        builtin = path is not None and path.parent == _builtin_scenes_dir()
+        if path is not None and not builtin:
+            return path
+        candidate = Path(f"{self.scene.name}.toml")
+        n = 1
+        while candidate.exists():
+            candidate = Path(f"{self.scene.name}-{n}.toml")
+            n += 1
+        return candidate.resolve()
+
+    def save(self) -> Path | None:
+        """Ctrl+S: write the GUI's edits into the scene file (comments and formatting kept)."""
+        edited = self.edited_scene()
+        target = self.save_target()
+        try:
+            written = save_scene(edited, target, base=self._file_scene)
+        except ShaderlabError as exc:
+            self.log.add("error", f"not saved: {exc}")
+            return None
+        changed = len(scene_edits(edited, self._file_scene))
+        self._saved_text = written.read_text(encoding="utf-8-sig")
+        self.scene.camera = edited.camera  # Home now returns to the saved camera
+        self.camera.home = edited.camera
+        self._file_scene = copy.deepcopy(edited)
+        if written != self.scene.path:  # a built-in scene saved as a new file: that file is the scene now
+            self.scene.path = written
+            self._load_scene = lambda: load_scene(written)
+            self._watch_program_files()
+        self._quit_armed = False
+        self.state.notice = None
+        self.log.add("info", f"saved {changed} edit(s) to {written}")
+        return written
+
+    def _confirm_close(self) -> bool:
+        """The window's close button with unsaved edits: asked like Esc (a second close quits)."""
+        if self._closing:
+            return True
+        self.window.cancel_close()
+        self.request_quit()
+        return self._closing
+
+    def request_quit(self) -> None:
+        """Esc: quit; with unsaved edits, only at the second Esc."""
+        edits = self.unsaved_edits()
+        if edits and not self._quit_armed:
+            self._quit_armed = True
+            self.state.notice = "unsaved edits: Ctrl+S saves them, Esc again quits without saving"
+            names = sorted({k[1] if k[0] == "node" else k[0] for k in edits})
+            self.log.add("warning", f"unsaved edits ({', '.join(names)}): Ctrl+S saves them to "
+                                    f"{self.save_target()}; press Esc again to quit without saving")
+            return
+        self._closing = True
+        self.window.close()
+
+
+def _builtin_scenes_dir() -> Path | None:
+    from shaderlab.scene import builtin_scene_path
+
+    names = builtin_scenes()
+    path = builtin_scene_path(names[0]) if names else None
+    return path.parent if path is not None else None
+

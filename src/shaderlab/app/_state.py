@@ -1,0 +1,97 @@
+"""What the panels and the key bindings see of the viewer: its state, and the viewer as a Protocol.
+
+The ground floor of the viewer's modules: ``_panels``, ``_time_panel`` and ``_keys`` are written
+against :class:`ViewerApi`, not against ``Viewer``, so they need not import ``_viewer`` (which
+imports them); ``Viewer`` meets the Protocol, and mypy checks that where it hands itself over.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Protocol
+
+from shaderlab.render import FrameStats
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+    from pathlib import Path
+
+    from shaderlab.app._camera import CameraController
+    from shaderlab.app._layout import Layout, ViewRect
+    from shaderlab.app._log import LogBuffer
+    from shaderlab.app._overlays import Inspection
+    from shaderlab.app._uniform_widgets import UniformWidgets
+    from shaderlab.app._window import Window
+    from shaderlab.clock import Clock
+    from shaderlab.errors import ShaderError
+    from shaderlab.render import Renderer
+    from shaderlab.scene import Node, Scene
+    from shaderlab.scene._save import Key
+
+__all__ = ["POLYGON_MODES", "ViewerApi", "ViewerState"]
+
+POLYGON_MODES = ("fill", "line", "point")
+
+
+@dataclass
+class ViewerState:
+    """What the panels show and edit, apart from the scene itself."""
+
+    show_gui: bool = True
+    show_log: bool = True
+    show_help: bool = False
+    polygon_mode: str = "fill"
+    selected: str | None = None  # node name
+    errors: dict[str, ShaderError] = field(default_factory=dict)  # program -> its latest failure
+    scene_error: str | None = None  # the scene file's latest mistake, while it lasts
+    notice: str | None = None  # a yellow line in the view (the Esc guard's question)
+    material_controls: dict[str, str | None] = field(default_factory=dict)  # what the Scene panel shows
+    inspector: bool = True  # hovering the view shows the pixel under the cursor
+    inspection: Inspection | None = None
+    light_marker: bool = True
+    wire_overlay: bool = False
+    basis_nodes: set[str] = field(default_factory=set)  # nodes whose tangent, binormal, normal show
+    frame_ms: float = 0.0
+    stats: FrameStats = field(default_factory=FrameStats)
+    log_filter: str = ""
+    log_severities: dict[str, bool] = field(default_factory=lambda: {"error": True, "warning": True, "info": True})
+    log_seen: int = -1  # the Log group last drawn as the newest
+    log_seen_count: int = 0
+    # Where named widgets were last drawn (x0, y0, x1, y1 in window coordinates), for tests.
+    widget_rects: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
+
+
+class ViewerApi(Protocol):
+    """The part of ``Viewer`` the panels and the key bindings use (documented there)."""
+
+    state: ViewerState
+    scene: Scene
+    renderer: Renderer
+    camera: CameraController
+    clock: Clock
+    log: LogBuffer
+    widgets: UniformWidgets
+    window: Window
+    layout: Layout
+    view: ViewRect
+
+    def banner(self) -> str | None: ...
+
+    def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False,
+               group: str | None = None) -> None: ...
+
+    def switch_program(self, node: Node, name: str) -> bool: ...
+
+    def unsaved_edits(self) -> dict[Key, object]: ...
+
+    def save_target(self) -> Path: ...
+
+    def save(self) -> Path | None: ...
+
+    def request_quit(self) -> None: ...
+
+    def request_screenshot(self) -> None: ...
+
+    def toggle_clock(self) -> None: ...
+
+    def open_in_editor(self, file: str, line: int) -> None: ...
