@@ -14,7 +14,7 @@ import moderngl
 import numpy as np
 from imgui_bundle import imgui
 
-from shaderlab.app._session import Session
+from shaderlab.app._core import ViewerCore
 from shaderlab.errors import ShaderlabError
 from shaderlab.render import Offscreen, save_png
 
@@ -23,7 +23,7 @@ __all__ = ["SCREENSHOT_DIR", "Frames"]
 SCREENSHOT_DIR = Path("shaderlab-out")
 
 
-class Frames(Session):
+class Frames(ViewerCore):
     """Draws the 3D view, the pixel inspector and the overlays; reads back the view and the window."""
 
     def _target_for(self, size: tuple[int, int]) -> Offscreen:

@@ -13,13 +13,13 @@ import glfw  # isort: skip  (after imgui_bundle, see _window)
 import numpy as np
 
 from shaderlab.app._camera import MoveInput
-from shaderlab.app._session import Session
+from shaderlab.app._core import ViewerCore
 from shaderlab.clock import shadertoy_mouse
 
 __all__ = ["PointerInput"]
 
 
-class PointerInput(Session):
+class PointerInput(ViewerCore):
     """Reads the mouse and the held keys each frame, for the camera, the light and the shader."""
 
     def light_in_view(self) -> tuple[float, float] | None:

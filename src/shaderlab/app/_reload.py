@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from shaderlab.app._camera import CameraController
-from shaderlab.app._session import Session, program_files
+from shaderlab.app._core import ViewerCore, program_files
 from shaderlab.app._uniform_widgets import UniformWidgets
 from shaderlab.errors import ShaderlabError
 from shaderlab.gl import Program
@@ -23,7 +23,7 @@ from shaderlab.scene import Node, apply_edits, kept_edits
 __all__ = ["Reloading"]
 
 
-class Reloading(Session):
+class Reloading(ViewerCore):
     """The viewer's reloads: of programs (R, a saved shader file), of the scene file, of a node's program."""
 
     def reload_scene(self) -> bool:

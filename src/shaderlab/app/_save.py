@@ -10,14 +10,14 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-from shaderlab.app._session import Session
+from shaderlab.app._core import ViewerCore
 from shaderlab.errors import ShaderlabError
 from shaderlab.scene import builtin_scenes, load_scene, save_scene, scene_edits
 
 __all__ = ["Saving"]
 
 
-class Saving(Session):
+class Saving(ViewerCore):
     """Saving the scene file, and quitting only once the edits are saved or given up."""
 
     def save_target(self) -> Path:

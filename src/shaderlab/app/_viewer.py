@@ -5,7 +5,7 @@ then presents that to the window, so an F12 screenshot equals a headless render 
 User mistakes never end it: a failed compile keeps the last good program drawing, puts every
 diagnostic in the Log (and on stderr) and shows a red banner until the next good save.
 
-``Viewer`` is assembled here from one module per concern, over the state in ``_session``: live
+``Viewer`` is assembled here from one module per concern, over the state in ``_core``: live
 reload (``_reload``), Ctrl+S and the Esc guard (``_save``), the mouse and held keys (``_input``),
 the 3D view's frame (``_frames``); pressed keys are ``_keys`` and the panels ``_panels``, both
 written against ``_state.ViewerApi``. This module keeps ImGui's set-up, the frame loop and shut-down.

@@ -1,10 +1,11 @@
-"""What one viewer session holds: the scene, its renderer, the window and GL context, and the rest.
+"""What the viewer holds while it runs: the scene, its renderer, the window and GL context, and the rest.
 
 ``Viewer`` is this state plus one mixin per concern (``_reload``, ``_save``, ``_input``,
-``_frames``), each a subclass of :class:`Session`, so every part reads the same attributes and a
-scene reload can swap the scene, renderer, camera and widgets for all of them at once. The
-attributes are all set here, in one place, so the order things are made in (window, then context,
-then renderer) is easy to see.
+``_frames``), each a subclass of :class:`ViewerCore`, so every part reads the same attributes and
+a scene reload can swap the scene, renderer, camera and widgets for all of them at once. The
+attributes are all set here, in one place, so the order things are made in (window, then
+context, then renderer) is easy to see. (Not to be confused with ``shaderlab.Session``, the
+headless renderer.)
 """
 
 from __future__ import annotations
@@ -33,10 +34,10 @@ from shaderlab.render import Offscreen, Renderer
 from shaderlab.scene import Scene, scene_edits
 from shaderlab.scene._save import Key
 
-__all__ = ["Session", "program_files"]
+__all__ = ["ViewerCore", "program_files"]
 
 
-class Session:
+class ViewerCore:
     """The viewer's state, and the few questions about it that several of its parts ask."""
 
     layout: Layout  # made with the ImGui context (``Viewer._setup_imgui``), which needs the window
