@@ -1,8 +1,8 @@
 """The mouse and the held keys: the camera's move input, the light marker's drag and ``iMouse``.
 
-A drag or a wheel turn that starts over a panel (or a splitter) is ImGui's, never the camera's or
-the shader's; held keys move the camera only while no widget is being typed into. Pressed keys
-(F1, R, Ctrl+S...) are :mod:`shaderlab.app._keys`.
+A drag that starts over a panel (or a splitter), or a wheel turn over one, is ImGui's, never the
+camera's or the shader's; held keys move the camera only while ImGui does not claim the keyboard
+(a widget being edited). Pressed keys (F1, R, Ctrl+S...) are :mod:`shaderlab.app._keys`.
 """
 
 from __future__ import annotations
