@@ -21,7 +21,7 @@ from shaderlab.gl import Program, UniformInfo
 from shaderlab.render._semantics import fit
 from shaderlab.shaders import BlockLayout, BlockMember, InterfaceBlock, declarations, std140_layout
 
-__all__ = ["BlockBinding", "ProgramBindings", "block_member_bytes", "bind_program", "uniform_bytes"]
+__all__ = ["BlockBinding", "ProgramBindings", "block_member_bytes", "bind_program", "frame_writes", "uniform_bytes"]
 
 
 @dataclass
@@ -137,6 +137,20 @@ def uniform_bytes(value: np.ndarray, info: UniformInfo) -> bytes | None:
     if fitted.ndim == 2:
         fitted = fitted.T  # column-major
     return np.ascontiguousarray(fitted, dtype=info.dtype).tobytes()
+
+
+def frame_writes(b: ProgramBindings, frame: dict[str, np.ndarray], *, only: frozenset[str] | None = None,
+                 skip: frozenset[str] = frozenset()) -> dict[str, tuple[moderngl.Uniform, bytes]]:
+    """uniform name -> (uniform, bytes) for the frame uniforms of ``b``: those of the semantics
+    ``only`` (all by default), less the names in ``skip``."""
+    out: dict[str, tuple[moderngl.Uniform, bytes]] = {}
+    for info, semantic in b.frame:
+        if (only is not None and semantic not in only) or info.name in skip:
+            continue
+        data = uniform_bytes(frame[semantic], info)
+        if data is not None:
+            out[info.name] = (info.member, data)
+    return out
 
 
 def block_member_bytes(member: BlockMember, value: np.ndarray) -> bytes | None:

@@ -35,9 +35,19 @@ from shaderlab.render._bindings import (
     ProgramBindings,
     bind_program,
     block_member_bytes,
+    frame_writes,
     uniform_bytes,
 )
-from shaderlab.render._semantics import VIEW_DEPENDENT, FrameInputs, fit, frame_values, material_values, node_values
+from shaderlab.render._semantics import (
+    VIEW_DEPENDENT,
+    VIEW_SEMANTICS,
+    FrameInputs,
+    fit,
+    frame_values,
+    material_values,
+    node_values,
+    without_translation,
+)
 from shaderlab.scene import SHAPES, Camera, Node, ProgramSpec, Scene, ShapeSpec, builtin_programs
 
 __all__ = ["FrameStats", "Renderer"]
@@ -357,7 +367,7 @@ class Renderer(Releasable):
         key = id(prog)
         writes = run.restore.get(key)
         if writes is None:
-            writes = run.restore[key] = self._frame_writes(b, run.frame)
+            writes = run.restore[key] = frame_writes(b, run.frame)
             for member, data in writes.values():
                 member.write(data)
             run.overridden[key] = frozenset()
@@ -385,9 +395,9 @@ class Renderer(Releasable):
         fixed: dict[str, tuple[moderngl.Uniform, bytes]] = {}
         if not node.view_translation:
             if run.fixed_frame is None:
-                run.fixed_frame = _without_translation(run.frame)
+                run.fixed_frame = without_translation(run.frame)
             node_frame = run.fixed_frame
-            fixed = self._frame_writes(b, node_frame, only=_VIEW_SEMANTICS, skip=own)
+            fixed = frame_writes(b, node_frame, only=VIEW_SEMANTICS, skip=own)
             own = own | frozenset(fixed)
         if run.overridden[key] or own:
             for name in run.overridden[key] - own:
@@ -518,17 +528,6 @@ class Renderer(Releasable):
         blended = [(n, s) for n, s in visible if n.blend != "none"]
         blended.sort(key=lambda item: -float(np.linalg.norm(item[1].world[:3, 3] - eye)))
         return opaque + blended
-
-    def _frame_writes(self, b: ProgramBindings, frame: dict[str, np.ndarray], *, only: frozenset[str] | None = None,
-                      skip: frozenset[str] = frozenset()) -> dict[str, tuple[moderngl.Uniform, bytes]]:
-        out: dict[str, tuple[moderngl.Uniform, bytes]] = {}
-        for info, semantic in b.frame:
-            if (only is not None and semantic not in only) or info.name in skip:
-                continue
-            data = uniform_bytes(frame[semantic], info)
-            if data is not None:
-                out[info.name] = (info.member, data)
-        return out
 
     def _write_block(self, block: BlockBinding, state: _NodeState, frame: dict[str, np.ndarray]) -> None:
         if block.buffer is None:
@@ -742,18 +741,6 @@ class Renderer(Releasable):
         mesh = self.meshes.get(node.shape)
         return no_pixels_message(self.scene, node, prog_name, camera, aspect, state.world,
                                  mesh.bounds if mesh is not None else None)
-
-
-# Frame semantics that change when the view loses its translation.
-_VIEW_SEMANTICS = frozenset({"view", "view_projection"})
-
-
-def _without_translation(frame: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """``frame`` with the view's translation removed, as LearnOpenGL's skybox expects
-    (``glm::mat4(glm::mat3(view))``): what the node draws stays centred on the camera."""
-    view = frame["view"].copy()
-    view[:3, 3] = 0.0
-    return {**frame, "view": view, "view_projection": frame["projection"] @ view}
 
 
 def _active_part(info: UniformInfo, value: Any, declared: int | None) -> Any:

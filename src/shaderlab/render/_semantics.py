@@ -15,10 +15,13 @@ from shaderlab.clock import FrameInputs
 from shaderlab.math import normal_matrix
 from shaderlab.scene import Camera, Light, Material
 
-__all__ = ["FrameInputs", "fit", "frame_values", "material_values", "node_values", "VIEW_DEPENDENT"]
+__all__ = ["FrameInputs", "fit", "frame_values", "material_values", "node_values", "VIEW_DEPENDENT", "VIEW_SEMANTICS",
+           "without_translation"]
 
 # Node semantics that change with the camera: computed per draw, not packed with the node.
 VIEW_DEPENDENT = frozenset({"model_view", "model_view_projection", "normal_view"})
+# Frame semantics that change when the view loses its translation.
+VIEW_SEMANTICS = frozenset({"view", "view_projection"})
 
 
 def frame_values(camera: Camera, light: Light, size: tuple[int, int], inputs: FrameInputs) -> dict[str, np.ndarray]:
@@ -50,6 +53,14 @@ def frame_values(camera: Camera, light: Light, size: tuple[int, int], inputs: Fr
         "resolution": np.asarray((width, height, 1.0), dtype=np.float64),
         "mouse": np.asarray(inputs.mouse, dtype=np.float64),
     }
+
+
+def without_translation(frame: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """``frame`` with the view's translation removed, as LearnOpenGL's skybox expects
+    (``glm::mat4(glm::mat3(view))``): what the node draws stays centred on the camera."""
+    view = frame["view"].copy()
+    view[:3, 3] = 0.0
+    return {**frame, "view": view, "view_projection": frame["projection"] @ view}
 
 
 def material_values(material: Material) -> dict[str, np.ndarray]:
