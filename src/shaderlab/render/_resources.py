@@ -1,0 +1,166 @@
+"""The GPU objects a scene needs, made once and kept for every frame that follows.
+
+Programs are compiled on first use and resolved against the conventions table once per compile
+(:mod:`shaderlab.render._bindings`); textures, meshes and the blank textures that unbound
+samplers read are made once each, named by the scene. Errors name the scene file, the node or
+texture, and the fix. :class:`~shaderlab.render.Renderer` draws with what this holds.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from pathlib import Path
+
+import moderngl
+
+from shaderlab.assets import load_cube_faces, load_image, load_model
+from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError
+from shaderlab.gl import GpuMesh, Program, cube_map, texture_2d, upload
+from shaderlab.gl._lifetime import Releasable
+from shaderlab.render._bindings import ProgramBindings, bind_program
+from shaderlab.scene import SHAPES, Node, ProgramSpec, Scene, ShapeSpec, builtin_programs
+
+__all__ = ["SceneResources"]
+
+log = logging.getLogger(__name__)
+
+
+class SceneResources(Releasable):
+    """Programs, textures and meshes of ``scene`` on ``ctx``, each made on first use and kept.
+
+    ``strict=False`` records a program's failed first compile in its ``error`` instead of raising
+    (``Program.ok`` is then false); problems the caller may skip go to ``report`` once each
+    (:meth:`report_once`).
+    """
+
+    def __init__(
+        self,
+        ctx: moderngl.Context,
+        scene: Scene,
+        *,
+        strict: bool = True,
+        report: Callable[[str], None] | None = None,
+    ) -> None:
+        self.ctx = ctx
+        self.scene = scene
+        self.strict = strict
+        self._report = report or (lambda message: log.warning("%s", message))
+        self._reported: set[str] = set()
+        self._blanks: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
+        self.programs: dict[str, Program] = {}
+        self.textures: dict[str, moderngl.Texture | moderngl.TextureCube] = {}
+        self.meshes: dict[ShapeSpec, GpuMesh] = {}
+        self._bindings: dict[int, ProgramBindings] = {}
+
+    def program_specs(self) -> dict[str, ProgramSpec]:
+        """Every program a node may use: the built-ins, then the scene's (which win)."""
+        return {**builtin_programs(), **self.scene.programs}
+
+    def program(self, name: str) -> Program:
+        """The compiled program ``name``, compiling it on first use (raises ShaderError)."""
+        prog = self.programs.get(name)
+        if prog is None:
+            spec = self.program_specs().get(name)
+            if spec is None:
+                known = ", ".join(sorted(self.program_specs()))
+                raise SceneError(f"program '{name}' is not defined; known programs: {known}")
+            prog = Program(self.ctx, spec.vertex, spec.fragment, name, strict=self.strict,
+                           include_dirs=spec.include_dirs, defines=dict(spec.defines), root=spec.root,
+                           style=spec.style, vertex_mode=spec.vertex_mode,
+                           trusted=spec.builtin and not spec.defines)
+            self.programs[name] = prog
+        return prog
+
+    def reload(self, *, only_if_changed: bool = False) -> dict[str, ShaderError]:
+        """Recompile every loaded program; those that fail keep drawing their last good version."""
+        errors: dict[str, ShaderError] = {}
+        for name, prog in self.programs.items():
+            err = prog.reload(only_if_changed=only_if_changed)
+            if err is not None:
+                errors[name] = err
+        return errors
+
+    def texture(self, name: str) -> moderngl.Texture | moderngl.TextureCube:
+        tex = self.textures.get(name)
+        if tex is None:
+            spec = self.scene.textures.get(name)
+            if spec is None:
+                raise SceneError(f"texture '{name}' is not defined; known textures: {', '.join(sorted(self.scene.textures)) or 'none'}")
+            try:
+                if spec.kind == "2d" and spec.image is not None:  # embedded in a model file
+                    tex = texture_2d(self.ctx, spec.image)
+                elif spec.kind == "2d" and spec.file is not None:
+                    tex = texture_2d(self.ctx, load_image(spec.file))
+                else:
+                    source: Path | dict[str, Path] = spec.cube_folder if spec.cube_folder else dict(spec.cube_faces)
+                    tex = cube_map(self.ctx, load_cube_faces(source))
+            except AssetError as exc:
+                raise AssetError(f"{self.scene.path or self.scene.name}: texture '{name}': {exc}") from None
+            self.textures[name] = tex
+        return tex
+
+    def mesh(self, shape: ShapeSpec, node_name: str = "") -> GpuMesh:
+        gpu = self.meshes.get(shape)
+        if gpu is None:
+            # A model file was read by the scene loader already; load_model remembers it.
+            make = ((lambda file: load_model(file).mesh) if shape.type == "model"
+                    else (lambda data: data.mesh) if shape.type == "mesh" else SHAPES.get(shape.type))
+            if make is None:
+                raise SceneError(f"node '{node_name}': unknown shape type '{shape.type}'; shapes: {', '.join(SHAPES)}, model")
+            try:
+                data = make(**shape.kwargs())
+            except (GeometryError, AssetError) as exc:
+                where = self.scene.path or self.scene.name
+                raise SceneError(f"{where}: node '{node_name}': shape: {exc}") from None
+            gpu = upload(self.ctx, data)
+            self.meshes[shape] = gpu
+        return gpu
+
+    def _prepare(self, node: Node) -> None:
+        self.program(node.program)
+        self.mesh(node.shape, node.name)
+        for tex in node.textures.values():
+            self.texture(tex)
+
+    def bindings(self, prog: Program) -> ProgramBindings:
+        """``prog`` resolved against the conventions table, for its current compile."""
+        found = self._bindings.get(id(prog))
+        if found is None or found.generation != prog.generation:
+            if found is not None:
+                found.release()
+            found = self._bindings[id(prog)] = bind_program(self.ctx, prog)
+        return found
+
+    def report_once(self, message: str) -> None:
+        """Pass ``message`` to ``report`` unless it was already reported."""
+        if message not in self._reported:
+            self._reported.add(message)
+            self._report(message)
+
+    def blank_texture(self, cube: bool) -> moderngl.Texture | moderngl.TextureCube:
+        """A 1x1 opaque black 2D texture or cube map, made once."""
+        key = "cube" if cube else "2d"
+        tex = self._blanks.get(key)
+        if tex is None:
+            black = bytes((0, 0, 0, 255))
+            tex = self.ctx.texture_cube((1, 1), 4, black * 6) if cube else self.ctx.texture((1, 1), 4, black)
+            self._blanks[key] = tex
+        return tex
+
+    def release(self) -> None:
+        for tex in self._blanks.values():
+            tex.release()
+        self._blanks.clear()
+        for mesh in self.meshes.values():
+            mesh.release()
+        for tex in self.textures.values():
+            tex.release()
+        for prog in self.programs.values():
+            prog.release()
+        for bindings in self._bindings.values():
+            bindings.release()
+        self._bindings.clear()
+        self.meshes.clear()
+        self.textures.clear()
+        self.programs.clear()
