@@ -136,3 +136,58 @@ def test_the_viewer_modules_import_one_way():
 
     cycles = [c for c in (cycle_from(m, []) for m in sorted(graph)) if c]
     assert cycles == [], f"import circles in shaderlab.app: {cycles}"
+
+
+def test_the_package_imports_one_way():
+    """No module of shaderlab imports, at its top or for types, a module that imports it back: the
+    error classes sit below the shader package (``_diagnostic.Diagnostic``), the scene checks see
+    the parser through a Protocol. (An import inside a function, made when called, is allowed to
+    reach up: ``ShapeSpec.sphere()`` runs the scene loader's check.)"""
+    import ast
+    from pathlib import Path
+
+    import shaderlab
+
+    root = Path(shaderlab.__file__).parent
+    modules = {}
+    for path in root.rglob("*.py"):
+        parts = list(path.relative_to(root.parent).with_suffix("").parts)
+        modules[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+
+    def top_level_imports(tree: ast.Module) -> list[ast.ImportFrom | ast.Import]:
+        found: list[ast.ImportFrom | ast.Import] = []
+        for node in tree.body:
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                found.append(node)
+            elif isinstance(node, (ast.If, ast.Try)):  # `if TYPE_CHECKING:`, `try: import ...`
+                found += [n for n in ast.walk(node) if isinstance(n, (ast.Import, ast.ImportFrom))]
+        return found
+
+    graph: dict[str, set[str]] = {name: set() for name in modules}
+    for name, path in modules.items():
+        for node in top_level_imports(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.level == 0 and (node.module or "").startswith("shaderlab"):
+                for alias in node.names:
+                    target = f"{node.module}.{alias.name}"
+                    graph[name].add(target if target in modules else str(node.module))
+            elif isinstance(node, ast.Import):
+                graph[name].update(a.name for a in node.names if a.name in modules)
+    graph = {name: {t for t in deps if t in modules and t != name} for name, deps in graph.items()}
+
+    done: set[str] = set()  # explored from, no cycle through them
+
+    def cycle_from(name: str, path: list[str]) -> list[str] | None:
+        if name in path:
+            return [*path[path.index(name):], name]
+        if name in done:
+            return None
+        for dep in sorted(graph[name]):
+            found = cycle_from(dep, [*path, name])
+            if found:
+                return found
+        done.add(name)
+        return None
+
+    assert len(graph) > 80 and "shaderlab.shaders._diagnostics" in graph["shaderlab.shaders"]
+    cycles = [" -> ".join(c) for c in (cycle_from(m, []) for m in sorted(graph)) if c]
+    assert not cycles, cycles

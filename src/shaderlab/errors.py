@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from shaderlab.shaders import Diagnostic
+    from shaderlab._diagnostic import Diagnostic
 
 __all__ = [
     "AssetError",

@@ -2,18 +2,31 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Protocol
 
 from shaderlab.assets import load_model
 from shaderlab.errors import AssetError, SceneError, ShaderError
 from shaderlab.scene._builtins import builtin_programs
-from shaderlab.scene._model import Node, ProgramSpec, Scene
-from shaderlab.scene._text import _did_you_mean, _toml_key, parse_uniform_value
+from shaderlab.scene._model import Node, ProgramSpec, Scene, ShapeSpec
+from shaderlab.scene._text import _did_you_mean, _Locator, _toml_key, parse_uniform_value
 from shaderlab.shaders import load_source
 
 if TYPE_CHECKING:
-    from shaderlab.scene._loader import _Parser
+    from shaderlab.assets import ModelData
+
+
+class _Parser(Protocol):
+    """What the checks need of the scene file's parser (``scene._loader``'s, which imports this
+    module; named here by shape so imports run one way): where each node and key is, and the models
+    it read."""
+
+    loc: _Locator
+    node_lines: dict[int, tuple[int | None, int | None]]
+    @property
+    def models(self) -> Mapping[ShapeSpec, ModelData]: ...
+
+    def fail(self, line: int | None, where: str, problem: str) -> SceneError: ...
 
 __all__ = ["apply_overrides", "validate_scene"]
 

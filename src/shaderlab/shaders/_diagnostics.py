@@ -38,45 +38,12 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
+from shaderlab._diagnostic import Diagnostic
 from shaderlab.shaders._source import ShaderSource, blank_comments
 
 __all__ = ["MAX_SHOWN", "Diagnostic", "format_diagnostic", "format_diagnostics", "parse_log"]
-
-
-@dataclass(frozen=True)
-class Diagnostic:
-    """One driver message.
-
-    ``severity`` is ``"error"``, ``"warning"`` or ``"info"``. ``file`` is the display path of the
-    file the message is about, ``line`` and ``column`` are 1-based (None where the driver gave
-    none), ``source`` is the source-string number of that file (the driver's, corrected where the
-    line names an included file) and ``raw`` the log line(s) it came from. ``stage`` is the shader stage, None for link messages.
-    """
-
-    severity: str
-    message: str
-    file: str | None
-    line: int | None
-    column: int | None
-    source: int | None
-    raw: str
-    stage: str | None = None
-
-    def format(self) -> str:
-        """``path:line:col: severity: message``, leaving out the parts that are not known."""
-        place: list[str] = []
-        if self.file is not None:
-            place.append(self.file)
-        elif self.source is not None:
-            place.append(f"<source {self.source}>")
-        if self.line is not None:
-            place.append(str(self.line))
-            if self.column is not None:
-                place.append(str(self.column))
-        prefix = ":".join(place) + ": " if place else ""
-        return f"{prefix}{self.severity}: {self.message}"
 
 
 # Each pattern is matched against the line with its surrounding white space removed. Named groups:
