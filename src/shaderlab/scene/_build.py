@@ -38,10 +38,10 @@ class MeshRef:
 
 def shape_spec(kind: str, params: dict[str, Any]) -> Any:
     """A checked ShapeSpec of built-in ``kind`` (sphere, torus, ...) or ``"model"`` (``file``)."""
-    from shaderlab.scene._loader import _Parser
+    from shaderlab.scene._nodes import _NodeParser
 
     head = f"ShapeSpec.{kind}()"
-    parser = _Parser("", Path(head), ())
+    parser = _NodeParser("", Path(head), ())
     if kind == "model" and "file" in params and isinstance(params["file"], os.PathLike):
         params = {**params, "file": os.fspath(params["file"])}
     try:
@@ -65,11 +65,11 @@ def check_scene(scene: Any) -> None:
     """Every check a scene file's text gets, for a Scene made or edited in code: each node goes
     through the loader's own node check (types, ranges, enumerations, shapes), then
     :func:`~shaderlab.scene.validate_scene` (the names nodes refer to). Raises SceneError."""
-    from shaderlab.scene._loader import _Parser
+    from shaderlab.scene._nodes import _NodeParser
     from shaderlab.scene._validate import validate_scene
     from shaderlab.scene._write import _node, _Paths
 
-    parser = _Parser("", Path(str(scene.path or scene.name)), ())
+    parser = _NodeParser("", Path(str(scene.path or scene.name)), ())
     paths = _Paths(Path("."), absolute=True)
     for i, node in enumerate(scene.nodes):
         try:

@@ -37,7 +37,7 @@ def _table(properties: dict[str, Any], required: list[str] | None = None, **extr
 
 
 def _shape_schemas() -> list[dict[str, Any]]:
-    from shaderlab.scene._loader import _MODEL, SHAPES
+    from shaderlab.scene._nodes import _MODEL, SHAPES
 
     shapes = []
     for kind, build in SHAPES.items():
@@ -53,16 +53,8 @@ def _shape_schemas() -> list[dict[str, Any]]:
 def scene_schema() -> dict[str, Any]:
     """The schema as a dict (JSON Schema draft 2020-12)."""
     from shaderlab.assets import CUBE_FACES
-    from shaderlab.scene._loader import (
-        _BLEND_MODES,
-        _CAMERA_KEYS,
-        _CULL_MODES,
-        _LIGHT_NUMBERS,
-        _LIGHT_VECTORS,
-        _MATERIAL_KEYS,
-        _NODE_KEYS,
-        _TOP_KEYS,
-    )
+    from shaderlab.scene._nodes import _BLEND_MODES, _CULL_MODES, _MATERIAL_KEYS, _NODE_KEYS
+    from shaderlab.scene._sections import _CAMERA_KEYS, _LIGHT_NUMBERS, _LIGHT_VECTORS, _TOP_KEYS
 
     camera = {k: (_VEC3 if k in ("position", "target", "up") else _NUMBER) for k in _CAMERA_KEYS}
     light = {**{k: _VEC3 for k in _LIGHT_VECTORS}, **{k: _NUMBER for k in _LIGHT_NUMBERS}}

@@ -17,7 +17,7 @@ if TYPE_CHECKING:
 
 
 class _Parser(Protocol):
-    """What the checks need of the scene file's parser (``scene._loader``'s, which imports this
+    """What the checks need of the scene file's parser (``scene._sections``', which imports this
     module; named here by shape so imports run one way): where each node and key is, and the models
     it read."""
 

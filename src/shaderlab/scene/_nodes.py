@@ -1,0 +1,227 @@
+"""The scene parser's nodes: shapes (built-in or a model file), materials, uniforms, children.
+
+``_build`` runs the same checks on shapes and nodes made in code (``ShapeSpec.sphere()``,
+``check_scene``), so they live apart from the file's other sections.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+from collections.abc import Callable, Mapping
+from dataclasses import replace
+from typing import Any
+
+from shaderlab import geometry
+from shaderlab.assets import ModelData, load_model, model_files
+from shaderlab.errors import AssetError, GeometryError
+from shaderlab.scene._checks import _Checks
+from shaderlab.scene._model import Material, Node, ShapeSpec, TextureSpec
+from shaderlab.scene._text import _show, uniform_entries
+from shaderlab.shaders._include import is_inside
+
+__all__ = ["SHAPES", "_NodeParser"]
+
+SHAPES: dict[str, Callable[..., geometry.MeshData]] = {
+    "sphere": geometry.sphere,
+    "torus": geometry.torus,
+    "quad": geometry.quad,
+    "circle_ring": geometry.circle_ring,
+    "fullscreen_triangle": geometry.fullscreen_triangle,
+}
+
+_NODE_KEYS = (
+    "name", "shape", "program", "textures", "material", "uniforms",
+    "translate", "rotate", "scale", "cull", "instances", "blend", "depth_write", "view_translation",
+    "visible", "children",
+)
+_MATERIAL_KEYS = ("ambient", "diffuse", "specular", "emissive", "shininess")
+# shape = { type = "model", file = "x.obj" }: a model file instead of a built-in shape.
+_MODEL = "model"
+_CULL_MODES = ("none", "back", "front")
+_BLEND_MODES = ("none", "alpha", "additive")
+# The most instances one node draws: past this a typo (a million) would stall the frame.
+_MAX_INSTANCES = 1_000_000
+
+
+class _NodeParser(_Checks):
+    """One node (and its children) of a scene file's table as a Node, its shape checked by building it."""
+
+    def node(self, value: Any, where: str, line: int | None, *, child: bool = False) -> Node:
+        """``line`` is the node's ``[[nodes]]`` header, or for a child its parent's line."""
+        raw = self.table(value, where, line)
+        name = raw.get("name", f"{where}")
+        if not isinstance(name, str) or not name:
+            raise self.fail(self.loc.key("name", line), f"{where} name", f"must be a non-empty string, got {_show(name)}")
+        anchor = line  # keys are searched from here: the node's table header or its name
+        if "name" in raw and line is not None:
+            if child:
+                anchor = line = self.loc.name(name, line) or line
+            else:
+                line = self.loc.key("name", line) or line
+        label = f"node '{name}'"
+        self.check_keys(raw, _NODE_KEYS, label, anchor)
+        if "shape" not in raw:
+            raise self.fail(line, label, "needs a shape, e.g. shape = { type = \"sphere\", radius = 1.0 }")
+        shape_line = self.loc.key("shape", anchor)
+        node = Node(name=name, shape=self.shape(raw["shape"], label, shape_line))
+        model = self.models.get(node.shape)
+        if model is not None:
+            node.material = _model_material(model)
+        if "program" in raw:
+            prog = raw["program"]
+            if not isinstance(prog, str) or not prog:
+                raise self.fail(self.loc.key("program", anchor), f"{label} program", f"must be a program name, got {_show(prog)}")
+            node.program = prog
+        if "textures" in raw:
+            tline = self.loc.key("textures", anchor)
+            for sampler, tex in self.table(raw["textures"], f"{label} textures", tline).items():
+                if not isinstance(tex, str):
+                    raise self.fail(tline, f"{label} textures.{sampler}", f"must be a texture name, got {_show(tex)}")
+                node.textures[sampler] = tex
+        if "material" in raw:  # keys it gives override the model's own material
+            node.material = self.material(raw["material"], label, self.loc.key("material", anchor), base=node.material)
+        if model is not None:
+            self.bind_model_textures(node, model, raw["shape"]["file"], label, shape_line)
+        if "uniforms" in raw:
+            uline = self.loc.key("uniforms", anchor)
+            for key, uval in self.table(raw["uniforms"], f"{label} uniforms", uline).items():
+                for uname, parsed, shown in uniform_entries(key, uval):
+                    if parsed is None:
+                        raise self.fail(uline, f"{label} uniforms.{uname}",
+                                        "must be a number, a bool, a list of numbers, a list of equal lists of numbers "
+                                        "(an array of vectors, a matrix by rows) or a table of such (a struct), "
+                                        f"got {_show(shown)}")
+                    node.uniforms[uname] = parsed
+        for key in ("translate", "rotate", "scale"):
+            if key in raw:
+                setattr(node, key, self.vec3(raw[key], f"{label} {key}", self.loc.key(key, anchor)))
+        if "cull" in raw:
+            node.cull = self.one_of(raw, "cull", _CULL_MODES, label, anchor)
+        if "instances" in raw:
+            count = raw["instances"]
+            if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= _MAX_INSTANCES:
+                raise self.fail(self.loc.key("instances", anchor), f"{label} instances",
+                                f"must be a whole number from 1 to {_MAX_INSTANCES} (how many times to draw the mesh, "
+                                f"gl_InstanceID 0 to N-1), got {_show(count)}")
+            node.instances = count
+        if "blend" in raw:
+            node.blend = self.one_of(raw, "blend", _BLEND_MODES, label, anchor,
+                                     note=" (\"alpha\": colour x alpha over what is behind)")
+        if "depth_write" in raw:
+            node.depth_write = self.flag(raw, "depth_write", label, anchor)
+        if "view_translation" in raw:
+            node.view_translation = self.flag(raw, "view_translation", label, anchor,
+                                              note=" (false: a view matrix without translation, for a skybox that "
+                                                   "stays centred on the camera)")
+        if "visible" in raw:
+            node.visible = self.flag(raw, "visible", label, anchor)
+        children = raw.get("children", [])
+        if not isinstance(children, list):
+            raise self.fail(self.loc.key("children", anchor), f"{label} children", "must be a list of nodes")
+        for i, child in enumerate(children):
+            node.children.append(self.node(child, f"{name}.children[{i}]", self.loc.key("children", anchor) or line,
+                                           child=True))
+        self.node_lines[id(node)] = (line, anchor)
+        return node
+
+    def shape(self, value: Any, label: str, line: int | None) -> ShapeSpec:
+        where = f"{label} shape"
+        spec = self.table(value, where, line)
+        kind = spec.get("type")
+        if "type" not in spec:
+            raise self.fail(line, where, f"needs a type, one of {', '.join([*SHAPES, _MODEL])}, "
+                                         "e.g. shape = { type = \"sphere\", radius = 1.0 }")
+        if not isinstance(kind, str):
+            raise self.fail(line, where, f"type must be a string, one of {', '.join([*SHAPES, _MODEL])}; got "
+                                         f"{_show(kind)} (write type = \"sphere\", not a list or table)")
+        if kind == _MODEL:
+            return self.model_shape(spec, where, line)
+        if kind not in SHAPES:
+            raise self.fail(line, f"{where} type", f"must be one of {', '.join([*SHAPES, _MODEL])}, got {_show(kind)}")
+        params = _shape_parameters(kind)
+        valid = ["type", *params]
+        self.check_keys(spec, valid, f"{where} ({kind})", line)
+        out: list[tuple[str, Any]] = []
+        for key, val in spec.items():
+            if key == "type":
+                continue
+            default = params[key].default
+            if isinstance(default, int) and not isinstance(default, bool):
+                if isinstance(val, bool) or not isinstance(val, int):
+                    raise self.fail(line, f"{where} {key}", f"must be a whole number, got {_show(val)}")
+            else:
+                val = self.number(val, f"{where} {key}", line)
+            out.append((key, val))
+        shape = ShapeSpec(kind, tuple(out))
+        if shape not in self.checked_shapes:
+            # Building the mesh is the one complete check of its parameters (ranges, and how they
+            # combine, like minor_radius < major_radius); done once per distinct shape, so the error
+            # can point at this line instead of surfacing at render time.
+            try:
+                SHAPES[kind](**shape.kwargs())
+            except GeometryError as exc:
+                raise self.fail(line, where, f"{exc}") from None
+            self.checked_shapes.add(shape)
+        return shape
+
+    def model_shape(self, spec: dict[str, Any], where: str, line: int | None) -> ShapeSpec:
+        """``{ type = "model", file = "x.obj" }``: the file is read now, so its errors name this line."""
+        self.check_keys(spec, ("type", "file"), f"{where} ({_MODEL})", line)
+        if "file" not in spec:
+            raise self.fail(line, where, 'a model needs a file, e.g. shape = { type = "model", file = "models/bunny.obj" }')
+        path = self.file(spec["file"], f"{where} file", line)
+        if self.root is not None:  # what the model file names (.mtl, glTF buffers, images) too, before it is read
+            for other in model_files(path):
+                if not is_inside(other, self.root):
+                    raise self.fail(line, f"{where} file", f"the model '{spec['file']}' names {other.resolve()}, outside "
+                                                           f"the folder {self.root}; a submission may read only its own "
+                                                           "files: copy it into the folder")
+        shape = ShapeSpec(_MODEL, (("file", str(path)),))
+        if shape not in self.models:
+            try:
+                if self.progress is not None:
+                    self.progress(f"reading model {path.name}", 0, 0)
+                self.models[shape] = load_model(path)
+            except AssetError as exc:
+                raise self.fail(line, where, str(exc)) from None
+        return shape
+
+    def bind_model_textures(self, node: Node, model: ModelData, file: str, label: str, line: int | None) -> None:
+        """Bind the model's textures to the samplers the node leaves free (the scene's own win)."""
+        for tex in model.textures:
+            if tex.sampler in node.textures:
+                continue
+            if tex.error is not None:
+                raise self.fail(line, f"{label} shape", tex.error)
+            if self.root is not None and tex.file is not None and not is_inside(tex.file, self.root):
+                raise self.fail(line, f"{label} shape", f"the model '{file}' names the texture {tex.file}, outside the "
+                                                        f"folder {self.root}; a submission may read only its own files: "
+                                                        "copy the texture into the folder")
+            name = f"{file}#{tex.sampler}"
+            self.model_textures[name] = TextureSpec(name, "2d", file=tex.file, image=tex.image)
+            node.textures[tex.sampler] = name
+
+    def material(self, value: Any, label: str, line: int | None, base: Material | None = None) -> Material:
+        where = f"{label} material"
+        raw = self.table(value, where, line)
+        self.check_keys(raw, _MATERIAL_KEYS, where, line)
+        m = replace(base) if base is not None else Material()
+        for key in ("ambient", "diffuse", "specular", "emissive"):
+            if key in raw:
+                setattr(m, key, self.vec3(raw[key], f"{where} {key}", line))
+        if "shininess" in raw:
+            m.shininess = self.number(raw["shininess"], f"{where} shininess", line, positive=True)
+        return m
+
+
+@functools.cache
+def _shape_parameters(kind: str) -> Mapping[str, inspect.Parameter]:
+    """A shape builder's parameters, read once (``inspect.signature`` costs more than the node)."""
+    return inspect.signature(SHAPES[kind]).parameters
+
+
+def _model_material(model: ModelData) -> Material:
+    """The scene's default material with the values the model file gives put in."""
+    given = {k: getattr(model.material, k) for k in _MATERIAL_KEYS if getattr(model.material, k) is not None}
+    return replace(Material(), **given)
