@@ -4,8 +4,8 @@
 
 Each case times shaderlab and its baseline on the same file in the same run, alternating rounds so
 the load other work puts on a shared machine hits both alike, and reports the best round of each
-(the least disturbed; medians are in the JSON too). Files are generated here at run time, nothing
-is downloaded:
+(the least disturbed; medians are in the JSON too), in CPU time. Files are generated here at run
+time, nothing is downloaded:
 - scenes of N ``[[nodes]]`` (shape, program, transform, material each), loaded with
   ``load_scene`` (parse, validate, every line lookup) against ``tomllib.loads`` of the same text;
 - models: ``bench/models.py`` (run from here too).
@@ -52,13 +52,15 @@ def scene_text(count: int) -> str:
 
 
 def best_of(fns: dict[str, Callable[[], object]], rounds: int) -> dict[str, list[float]]:
-    """Seconds per call of each function, ``rounds`` times, alternating between them."""
+    """CPU seconds per call of each function, ``rounds`` times, alternating between them. Both
+    sides run on one thread; CPU time, unlike wall time, does not count what other processes on a
+    shared machine take of it (as bench/models.py measures too)."""
     times: dict[str, list[float]] = {name: [] for name in fns}
     for _ in range(rounds):
         for name, fn in fns.items():
-            start = time.perf_counter()
+            start = time.process_time()
             fn()
-            times[name].append(time.perf_counter() - start)
+            times[name].append(time.process_time() - start)
     return times
 
 
