@@ -40,10 +40,18 @@ def _halves_to_one(side: int) -> bool:
 
 
 def _halve(level: np.ndarray) -> np.ndarray:
-    # uint16 holds a + b + 1 <= 511; a side already 1 is kept (GL halves each side down to 1 only).
-    x: np.ndarray = level.astype(np.uint16)
-    if x.shape[1] > 1:
-        x = (x[:, 0::2] + x[:, 1::2] + 1) >> 1
-    if x.shape[0] > 1:
-        x = (x[0::2] + x[1::2] + 1) >> 1
+    # uint16 holds a + b + 1 <= 511. Sums are made in place on the first of each pair (half the
+    # passes and temporaries of whole-array arithmetic); a side already 1 is kept, as GL keeps it.
+    height, width = level.shape[:2]
+    x: np.ndarray = level[:, 0::2].astype(np.uint16) if width > 1 else level.astype(np.uint16)
+    if width > 1:
+        x += level[:, 1::2]
+        x += 1
+        x >>= 1
+    if height > 1:
+        even = x[0::2]
+        even += x[1::2]
+        even += 1
+        even >>= 1
+        x = even
     return np.ascontiguousarray(x, dtype=np.uint8)
