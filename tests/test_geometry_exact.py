@@ -47,9 +47,16 @@ def _reference_creases(p, f, crease_degrees=40.0):
     return normals[first], inverse.reshape(-1, 3).astype(np.intp), corner_vertex[first]
 
 
+def _dot(a, b):
+    """Row-wise dot products of (M, 3) arrays as einsum("ij,ij->i") makes them on x86: from a +0
+    start, adding x, z, then y (so a zero product is never -0). Written out, so the reference does
+    not depend on how another CPU's SIMD path for einsum orders its additions."""
+    return 0.0 + a[:, 0] * b[:, 0] + a[:, 2] * b[:, 2] + a[:, 1] * b[:, 1]
+
+
 def _reference_sums(p, uv, idx):
     """What generate_tangents sums per vertex, every triangle at once, in the plain (M, 3) formulas
-    (np.cross, np.linalg.norm, einsum) rather than the library's columns and blocks."""
+    (np.cross, np.linalg.norm, a row-wise dot) rather than the library's columns and blocks."""
     p0, p1, p2 = p[idx[:, 0]], p[idx[:, 1]], p[idx[:, 2]]
     e1, e2 = p1 - p0, p2 - p0
     d1, d2 = uv[idx[:, 1]] - uv[idx[:, 0]], uv[idx[:, 2]] - uv[idx[:, 0]]
@@ -72,7 +79,7 @@ def _reference_angles(p, idx):
     for corner in range(3):
         e = p[idx[:, (corner + 1) % 3]] - p[idx[:, corner]]
         g = p[idx[:, (corner + 2) % 3]] - p[idx[:, corner]]
-        angles[:, corner] = np.arctan2(np.linalg.norm(np.cross(e, g), axis=1), np.einsum("ij,ij->i", e, g))
+        angles[:, corner] = np.arctan2(np.linalg.norm(np.cross(e, g), axis=1), _dot(e, g))
     return angles
 
 
@@ -97,8 +104,8 @@ def _reference_tangents(p, n, uv, idx):
     """generate_tangents over the whole mesh at once, in (N, 3) formulas."""
     n = _unit(n)
     t_sum, b_sum, w_sum = _reference_sums(p, uv, idx)
-    t = t_sum - n * np.einsum("ij,ij->i", n, t_sum)[:, None]
-    b_perp = b_sum - n * np.einsum("ij,ij->i", n, b_sum)[:, None]
+    t = t_sum - n * _dot(n, t_sum)[:, None]
+    b_perp = b_sum - n * _dot(n, b_sum)[:, None]
     t_len, b_len = np.linalg.norm(t, axis=1), np.linalg.norm(b_perp, axis=1)
     w_sum = np.maximum(w_sum, 1e-300)
     good_t = t_len > 1e-6 * w_sum
@@ -108,7 +115,7 @@ def _reference_tangents(p, n, uv, idx):
     rest = ~(good_t | from_b)
     t[rest] = orthonormal_basis(n[rest])[0]
     cross = np.cross(n, t)
-    sign = np.where(np.einsum("ij,ij->i", cross, b_sum) < 0.0, -1.0, 1.0)
+    sign = np.where(_dot(cross, b_sum) < 0.0, -1.0, 1.0)
     return t.astype(np.float32), (sign[:, None] * cross).astype(np.float32)
 
 

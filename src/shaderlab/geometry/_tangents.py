@@ -234,7 +234,7 @@ def _corner_angles(c: tuple[_Vec, ...], e1: _Vec, e2: _Vec) -> tuple[_F64, _Vec,
     (atan2 is accurate for angles near 0 and pi, unlike arccos). The three corners share edges:
     ``p0 - p1`` is ``-(p1 - p0)`` bit for bit but for the sign of a zero, and a length (a sum of
     squares) or a dot product (but where it is zero) has the same bits either way. Only an angle of
-    a zero-length edge (``atan2(0, ±0)``: 0 or pi) sees that sign: those few are redone as written."""
+    a zero-length edge (``atan2(0, ±0)``: 0 or pi) sees that sign: those get 0, as atan2(+0, +0)."""
     e3 = _sub(c[2], c[1])
     face = _cross(e1, e2)
     length = _length(face)
@@ -243,11 +243,9 @@ def _corner_angles(c: tuple[_Vec, ...], e1: _Vec, e2: _Vec) -> tuple[_F64, _Vec,
                                      (_length(_cross(e3, e1)), -_dot(e3, e1)),
                                      (_length(_cross(e2, e3)), _dot(e2, e3)))):
         np.arctan2(y, x, out=out[:, corner])
-        zero = np.flatnonzero((y == 0.0) & (x == 0.0))
-        if zero.size:
-            a = np.stack([s[zero] - t[zero] for s, t in zip(c[(corner + 1) % 3], c[corner])], axis=1)
-            b = np.stack([s[zero] - t[zero] for s, t in zip(c[(corner + 2) % 3], c[corner])], axis=1)
-            out[zero, corner] = np.arctan2(y[zero], np.einsum("ij,ij->i", a, b))
+        # A corner with a zero-length edge has no angle: atan2(+0, +0) = 0, whatever the sign of
+        # the zero dot product (a shared, reversed edge may carry -0, which would give pi).
+        out[(y == 0.0) & (x == 0.0), corner] = 0.0
     return out, face, length
 
 
