@@ -66,7 +66,7 @@ def _read_level(ctx, tex, target: int, level: int, shape: tuple[int, ...]) -> np
     get = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_int, ctypes.c_uint, ctypes.c_uint, ctypes.c_void_p)(
         load(b"glGetTexImage"))
     store = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_int)(load(b"glPixelStorei"))
-    out = np.empty(shape, np.uint8)
+    out = np.zeros(shape, np.uint8)  # a level the GPU lacks reads as zeros, never as leftovers
     tex.use(0)
     store(0x0D05, 1)  # GL_PACK_ALIGNMENT
     get(target, level, _FORMATS[shape[2]], 0x1401, out.ctypes.data)

@@ -189,7 +189,8 @@ class _Sums:
         quantity adds the weights themselves."""
         k = idx.shape[0]
         if self._terms.shape[0] < k:
-            self._terms = np.zeros((k, 3), dtype=np.complex128)  # an odd count's last half stays 0
+            # With an odd count the last pair's unused half adds leftovers to a sum never read.
+            self._terms = np.zeros((k, 3), dtype=np.complex128)
         terms = self._terms[:k]
         parts = terms.view(np.float64).reshape(k, 3, 2)
         flat = idx.ravel()
@@ -276,8 +277,8 @@ def _divided(vec: _Vec, s: _F64) -> _Vec:
 
 
 def _dot(a: _Vec, b: _Vec) -> _F64:
-    # The order einsum("ij,ij->i") adds its three products in (numpy 2.x; tests/test_geometry_exact.py
-    # pins the bits against einsum), so the sums keep its bits.
+    # x, z, then y: the order einsum("ij,ij->i") added in when the code used it, so the results kept
+    # their bits (tests/test_geometry_exact.py writes the same sum out as its reference).
     out: _F64 = a[0] * b[0] + a[2] * b[2] + a[1] * b[1]
     return out
 

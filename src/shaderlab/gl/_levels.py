@@ -4,8 +4,8 @@ moderngl allocates level 0 only and writes to levels ``build_mipmaps`` made; a c
 CPU (:func:`shaderlab.assets._mipmaps.mip_chain`) needs each level defined. The entry points come
 from the context's own loader (see :mod:`shaderlab.gl._infolog`), so this runs on any platform;
 when they cannot be had, or the driver reports an error, the caller falls back to
-``build_mipmaps``. The texture is bound on the unit moderngl keeps for its own uploads' use; every
-draw binds its textures again, so no binding the renderer relies on changes.
+``build_mipmaps``. The texture is bound on unit 0 for the upload; every draw binds its textures
+again, so no binding the renderer relies on changes.
 """
 
 from __future__ import annotations
