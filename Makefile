@@ -1,19 +1,46 @@
 # shaderlab: `make run` renders (or, with a display, views) the default scene; `make test` tests.
+SHELL := /bin/bash
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
-STAMP := $(VENV)/.installed
+# Every install takes its exact versions from constraints.txt (`make latest` tries newer ones).
+PIP := $(PY) -m pip install --quiet --constraint constraints.txt
 OUT := shaderlab-out
 
-.PHONY: fuzz setup run render test test-nogpu stress lowest lint package-check bench references assets readme-image clean
+.PHONY: fuzz setup setup-test setup-lint setup-build setup-docs check-system run render test test-nogpu stress lowest latest lint docs package-check bench references assets readme-image clean
 
-$(STAMP): pyproject.toml
+# The system's OpenGL libraries (EGL; GLX where there is a display), checked before any pip install:
+# a missing one is named with the install command for this system.
+check-system:
+	@$(PYTHON) tools/check_system.py
+
+# What running needs: the package with its view and video extras, nothing of testing or linting.
+$(VENV)/.run: pyproject.toml constraints.txt
+	@$(PYTHON) tools/check_system.py
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[view,video]' --group dev
-	@touch $(STAMP)
+	$(PIP) pip
+	$(PIP) -e '.[view,video]'
+	@touch $@
 
-setup: $(STAMP)
+# The tools, each group on top of what running needs.
+$(VENV)/.test: $(VENV)/.run
+	$(PIP) --group test
+	@touch $@
+$(VENV)/.lint: $(VENV)/.run
+	$(PIP) --group lint
+	@touch $@
+$(VENV)/.build: $(VENV)/.run
+	$(PIP) --group build
+	@touch $@
+$(VENV)/.docs: $(VENV)/.run
+	$(PIP) --group docs
+	@touch $@
+
+setup: $(VENV)/.run
+setup-test: $(VENV)/.test
+setup-lint: $(VENV)/.lint
+setup-build: $(VENV)/.build
+setup-docs: $(VENV)/.docs
 
 # The viewer where there is a display; a headless render, and where it went, where there is none.
 run: setup
@@ -26,17 +53,17 @@ run: setup
 
 render: run
 
-test: setup
+test: setup-test
 	$(PY) -m pytest -q
 
 # The tests not marked gpu, with EGL hidden (glvnd finds no vendor): each must pass with no OpenGL
 # context at all, so `-m "not gpu"` stays a real subset (a test that renders but is unmarked fails).
-test-nogpu: setup
+test-nogpu: setup-test
 	__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json SHADERLAB_REQUIRE_GPU= $(PY) -m pytest -q -m "not gpu"
 
 # The window tests, RUNS times in a row, while one CPU hog per core keeps the machine busy.
 RUNS ?= 5
-stress: setup
+stress: setup-test
 	$(PY) tools/stress.py --runs $(RUNS)
 
 # The whole suite with every dependency at the lowest version pyproject.toml allows (tools/lowest.txt),
@@ -51,22 +78,40 @@ lowest:
 
 # A long seeded fuzz run (tools/fuzz.py): each failure becomes a reproducer folder in fuzz-failures/.
 # `make test` runs a fixed-seed slice of it (tests/test_fuzz.py). SEED=N CASES=N to change the run.
-fuzz: setup
+fuzz: setup-test
 	$(PY) tools/fuzz.py --seed $(or $(SEED),1) --cases $(or $(CASES),300) --out fuzz-failures
 
+# The newest versions of everything pyproject.toml allows, in a scratch venv (.venv-latest), with
+# lint and the tests run there: what breaks is what a move to them must mend. The versions it used
+# land in .venv-latest/constraints.txt, to compare with constraints.txt. Not part of CI.
+latest:
+	rm -rf .venv-latest
+	$(PYTHON) -m venv .venv-latest
+	.venv-latest/bin/python -m pip install --quiet --upgrade pip
+	.venv-latest/bin/python -m pip install --quiet --upgrade -e '.[view,video]' --group dev --group docs
+	.venv-latest/bin/python -m pip freeze --exclude-editable | sort -f > .venv-latest/constraints.txt
+	@echo "latest: versions that differ from constraints.txt (< pinned, > newest):"
+	@diff <(grep -v '^#' constraints.txt | grep -v '^pip==' | sort -f) .venv-latest/constraints.txt || true
+	@status=0; \
+	.venv-latest/bin/ruff check src tests bench tools examples || status=1; \
+	.venv-latest/bin/mypy || status=1; \
+	.venv-latest/bin/python -m pytest -q -x || status=1; \
+	if [ $$status = 0 ]; then echo "latest: lint and tests pass; adopt with cp .venv-latest/constraints.txt constraints.txt (keep its header)"; \
+	else echo "latest: something above fails with the newest versions"; fi; exit $$status
+
 # Style and types (ruff, mypy; settings in pyproject.toml).
-lint: setup
+lint: setup-lint
 	$(VENV)/bin/ruff check src tests bench tools examples
 	$(VENV)/bin/mypy
 
 # Build the wheel and sdist, install the wheel into a clean venv, and run it from outside the repo.
-package-check: setup
+package-check: setup-build
 	bash .ci/package-check
 
 # Renderer against plain moderngl, loading against tomllib and trimesh, a cold `render default` against a
 # plain moderngl script, the scaling curve (docs/scale.png), and the viewer's save-to-frame latency
 # (Xvfb if no display).
-bench: setup
+bench: setup-test
 	$(PY) bench/run.py
 	$(PY) bench/loading.py
 	$(PY) bench/cold_start.py
@@ -75,7 +120,7 @@ bench: setup
 	$(PY) bench/reload_latency.py
 
 # Rewrite the reference PNGs in tests/references/ from the current renders (then look at them).
-references: setup
+references: setup-test
 	$(PY) -m pytest -q tests/test_references.py --update-references
 
 # Regenerate the shipped textures and cube map (deterministic).
@@ -87,4 +132,4 @@ readme-image: setup
 	$(PY) -m shaderlab render default --size 960x540 -o docs/default.png
 
 clean:
-	rm -rf $(VENV) .venv-lowest $(OUT) tests/_output bench/results fuzz-failures
+	rm -rf $(VENV) .venv-lowest .venv-latest $(OUT) tests/_output bench/results fuzz-failures

@@ -97,7 +97,8 @@ class CameraController:
 
     @property
     def target(self) -> np.ndarray:
-        return self.position + self.forward * self.target_distance
+        out: np.ndarray = self.position + self.forward * self.target_distance
+        return out
 
     @property
     def view_up(self) -> np.ndarray:

@@ -411,7 +411,8 @@ def _orthogonal_unit(a: _F64, axis: _F64) -> _F64:
         helper = np.eye(3)[np.argmin(np.abs(axis[bad]), axis=-1)]
         a[bad] = np.cross(axis[bad], helper)
         length[bad] = _length(a[bad])
-    return a / length[..., None]
+    out: _F64 = a / length[..., None]
+    return out
 
 
 def _length(a: _F64) -> _F64:
