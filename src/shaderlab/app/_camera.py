@@ -4,7 +4,7 @@ Pure: it turns input (keys held, mouse motion, wheel) and elapsed time into a ``
 the window code only reports input. Angles are radians, distances world units, time seconds.
 
 As the course framework's FPS camera (CG_Labs ``FPSCamera``, with the assignments' settings):
-3 units per second, 0.003 radians per pixel of mouse motion, Shift x0.25 and Ctrl x4, W/S along
+3 units per second, 0.003 radians per pixel of mouse motion, Shift x4 and Ctrl x0.25, W/S along
 the view, A/D along the view's right, Q/E along the view's up. Motion follows the true elapsed
 time of each frame, so holding W for two seconds goes as far at 5 frames per second as at 60.
 """
@@ -33,8 +33,8 @@ class MoveInput:
     forward: float = 0.0
     right: float = 0.0
     up: float = 0.0
-    fast: bool = False  # Ctrl: x4 (as in the course)
-    slow: bool = False  # Shift: x0.25
+    fast: bool = False  # Shift: x4 (as in the course's FPSCamera)
+    slow: bool = False  # Ctrl: x0.25
     look: tuple[float, float] = (0.0, 0.0)  # mouse motion while dragging, in window pixels
     wheel: float = 0.0  # scroll steps, positive away from the user
 
@@ -109,7 +109,8 @@ class CameraController:
         """Advance by ``dt`` seconds (at most ``MAX_STEP``) of ``move``."""
         dt = min(max(dt, 0.0), MAX_STEP)
         dx, dy = move.look
-        step = self.speed * dt * (4.0 if move.fast else 1.0) * (0.25 if move.slow else 1.0)
+        # One modifier at a time, the fast one first, as the course's camera chooses.
+        step = self.speed * dt * (4.0 if move.fast else 0.25 if move.slow else 1.0)
         if self.orbit:
             centre = self.target
             # Keys orbit at `step` along the circle: an angle of step / distance.

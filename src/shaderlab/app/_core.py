@@ -68,7 +68,7 @@ class ViewerCore:
         try:
             self.ctx = moderngl.create_context(require=410)
             self.log.add("info", f"OpenGL: {describe_context(self.ctx)}")
-            self.renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
+            self.renderer = self._new_renderer(scene)
         except BaseException:  # a missing texture, say: no window left behind
             self.window.destroy()
             raise
@@ -84,6 +84,7 @@ class ViewerCore:
         self._target: Offscreen | None = None
         self._drag_from: tuple[float, float] | None = None
         self._dragging_light = False
+        self._save_key_held = False  # the S of a Ctrl+S that saved, until it is released
         self._screenshots = 0
         self._screenshot_requested = False
         # The first frame of a scene is drawn with diagnosis: the Log then says what render warns.
@@ -98,6 +99,16 @@ class ViewerCore:
 
     def _report(self, message: str) -> None:
         self.log.add("warning", message)
+
+    def _new_renderer(self, scene: Scene) -> Renderer:
+        """The viewer's renderer for ``scene``: forgiving, reporting to the Log, and diagnosing
+        programs by the scene file's choices (what ``check`` reads), whatever the GUI switched."""
+        return Renderer(self.ctx, scene, strict=False, report=self._report,
+                        diagnosis_scene=lambda: self._file_scene)
+
+    def drawn_now(self, program: str) -> bool:
+        """Whether a visible node draws with ``program`` at the moment."""
+        return any(n.program == program and n.visible for n in self.scene.all_nodes())
 
     def _watch_program_files(self) -> None:
         files: set[Path] = set()

@@ -47,7 +47,7 @@ class Frames(ViewerCore):
         except (ShaderlabError, moderngl.Error) as exc:  # e.g. a value the driver refuses
             message = f"{exc}" if isinstance(exc, ShaderlabError) else f"the 3D view could not be drawn: {exc}"
             if message != self._draw_error:  # once, not every frame
-                self.log.add("error", message)
+                self.log.note("error", message)
             self._draw_error = message
         else:
             self._draw_error = None
@@ -82,7 +82,7 @@ class Frames(ViewerCore):
         except (ShaderlabError, moderngl.Error) as exc:
             message = f"the overlays could not be drawn: {exc}"
             if message != self._draw_error:
-                self.log.add("error", message)
+                self.log.note("error", message)
             self._draw_error = message
 
 
@@ -106,9 +106,9 @@ class Frames(ViewerCore):
         try:
             save_png(self._target.read(), path)
         except ShaderlabError as exc:  # the write's error, saying why (a full disk, a read-only folder)
-            self.log.add("error", f"cannot save screenshot: {exc}")
+            self.log.note("error", f"cannot save screenshot: {exc}")
             return None
-        self.log.add("info", f"screenshot saved: {path.resolve()}")
+        self.log.note("info", f"screenshot saved: {path.resolve()}")
         return path
 
 

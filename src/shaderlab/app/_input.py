@@ -18,6 +18,9 @@ from shaderlab.clock import shadertoy_mouse
 
 __all__ = ["PointerInput"]
 
+# The keys that fly the camera, apart from S (which is also the save chord's).
+_MOVEMENT_KEYS = (glfw.KEY_W, glfw.KEY_A, glfw.KEY_D, glfw.KEY_Q, glfw.KEY_E)
+
 
 class PointerInput(ViewerCore):
     """Reads the mouse and the held keys each frame, for the camera, the light and the shader."""
@@ -77,14 +80,27 @@ class PointerInput(ViewerCore):
             def axis(plus: int, minus: int) -> float:
                 return float(win.key_down(plus)) - float(win.key_down(minus))
 
-            ctrl = win.key_down(glfw.KEY_LEFT_CONTROL) or win.key_down(glfw.KEY_RIGHT_CONTROL)
-            # Ctrl+S saves: with Ctrl held, S does not also move the camera back.
-            move.forward = float(win.key_down(glfw.KEY_W)) - float(win.key_down(glfw.KEY_S) and not ctrl)
+            back = win.key_down(glfw.KEY_S)
+            if not back:
+                self._save_key_held = False
+            # An S pressed as Ctrl+S saved: it moves nothing until released.
+            move.forward = float(win.key_down(glfw.KEY_W)) - float(back and not self._save_key_held)
             move.right = axis(glfw.KEY_D, glfw.KEY_A)
             move.up = axis(glfw.KEY_E, glfw.KEY_Q)
-            move.slow = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
-            move.fast = ctrl  # as in the course: Shift slow, Ctrl fast
+            # As the course's camera (FPSCamera): Shift x4, Ctrl x0.25.
+            move.fast = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
+            move.slow = win.key_down(glfw.KEY_LEFT_CONTROL) or win.key_down(glfw.KEY_RIGHT_CONTROL)
         return move
+
+    def moving(self) -> bool:
+        """Whether a movement key other than S is held: the camera is flying, so Ctrl+S is Ctrl
+        (slow) with S (back), not a save."""
+        win = self.window
+        return any(win.key_down(k) for k in _MOVEMENT_KEYS)
+
+    def claim_save_key(self) -> None:
+        """The S being pressed is the save chord's: it does not step the camera back until released."""
+        self._save_key_held = True
 
     def _track_mouse(self) -> None:
         """``iMouse`` / ``u_mouse``: the left button's pointer in the 3D view's pixels, origin at

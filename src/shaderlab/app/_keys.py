@@ -1,8 +1,11 @@
 """The key bindings: what each pressed key does, and :data:`HELP`, the F1 panel's list of them.
 
-Esc, F1-F3, F11 and F12 work even while a panel has the keyboard (Esc first closes an open popup);
-the others only while no widget is being edited, so typing an "r" into the Log's filter does not
-reload. Held keys (W, A, S, D, Q, E, Shift, Ctrl) move the camera: :mod:`shaderlab.app._input`.
+Esc, F1-F3, F11 and F12 work even while a panel has the keyboard (Esc first closes an open popup,
+then the F1 help, and quits only when nothing is open); the others only while no widget is being
+edited, so typing an "r" into the Log's filter does not reload. Held keys (W, A, S, D, Q, E, Shift,
+Ctrl) move the camera: :mod:`shaderlab.app._input`. Ctrl (the slow modifier) and S (back) are also
+the save chord, so Ctrl+S saves only when pressed while no other movement key is held: flying,
+it is Ctrl held with S, slower backwards.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ __all__ = ["HELP", "handle_keys"]
 HELP = (
     ("drag (left mouse)", "look around (fly) or orbit the target (orbit mode)"),
     ("W / S, A / D, Q / E", "forward / back, left / right, down / up; orbit mode: dolly, orbit"),
-    ("Shift, Ctrl", "move x0.25, x4 (as in the course)"),
+    ("Shift, Ctrl", "move x4, x0.25 (as in the course's camera)"),
     ("mouse wheel", "zoom (orbit) or step forward (fly)"),
     ("O", "switch between fly and orbit camera"),
     ("Home", "back to the scene's camera"),
@@ -30,8 +33,8 @@ HELP = (
     ("F3", "hide or show the Log"),
     ("F11", "fullscreen"),
     ("F12", "save the 3D view (just the view) as a PNG under shaderlab-out/"),
-    ("Ctrl+S", "save the GUI's edits (and the camera) into the scene file"),
-    ("Esc", "close a popup; quit (twice with unsaved edits)"),
+    ("Ctrl+S", "save the GUI's edits (and the camera) into the scene file; not while W/A/D/Q/E is held"),
+    ("Esc", "close a popup, then this help; else quit (twice with unsaved edits; the camera is not one)"),
 )
 
 
@@ -44,6 +47,8 @@ def handle_keys(viewer: ViewerApi, keys: list[tuple[int, int]]) -> None:
             # First an open popup (a combo's list, a colour picker) closes; only then Esc quits.
             if imgui.is_popup_open("", imgui.PopupFlags_.any_popup_id):
                 imgui.internal.close_popups_except_modals()
+            elif viewer.state.show_help:
+                viewer.state.show_help = False
             else:
                 viewer.request_quit()
         elif key == glfw.KEY_F1:
@@ -59,7 +64,10 @@ def handle_keys(viewer: ViewerApi, keys: list[tuple[int, int]]) -> None:
         elif typing or io.want_capture_keyboard:
             continue
         elif key == glfw.KEY_S and is_command(mods):  # Ctrl+S; Cmd+S too on macOS
-            viewer.save()
+            # While the camera flies (another movement key held) this S is a slow step back.
+            if not viewer.moving():
+                viewer.claim_save_key()  # this S press saves; it moves nothing until released
+                viewer.save()
         elif key == glfw.KEY_R:
             viewer.reload(group="R: reload every program")
             viewer.log.add("info", "reloading every program (R)")
@@ -69,5 +77,5 @@ def handle_keys(viewer: ViewerApi, keys: list[tuple[int, int]]) -> None:
             viewer.toggle_clock()
         elif key == glfw.KEY_O:
             viewer.camera.orbit = not viewer.camera.orbit
-            viewer.log.add("info", f"camera: {'orbit' if viewer.camera.orbit else 'fly'} mode")
+            viewer.log.note("info", f"camera: {'orbit' if viewer.camera.orbit else 'fly'} mode")
 

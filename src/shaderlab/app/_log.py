@@ -14,10 +14,11 @@ from typing import TextIO
 
 from shaderlab.shaders import Diagnostic
 
-__all__ = ["SEVERITIES", "LogBuffer", "LogEntry", "LogGroup", "line_location", "line_severity", "message_severity",
+__all__ = ["SEVERITIES", "VIEWER_GROUP", "LogBuffer", "LogEntry", "LogGroup", "line_location", "line_severity", "message_severity",
            "split_messages"]
 
 SEVERITIES = ("error", "warning", "info")
+VIEWER_GROUP = "viewer"
 _HEAD = re.compile(r"^(?:\S.*?:\d+(?::\d+)?: )?(error|warning|info)\b")
 # path:line: or path:line:col: at the start of a line (a shader message, a scene-file mistake).
 _LOCATION = re.compile(r"^(?P<file>[^\s:][^:]*?|[A-Za-z]:[\\/][^:]*?):(?P<line>\d+)(?::\d+)?: ")
@@ -98,6 +99,14 @@ class LogBuffer:
         except (OSError, ValueError):  # a closed stderr must not take the viewer down
             pass
         return entry
+
+    def note(self, severity: str, text: str) -> LogEntry:
+        """A message of the viewer's own (a save, the Esc guard, the clock), not of a compile: it
+        goes under a "viewer" group, begun anew after a compile's group, so a compile's counts
+        are its own messages only."""
+        if self.groups[-1].title != VIEWER_GROUP:
+            self.begin_group(VIEWER_GROUP)
+        return self.add(severity, text)
 
     def add_diagnostics(self, diagnostics: Iterable[Diagnostic], text: str) -> None:
         """Log a compile result: ``text`` is its formatted form; the worst severity wins."""

@@ -188,7 +188,7 @@ def _camera_readout(viewer: ViewerApi) -> None:
         imgui.text_colored(_COLOURS[None], f"camera {label}: [{v[0]:.3f}, {v[1]:.3f}, {v[2]:.3f}]")
     if imgui.button("copy camera as TOML"):
         imgui.set_clipboard_text(camera_toml(cam))
-        viewer.log.add("info", "the [camera] table is on the clipboard")
+        viewer.log.note("info", "the [camera] table is on the clipboard")
     _mark(viewer, "copy camera")
 
 

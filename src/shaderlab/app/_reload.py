@@ -3,6 +3,10 @@
 A failed compile keeps the program's last good version drawing (or 'fallback', if it never
 compiled) and a scene file with a mistake keeps the last good scene; either way every diagnostic
 goes to the Log and :meth:`Reloading.banner` says what is wrong until the next good save.
+
+Every program the scene file declares is compiled, watched and reported, drawn or not: the
+student's next technique is usually one no node draws yet, and its mistakes must show as soon as
+it is saved ("not drawn now" says why the picture does not change).
 """
 
 from __future__ import annotations
@@ -17,7 +21,6 @@ from shaderlab.app._core import ViewerCore, program_files
 from shaderlab.app._uniform_widgets import UniformWidgets
 from shaderlab.errors import ShaderlabError
 from shaderlab.gl import Program
-from shaderlab.render import Renderer
 from shaderlab.scene import Node, apply_edits, kept_edits
 
 __all__ = ["Reloading"]
@@ -38,7 +41,7 @@ class Reloading(ViewerCore):
             # GUI edits to keys the file did not change stay; where the file changed a key, it wins.
             kept = kept_edits(edits, self._file_scene, scene)
             apply_edits(scene, kept)
-            renderer = Renderer(self.ctx, scene, strict=False, report=self._report)
+            renderer = self._new_renderer(scene)
         except ShaderlabError as exc:
             self.state.scene_error = str(exc).splitlines()[0]
             self.log.add("error", f"{exc}\n(the scene file has a mistake: still showing the last good scene)")
@@ -69,10 +72,21 @@ class Reloading(ViewerCore):
             nodes = scene.all_nodes()
             self.state.selected = nodes[0].name if nodes else None
         self.log.add("info", f"scene reloaded: {scene.path}" + (f" (kept {len(kept)} GUI edit(s))" if kept else ""))
-        for name, prog in renderer.programs.items():
-            self._log_compile(name, prog, None)
-        self._watch_program_files()
+        self.compile_declared()
         return True
+
+    def compile_declared(self) -> None:
+        """Compile every program the scene declares (those no node draws too), log what each
+        compile says, diagnose them all as the scene file uses them, and watch their files."""
+        for name in self.scene.programs:
+            try:
+                self.renderer.program(name)
+            except ShaderlabError as exc:  # not a compile error (those stay on the program)
+                self.log.add("error", f"program '{name}': {exc}")
+        for name, prog in self.renderer.programs.items():
+            self._log_compile(name, prog, None)
+        self.renderer.diagnose_programs()
+        self._watch_program_files()
 
     def switch_program(self, node: Node, name: str) -> bool:
         """The Scene panel's program combo: draw ``node`` with program ``name`` from now on
@@ -97,18 +111,26 @@ class Reloading(ViewerCore):
 
     def _log_compile(self, name: str, prog: Program, before: int | None) -> None:
         """Log a program's latest compile: its failure, or (on success) its warnings."""
+        drawn = self.drawn_now(name)
         if prog.error is not None:
             self.state.errors[name] = prog.error
-            keeps = "keeps drawing its last good version" if prog.ok else "draws with 'fallback' until it compiles"
+            if not drawn:
+                keeps = f"is not drawn now: no node draws it; {_PICK}"
+            elif prog.ok:
+                keeps = "keeps drawing its last good version"
+            else:
+                keeps = "draws with 'fallback' until it compiles"
             # An error whatever its diagnostics say: a missing file or an include that cannot be
             # found has none, and the Log's error filter must still show it.
             self.log.add("error", f"{prog.error}\n(program '{name}' {keeps})")
             return
         self.state.errors.pop(name, None)
         if before is not None and prog.generation != before:
-            self.log.add("info", f"program '{name}' reloaded (generation {prog.generation})")
+            self.log.add("info", f"program '{name}' reloaded (generation {prog.generation})"
+                                 + ("" if drawn else ", not drawn now"))
         if prog.warnings:  # the driver's warnings and the interface checks, with source lines
-            self.log.add_diagnostics(prog.warnings, prog.format_warnings())
+            text = prog.format_warnings() + ("" if drawn else f"\n(program '{name}' is not drawn now)")
+            self.log.add_diagnostics(prog.warnings, text)
 
     def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False,
                group: str | None = None) -> None:
@@ -154,10 +176,15 @@ class Reloading(ViewerCore):
         or None when everything compiles."""
         if self.state.scene_error is not None:
             return f"scene: {self.state.scene_error} (not loaded: the last good scene is still showing)"
-        for name, err in self.state.errors.items():
+        # A program on screen first: its error explains the picture.
+        for name, err in sorted(self.state.errors.items(), key=lambda item: not self.drawn_now(item[0])):
             prog = self.renderer.programs.get(name)
-            meanwhile = ("compile failed: the last good version is still drawing" if prog is not None and prog.ok
-                         else "never compiled: its nodes draw with 'fallback' until it compiles")
+            if not self.drawn_now(name):
+                meanwhile = "not drawn now"
+            elif prog is not None and prog.ok:
+                meanwhile = "compile failed: the last good version is still drawing"
+            else:
+                meanwhile = "never compiled: its nodes draw with 'fallback' until it compiles"
             first = next((d for d in err.diagnostics if d.severity == "error"), None)
             if first is not None and first.file:
                 where = f"{first.file}:{first.line}" if first.line else first.file
@@ -167,6 +194,9 @@ class Reloading(ViewerCore):
             lines = [ln for ln in str(err).splitlines() if ln.strip() and not ln.rstrip().endswith(":")]
             return f"{name}: {lines[0] if lines else str(err).strip()} ({meanwhile})"
         return None
+
+
+_PICK = "pick it in the Scene panel's program combo to see it"
 
 
 def _read_text(path: Path) -> str | None:

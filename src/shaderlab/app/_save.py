@@ -2,7 +2,9 @@
 
 Saving keeps the file's comments and formatting (:func:`shaderlab.scene.save_scene`); a built-in
 scene (or one made in code) is saved as a new file in the working directory, which is the scene
-from then on. Quitting with unsaved edits asks first: the first Esc (or close) says so, the second quits.
+from then on. Quitting with unsaved changes asks first: the first Esc (or close) says so, the second quits. Flying
+the camera or switching a node's program is looking, not changing: Ctrl+S saves them, but the Esc
+guard does not ask about them.
 """
 
 from __future__ import annotations
@@ -13,8 +15,16 @@ from pathlib import Path
 from shaderlab.app._core import ViewerCore
 from shaderlab.errors import ShaderlabError
 from shaderlab.scene import builtin_scenes, load_scene, save_scene, scene_edits
+from shaderlab.scene._save import Key
 
-__all__ = ["Saving"]
+__all__ = ["Saving", "is_looking"]
+
+
+def is_looking(key: Key) -> bool:
+    """Whether an edit is a way of looking at the scene rather than a change to it: the camera
+    flown elsewhere, a node drawn with another program from the Scene panel's combo. Ctrl+S saves
+    these too (as a document saves its view), but quitting without them loses nothing."""
+    return key[0] == "camera" or (key[0] == "node" and key[2:] == ("program",))
 
 
 class Saving(ViewerCore):
@@ -41,7 +51,7 @@ class Saving(ViewerCore):
         try:
             written = save_scene(edited, target, base=self._file_scene)
         except ShaderlabError as exc:
-            self.log.add("error", f"not saved: {exc}")
+            self.log.note("error", f"not saved: {exc}")
             return None
         changed = len(scene_edits(edited, self._file_scene))
         self._saved_text = written.read_text(encoding="utf-8-sig")
@@ -54,7 +64,7 @@ class Saving(ViewerCore):
             self._watch_program_files()
         self._quit_armed = False
         self.state.notice = None
-        self.log.add("info", f"saved {changed} edit(s) to {written}")
+        self.log.note("info", f"saved {changed} edit(s) to {written}")
         return written
 
     def _confirm_close(self) -> bool:
@@ -65,14 +75,19 @@ class Saving(ViewerCore):
         self.request_quit()
         return self._closing
 
+    def unsaved_changes(self) -> dict[Key, object]:
+        """The unsaved edits that change the scene (not the camera or a program switch): what
+        quitting would lose, so what the Esc guard asks about."""
+        return {k: v for k, v in self.unsaved_edits().items() if not is_looking(k)}
+
     def request_quit(self) -> None:
-        """Esc: quit; with unsaved edits, only at the second Esc."""
-        edits = self.unsaved_edits()
+        """Esc: quit; with unsaved changes, only at the second Esc."""
+        edits = self.unsaved_changes()
         if edits and not self._quit_armed:
             self._quit_armed = True
             self.state.notice = "unsaved edits: Ctrl+S saves them, Esc again quits without saving"
             names = sorted({k[1] if k[0] == "node" else k[0] for k in edits})
-            self.log.add("warning", f"unsaved edits ({', '.join(names)}): Ctrl+S saves them to "
+            self.log.note("warning", f"unsaved edits ({', '.join(names)}): Ctrl+S saves them to "
                                     f"{self.save_target()}; press Esc again to quit without saving")
             return
         self._closing = True

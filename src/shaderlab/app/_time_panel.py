@@ -33,7 +33,7 @@ def draw_time_panel(viewer: ViewerApi) -> None:
         imgui.same_line()
         if imgui.button("Reset"):
             clock.reset()
-            viewer.log.add("info", "clock reset to 0 s")
+            viewer.log.note("info", "clock reset to 0 s")
         _rect(viewer, "time reset")
         changed, speed = imgui.slider_float("speed", clock.speed, SPEEDS[0], SPEEDS[1], "%.2fx")
         if changed:

@@ -45,9 +45,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         saving the scene file reloads the scene too."""
         super().__init__(scene, stream=stream, size=size, load_scene=load_scene)
         self._setup_imgui()
-        for name, prog in self.renderer.programs.items():
-            self._log_compile(name, prog, None)
-        self._watch_program_files()
+        self.compile_declared()
         # A save between the first compile and the watch starting would go unseen: look once more
         # now that the watch is on (only compiles when the text differs).
         self.reload([n for n, p in self.renderer.programs.items() if p.error is None], only_if_changed=True)
@@ -91,7 +89,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
                 io.config_error_recovery_enable_assert = asserting
             message = f"{type(exc).__name__}: {exc}"
             if message != self._panel_error:
-                self.log.add("error", f"a panel failed to draw (a bug in shaderlab; the rest keeps working): "
+                self.log.note("error", f"a panel failed to draw (a bug in shaderlab; the rest keeps working): "
                                       f"{message}\n{traceback.format_exc().rstrip()}")
             self._panel_error = message
         else:
@@ -171,22 +169,22 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
     def toggle_clock(self) -> None:
         """P and the Time panel's button: pause or resume the clock."""
         running = self.clock.toggle(time.monotonic())
-        self.log.add("info", f"clock {'running' if running else 'paused'} at {self.clock.time:.3f} s")
+        self.log.note("info", f"clock {'running' if running else 'paused'} at {self.clock.time:.3f} s")
 
     def open_in_editor(self, file: str, line: int) -> None:
         """A click on a Log message: open its file at its line in the user's editor."""
         config = config_dir() / _editor.CONFIG_NAME
         setting, problem = _editor.read_editor_setting(config)
         if problem is not None:
-            self.log.add("error", problem)
+            self.log.note("error", problem)
         command = _editor.editor_command(file, line, os.environ, setting)
         if command is None:
-            self.log.add("info", f"no editor to open {file}:{line} in: set $VISUAL or $EDITOR, or put "
+            self.log.note("info", f"no editor to open {file}:{line} in: set $VISUAL or $EDITOR, or put "
                                  f"editor = \"code -g {{file}}:{{line}}\" in {config}")
             return
         failure = _editor.open_in_editor(command)
         if failure is not None:
-            self.log.add("error", failure)
+            self.log.note("error", failure)
         else:
-            self.log.add("info", f"opened {file}:{line} in {command[0]}")
+            self.log.note("info", f"opened {file}:{line} in {command[0]}")
 

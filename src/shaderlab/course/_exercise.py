@@ -62,8 +62,10 @@ placeholder (a flat sphere, a flat sky), so you can start from a picture.
 
 1. `shaderlab view scene.toml` opens the scene. Keep it open: each save of a shader reloads it,
    and a compile error shows at its file and line while the last good shader keeps drawing. The
-   Scene panel switches the demo sphere's program (your `phong` and `normal_mapping`, and the
-   built-in `normal`, `texcoord`, `tangent`, `binormal` views that help to debug).
+   demo sphere starts on your `phong`; the Scene panel switches its program (your `phong` and
+   `normal_mapping`, and the built-in `normal`, `texcoord`, `tangent`, `binormal` views that help
+   to debug). Every shader is compiled on each save, drawn or not: a mistake in one that no node
+   draws is reported too, marked "not drawn now".
 2. Phong: `shaders/phong.vert` hands the world-space position and normal on; `shaders/phong.frag`
    computes ambient + diffuse + specular.
 3. The skybox: `shaders/skybox.vert` hands the direction on; `shaders/skybox.frag` looks it up in

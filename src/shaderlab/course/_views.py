@@ -136,7 +136,7 @@ textures = {{ cube_map = "sky" }}
 [[nodes]]
 name = "demo"
 shape = {{ type = "sphere", radius = 1.5, longitude_splits = 100, latitude_splits = 100 }}
-program = "normal_mapping"   # the viewer's Scene panel switches it to phong, or a debug program
+program = "phong"   # the first technique to write; the viewer's Scene panel switches it to another
 cull = "back"
 textures = {{ diffuse_texture = "brick_diffuse", specular_texture = "brick_specular", normals_texture = "brick_normal" }}
 material = {{ ambient = [0.1, 0.1, 0.1], diffuse = [0.7, 0.2, 0.4], specular = [1.0, 1.0, 1.0], shininess = 10.0 }}

@@ -76,6 +76,10 @@ class Renderer(SceneResources):
     with the built-in ``fallback`` program until it compiles, and a node uniform that does not fit
     its program's type is skipped; each such problem goes to ``report`` once instead of raising.
     ``batching=False`` draws every node with a call of its own (the batched picture is the same).
+    ``diagnosis_scene`` gives the scene whose choices (which node draws with which program, with
+    what textures and uniforms) the warnings about a program follow, when that is not the drawn
+    scene: the viewer's scene file, so a program switched in for a look is diagnosed as ``check``
+    diagnoses the file, and the look changes the picture, not the diagnosis.
     """
 
     def __init__(
@@ -86,9 +90,11 @@ class Renderer(SceneResources):
         strict: bool = True,
         report: Callable[[str], None] | None = None,
         batching: bool = True,
+        diagnosis_scene: Callable[[], Scene] | None = None,
     ) -> None:
         super().__init__(ctx, scene, strict=strict, report=report)
         self.batching = batching
+        self._diagnosis_scene = diagnosis_scene
         self._states: dict[int, NodeState] = {}
         self._queries: list[moderngl.Query] = []
         self._frame_key: Any = None
@@ -331,7 +337,8 @@ class Renderer(SceneResources):
     def _diagnose_program(self, prog: Program, b: ProgramBindings) -> None:
         from shaderlab.render._diagnose import program_warnings
 
-        for message in program_warnings(self.scene, prog, b):
+        scene = self._diagnosis_scene() if self._diagnosis_scene is not None else self.scene
+        for message in program_warnings(scene, prog, b):
             self.report_once(message)
 
     def _no_pixels(self, node: Node, prog_name: str, camera: Camera, aspect: float) -> str:

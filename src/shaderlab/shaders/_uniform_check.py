@@ -54,6 +54,13 @@ class UniformSetters:
     def bound(self) -> dict[str, str]:
         return dict(self.textures or {})
 
+    @property
+    def by_names(self) -> bool:
+        """Whether the program is judged by the framework's names alone: with no scene, or in a
+        scene where no node draws it (no node's bindings to judge it by; a course exercise's next
+        technique is one, and its samplers are not unbound for that)."""
+        return self.scene is None or not self.nodes
+
 
 def _close(word: str, options: Iterable[str], first: Iterable[str] = ()) -> str | None:
     """The closest of ``first`` (the course's names and the scene's), else of ``options``."""
@@ -136,7 +143,7 @@ class _Check:
         if s.scene is None:
             return "no scene given: compared with the framework's names only"
         if not s.nodes:
-            return f"no node of scene '{s.scene}' draws with program '{s.program}'"
+            return f"no node of scene '{s.scene}' draws with program '{s.program}': compared with the framework's names only"
         return f"nodes of scene '{s.scene}' drawing with it: {', '.join(s.nodes)}"
 
     def add(self, name: str, message: str, severity: str = "warning") -> None:
@@ -174,7 +181,7 @@ class _Check:
             return
         if name.startswith("has_"):
             sampler = name[4:]
-            if sampler in samplers or sampler in s.bound or (s.scene is None and sampler in SAMPLER_NAMES):
+            if sampler in samplers or sampler in s.bound or (s.by_names and sampler in SAMPLER_NAMES):
                 return
             options = [f"has_{x}" for x in (*samplers, *s.bound, *SAMPLER_NAMES)]
             close = _close(name, options)
@@ -185,7 +192,7 @@ class _Check:
             return
         close = _close(name, (*framework, *s.uniforms), (*_course_names(), *s.uniforms))
         hint = f" (did you mean '{close}'?)" if close else ""
-        setters = "the renderer does not set it" if s.scene is None else "neither the renderer nor a node's uniforms set it"
+        setters = "the renderer does not set it" if s.by_names else "neither the renderer nor a node's uniforms set it"
         example = toml_example(name, self.active.get(name) or self.declared_type(name))
         self.add(name, f"uniform '{name}' is never set{hint}: {setters}, so it stays 0 ({self.where()}); rename it, "
                        f"give it a value in the scene (uniforms = {{ {example} }}), or give it an initializer")
@@ -204,14 +211,14 @@ class _Check:
                 self.add(name, f"sampler '{name}' is a {type_name}, but {texture} is bound to it "
                                f"({self.where()}); bind {wanted}, or declare the sampler {other}")
             return
-        if s.scene is None and (name in SAMPLER_NAMES or name in SAMPLER_ALIASES):
+        if s.by_names and (name in SAMPLER_NAMES or name in SAMPLER_ALIASES):
             return
-        options = (*bound, *SAMPLER_NAMES) if s.scene is not None else SAMPLER_NAMES
+        options = SAMPLER_NAMES if s.by_names else (*bound, *SAMPLER_NAMES)
         close = _close(name, [o for o in options if o != name])
         if f"has_{name}" in flags and (close is None or close not in bound):
             return  # an optional texture, guarded by its flag
         hint = f" (did you mean '{close}'?)" if close else ""
-        if s.scene is None:
+        if s.by_names:
             what = "it is not one of the sampler names scenes usually bind"
         else:
             what = f"no node binds a texture to it (bound: {', '.join(sorted(bound)) or 'none'})"
