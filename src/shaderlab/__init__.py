@@ -11,7 +11,7 @@ framebuffer. The names below are the common entry points::
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from shaderlab.errors import (
     AssetError,
@@ -39,9 +39,13 @@ __all__ = [
     "save_scene",
 ]
 
+# What a type checker sees: the real names and types. At run time they come from _lazy_attribute
+# below, and a type checker never sees that __getattr__ (it would type every misspelt name as Any).
 if TYPE_CHECKING:
     from shaderlab.render import Session, render_image, render_to_png
     from shaderlab.scene import load_scene, save_scene
+
+    __version__: str
 
 
 def _installed_version() -> str:
@@ -55,7 +59,7 @@ def _installed_version() -> str:
         return "0+unknown"
 
 
-def __getattr__(name: str) -> Any:
+def _lazy_attribute(name: str) -> object:
     # Lazy, so `import shaderlab` costs nothing and pure code never pulls in moderngl.
     if name == "__version__":
         version = _installed_version()
@@ -70,3 +74,7 @@ def __getattr__(name: str) -> Any:
 
         return getattr(render, name)
     raise AttributeError(f"module 'shaderlab' has no attribute {name!r}")
+
+
+if not TYPE_CHECKING:
+    __getattr__ = _lazy_attribute

@@ -13,7 +13,10 @@ __all__ = ["lazy_attributes"]
 def lazy_attributes(package: str, table: Mapping[str, str]) -> Callable[[str], Any]:
     """A module ``__getattr__`` for ``package``: ``table`` maps a public name to the submodule
     (``"_images"``) that defines it; the first lookup imports it and keeps the value in the
-    package, so later lookups cost nothing."""
+    package, so later lookups cost nothing.
+
+    Bind it under ``if not TYPE_CHECKING:`` and import the same names under ``if TYPE_CHECKING:``:
+    a ``__getattr__`` the type checker sees makes every name, misspelt or not, ``Any`` to it."""
 
     def __getattr__(name: str) -> Any:
         module = table.get(name)

@@ -6,7 +6,7 @@ Imported lazily by the command line, so ``shaderlab render`` needs neither a dis
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 __all__ = ["Viewer"]
 
@@ -14,10 +14,15 @@ if TYPE_CHECKING:
     from shaderlab.app._viewer import Viewer
 
 
-def __getattr__(name: str) -> Any:
+def _lazy_attribute(name: str) -> object:
     # The pure helpers (camera, log, widgets) import without a window toolkit; only Viewer needs one.
     if name == "Viewer":
         from shaderlab.app._viewer import Viewer
 
         return Viewer
     raise AttributeError(f"module 'shaderlab.app' has no attribute {name!r}")
+
+
+# Only at run time: a type checker sees the import above, so a misspelt name is an error there.
+if not TYPE_CHECKING:
+    __getattr__ = _lazy_attribute

@@ -57,8 +57,9 @@ _LAZY = {
     "model_files": "_dependencies",
 }
 
-
-__getattr__ = lazy_attributes(__name__, _LAZY)
+# Only at run time: a type checker sees the imports above, so a misspelt name is an error there.
+if not TYPE_CHECKING:
+    __getattr__ = lazy_attributes(__name__, _LAZY)
 
 
 __all__ = [
