@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shaderlab.errors import AssetError
 
@@ -105,7 +106,7 @@ def format_psnr(psnr: float) -> str:
     return "inf dB" if math.isinf(psnr) else f"{psnr:.2f} dB"
 
 
-def load_rgb(path: str | os.PathLike[str]) -> np.ndarray:
+def load_rgb(path: str | os.PathLike[str]) -> NDArray[np.uint8]:
     """An image file as (H, W, 3) uint8 RGB, or (H, W, 4) RGBA when it has alpha; top row first.
 
     Decoded as textures are (:func:`shaderlab.assets.decode_pixels`): 16-bit channels become 8-bit
@@ -138,7 +139,7 @@ def _bands(height: int, width: int) -> range:
     return range(0, height, max(1, _BAND_PIXELS // max(width, 1)))
 
 
-def compare_images(a: np.ndarray, b: np.ndarray, tolerance: Tolerance | None = None, *,
+def compare_images(a: NDArray[np.uint8], b: NDArray[np.uint8], tolerance: Tolerance | None = None, *,
                    names: tuple[str, str] = ("first image", "second image")) -> Comparison:
     """Compare two (H, W, 3|4) uint8 images; ``names`` label them in the error for different sizes.
 
@@ -176,7 +177,7 @@ def compare_images(a: np.ndarray, b: np.ndarray, tolerance: Tolerance | None = N
                       over_share=over_share, tolerance=tol, passed=passed)
 
 
-def diff_heatmap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def diff_heatmap(a: NDArray[np.uint8], b: NDArray[np.uint8]) -> NDArray[np.uint8]:
     """An (H, W, 3) uint8 picture of where two same-sized images differ.
 
     Pixels that are equal show the first image darkened to a quarter, so the eye finds its way;
@@ -201,19 +202,19 @@ def diff_heatmap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _check(a: np.ndarray, name: str) -> np.ndarray:
+def _check(a: NDArray[np.uint8], name: str) -> NDArray[np.uint8]:
     if not isinstance(a, np.ndarray) or a.ndim != 3 or a.shape[2] not in (3, 4) or a.dtype != np.uint8:
         got = f"{a.shape} {a.dtype}" if isinstance(a, np.ndarray) else type(a).__name__
         raise AssetError(f"{name}: expected (H, W, 3|4) uint8 pixels, got {got}")
     return a
 
 
-def _common_layout(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _common_layout(a: NDArray[np.uint8], b: NDArray[np.uint8]) -> tuple[NDArray[np.uint8], NDArray[np.uint8]]:
     """Both RGB, or both RGBA (an image without alpha is opaque) when either has alpha."""
     if a.shape[2] == b.shape[2]:
         return a, b
 
-    def rgba(x: np.ndarray) -> np.ndarray:
+    def rgba(x: NDArray[np.uint8]) -> NDArray[np.uint8]:
         if x.shape[2] == 4:
             return x
         return np.concatenate([x, np.full(x.shape[:2] + (1,), 255, dtype=np.uint8)], axis=2)

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from PIL import Image
 
 from shaderlab._atomic import atomic_file
@@ -40,14 +41,14 @@ class ReportRow:
     name: str
     label: str
     status: Status
-    render: np.ndarray | None = None
-    reference: np.ndarray | None = None
-    diff: np.ndarray | None = None
+    render: NDArray[np.uint8] | None = None
+    reference: NDArray[np.uint8] | None = None
+    diff: NDArray[np.uint8] | None = None
     comparison: Comparison | None = None
     message: str = ""
 
 
-def compare_row(name: str, label: str, render: np.ndarray, reference: Path, tolerance: Tolerance) -> ReportRow:
+def compare_row(name: str, label: str, render: NDArray[np.uint8], reference: Path, tolerance: Tolerance) -> ReportRow:
     """Compare ``render`` with the image file ``reference``: a pass, fail, missing or error row."""
     if not reference.is_file():
         return ReportRow(name, label, "missing", render=render, message=f"no reference image {reference}")
@@ -68,7 +69,7 @@ def error_row(name: str, label: str, message: str) -> ReportRow:
     return ReportRow(name, label, "error", message=message)
 
 
-def png_data_uri(pixels: np.ndarray) -> str:
+def png_data_uri(pixels: NDArray[np.uint8]) -> str:
     """``data:image/png;base64,...`` of (H, W, 3|4) uint8 pixels."""
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(pixels)).save(buf, format="PNG", optimize=False)

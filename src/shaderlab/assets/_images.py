@@ -18,6 +18,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 from PIL import Image
 
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
@@ -77,7 +78,7 @@ class ImageData:
     of the file it came from (for messages). Compared by identity: arrays have no single truth value.
     """
 
-    pixels: np.ndarray
+    pixels: NDArray[np.uint8]
     path: str
 
     def __post_init__(self) -> None:
@@ -196,7 +197,7 @@ def image_size(path: str | os.PathLike[str]) -> tuple[int, int] | None:
         return None
 
 
-def decode_pixels(path: str) -> np.ndarray:
+def decode_pixels(path: str) -> NDArray[np.uint8]:
     """The first frame of image file ``path`` as (H, W, C) uint8, C from 1 to 4, top row first,
     laid out as :func:`load_image`'s table says; AssetError when it cannot be decoded or is larger
     than :data:`MAX_IMAGE_SIDE` on a side (checked from the header, before any decoding)."""
@@ -268,7 +269,7 @@ def _absolute(path: PathLike) -> str:
     return os.path.abspath(os.path.expanduser(text))
 
 
-def _to_array(img: Image.Image) -> np.ndarray:
+def _to_array(img: Image.Image) -> NDArray[np.uint8]:
     """(H, W, C) uint8 from any Pillow image, following :func:`load_image`'s table of layouts."""
     mode = img.mode
     if mode in _DIRECT_MODES:
@@ -296,12 +297,12 @@ def _to_array(img: Image.Image) -> np.ndarray:
     return a
 
 
-def _scale_16_bit(values: np.ndarray) -> np.ndarray:
+def _scale_16_bit(values: NDArray[np.integer]) -> NDArray[np.uint8]:
     # 65535 / 257 == 255 exactly, so full white stays full white and black stays black.
     return np.rint(values.astype(np.float64) / 257.0).astype(np.uint8)
 
 
-def _convert(pixels: np.ndarray, target: int) -> np.ndarray:
+def _convert(pixels: NDArray[np.uint8], target: int) -> NDArray[np.uint8]:
     """Re-lay (H, W, C) uint8 pixels as ``target`` channels: grey spreads to RGB, alpha = 255 added."""
     c = pixels.shape[2]
     if c in (1, 2):

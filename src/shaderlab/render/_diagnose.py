@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shaderlab.gl import Program
 from shaderlab.render._bindings import ProgramBindings
@@ -108,7 +109,7 @@ def no_pixels_message(scene: Scene, node: Node, prog_name: str, camera: Camera, 
             "visible = false if that is meant")
 
 
-def blank_frame_message(scene: Scene, pixels: np.ndarray) -> str | None:
+def blank_frame_message(scene: Scene, pixels: NDArray[np.uint8]) -> str | None:
     """A message when every pixel of ``pixels`` (H, W, 3|4 uint8) is the background colour."""
     if pixels.size == 0 or not scene.nodes:
         return None

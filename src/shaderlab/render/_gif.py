@@ -16,6 +16,7 @@ import math
 from typing import IO
 
 import numpy as np
+from numpy.typing import NDArray
 from PIL import GifImagePlugin, Image
 
 from shaderlab.errors import ShaderlabError
@@ -50,7 +51,7 @@ class GifStream:
         self._loop = loop
         self._size: tuple[int, int] | None = None
 
-    def add(self, frame: np.ndarray) -> None:
+    def add(self, frame: NDArray[np.uint8]) -> None:
         image = Image.fromarray(np.ascontiguousarray(frame[..., :3])).convert("P", palette=Image.Palette.ADAPTIVE)
         if self._size is None:
             self._size = image.size

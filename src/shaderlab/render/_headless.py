@@ -9,6 +9,7 @@ from pathlib import Path
 
 import moderngl
 import numpy as np
+from numpy.typing import NDArray
 from PIL import Image
 
 from shaderlab._atomic import atomic_file
@@ -54,7 +55,7 @@ class Offscreen(Releasable):
         self.depth = ctx.depth_renderbuffer(self.size)
         self.framebuffer = ctx.framebuffer(color_attachments=[self.color], depth_attachment=self.depth)
 
-    def read(self) -> np.ndarray:
+    def read(self) -> NDArray[np.uint8]:
         return read_pixels(self.framebuffer)
 
     def release(self) -> None:
@@ -63,7 +64,7 @@ class Offscreen(Releasable):
         self.depth.release()
 
 
-def read_pixels(framebuffer: moderngl.Framebuffer) -> np.ndarray:
+def read_pixels(framebuffer: moderngl.Framebuffer) -> NDArray[np.uint8]:
     """(H, W, 3) uint8 RGB, top row first (as images are stored), from a framebuffer."""
     width, height = framebuffer.size
     data = framebuffer.read(components=3, alignment=1)
@@ -78,7 +79,7 @@ def render_image(
     ctx: moderngl.Context | None = None,
     inputs: FrameInputs | None = None,
     report: Callable[[str], None] | None = None,
-) -> np.ndarray:
+) -> NDArray[np.uint8]:
     """Render ``scene`` once into an (H, W, 3) uint8 array, top row first.
 
     ``size`` defaults to the scene's ``[render] size``; ``inputs`` are the clock and mouse (time
@@ -115,7 +116,7 @@ def render_image(
 PNG_COMPRESS_LEVEL = 1
 
 
-def save_png(pixels: np.ndarray, path: str | os.PathLike[str]) -> Path:
+def save_png(pixels: NDArray[np.uint8], path: str | os.PathLike[str]) -> Path:
     """Write (H, W, 3|4) uint8 pixels as a PNG (zlib level :data:`PNG_COMPRESS_LEVEL`), creating the
     folder; returns the path.
 

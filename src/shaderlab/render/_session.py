@@ -30,6 +30,7 @@ from typing import Any
 
 import moderngl
 import numpy as np
+from numpy.typing import NDArray
 from PIL import Image
 
 from shaderlab.clock import inputs_at
@@ -48,7 +49,7 @@ __all__ = ["RenderResult", "Session"]
 class RenderResult:
     """The pixels of one render: (H, W, 3) uint8 RGB, top row first; shown as a PNG in Jupyter."""
 
-    def __init__(self, pixels: np.ndarray) -> None:
+    def __init__(self, pixels: NDArray[np.uint8]) -> None:
         self.pixels = pixels
 
     @property
@@ -56,7 +57,7 @@ class RenderResult:
         """(width, height) in pixels."""
         return int(self.pixels.shape[1]), int(self.pixels.shape[0])
 
-    def __array__(self, dtype: np.dtype[Any] | None = None, copy: bool | None = None) -> np.ndarray:
+    def __array__(self, dtype: np.dtype[Any] | None = None, copy: bool | None = None) -> NDArray[Any]:
         return self.pixels if dtype is None else self.pixels.astype(dtype)
 
     def image(self) -> Image.Image:

@@ -27,6 +27,7 @@ from typing import Literal
 
 import moderngl
 import numpy as np
+from numpy.typing import NDArray
 
 from shaderlab._atomic import atomic_file, atomic_path
 from shaderlab.clock import inputs_at
@@ -84,7 +85,7 @@ def render_frames(
     start: float = 0.0,
     size: tuple[int, int] | None = None,
     ctx: moderngl.Context | None = None,
-) -> Iterator[np.ndarray]:
+) -> Iterator[NDArray[np.uint8]]:
     """Render ``frames`` pictures of ``scene``, each (H, W, 3) uint8 top row first, one at a time.
 
     ``orbit`` turns the camera once around over the sequence; with ``time`` frame ``i`` is at
@@ -137,7 +138,7 @@ def frame_name(index: int, count: int) -> str:
     return f"frame_{index:0{max(4, len(str(count - 1)))}d}.png"
 
 
-def write_frames(frames: Iterable[np.ndarray], out: Path, *, count: int, fps: float = 30.0) -> list[Path]:
+def write_frames(frames: Iterable[NDArray[np.uint8]], out: Path, *, count: int, fps: float = 30.0) -> list[Path]:
     """Write ``count`` frames to ``out`` (see :func:`frame_format`); returns the files written.
 
     GIFs loop forever with ``1000 / fps`` ms per frame (GIF keeps hundredths of a second) and are
@@ -206,7 +207,7 @@ def _ffmpeg_failed(out: Path, exc: OSError) -> ShaderlabError:
     return ShaderlabError(f"cannot write {out}: ffmpeg stopped ({first}); nothing was written there")
 
 
-def _write_folder(frames: Iterable[np.ndarray], out: Path, count: int) -> list[Path]:
+def _write_folder(frames: Iterable[NDArray[np.uint8]], out: Path, count: int) -> list[Path]:
     if os.path.exists(out) and not os.path.isdir(out):
         what = "a file" if os.path.isfile(out) else "not a folder (a device, pipe or socket)"
         raise ShaderlabError(f"output {out} is {what}; give a folder for frame_0000.png...")
@@ -224,7 +225,7 @@ def _write_folder(frames: Iterable[np.ndarray], out: Path, count: int) -> list[P
     return written
 
 
-def _even(frame: np.ndarray) -> np.ndarray:
+def _even(frame: NDArray[np.uint8]) -> NDArray[np.uint8]:
     h, w = frame.shape[:2]
     if h % 2 == 0 and w % 2 == 0:
         return frame
