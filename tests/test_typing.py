@@ -50,6 +50,8 @@ def main() -> None:
     assert_type(load_image("builtin:textures/brick_diffuse.png").pixels, NDArray[np.uint8])
     mesh = geometry.sphere(radius=1.5, longitude_splits=40, latitude_splits=40)
     assert_type(mesh, geometry.MeshData)
+    assert_type(mesh.positions, NDArray[np.float32])
+    assert_type(mesh.indices, NDArray[np.uint32])
     assert_type(geometry.torus(major_radius=1.0, minor_radius=0.25).vertex_count, int)
     scene.nodes.append(Node(name="ball", shape=ShapeSpec.mesh(mesh)))
     assert_type(shaderlab.__version__, str)
@@ -71,13 +73,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 import shaderlab
-from shaderlab.geometry import quad, sphere
+from shaderlab.geometry import MeshData, quad, sphere
 
 scene = shaderlab.load_scene("default")
 shaderlab.render_image(scene, size="big")  # error: arg-type
 sphere(radius="1")  # error: arg-type
 quad(width_splits=1.5)  # error: arg-type
 floats: NDArray[np.float32] = shaderlab.render_image(scene)  # error: assignment
+triangle = np.zeros((3, 3), dtype=np.float32)
+MeshData(positions=np.zeros((3, 3)), normals=triangle, texcoords=triangle,  # error: arg-type
+         indices=np.zeros((1, 3), dtype=np.uint32))
 '''
 
 # As written to disk: line 1 is the first line of code.

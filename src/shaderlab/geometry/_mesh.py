@@ -9,6 +9,7 @@ program, the basis overlay), not on every load.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
 from shaderlab.errors import GeometryError
 from shaderlab.geometry._tangents import generate_tangents
@@ -33,35 +34,36 @@ class MeshData:
 
     __slots__ = ("positions", "normals", "texcoords", "indices", "_frame")
 
-    positions: np.ndarray
-    normals: np.ndarray
-    texcoords: np.ndarray
-    indices: np.ndarray
-    _frame: tuple[np.ndarray, np.ndarray] | None
+    positions: NDArray[np.float32]
+    normals: NDArray[np.float32]
+    texcoords: NDArray[np.float32]
+    indices: NDArray[np.uint32]
+    _frame: tuple[NDArray[np.float32], NDArray[np.float32]] | None
 
     def __init__(
         self,
         *,
-        positions: np.ndarray,
-        normals: np.ndarray,
-        texcoords: np.ndarray,
-        indices: np.ndarray,
-        tangents: np.ndarray | None = None,
-        binormals: np.ndarray | None = None,
+        positions: NDArray[np.float32],
+        normals: NDArray[np.float32],
+        texcoords: NDArray[np.float32],
+        indices: NDArray[np.uint32],
+        tangents: NDArray[np.float32] | None = None,
+        binormals: NDArray[np.float32] | None = None,
     ) -> None:
         self._init(positions, normals, texcoords, indices, tangents, binormals, scan=True)
 
     @classmethod
-    def _checked_by_caller(cls, *, positions: np.ndarray, normals: np.ndarray, texcoords: np.ndarray,
-                           indices: np.ndarray) -> MeshData:
+    def _checked_by_caller(cls, *, positions: NDArray[np.float32], normals: NDArray[np.float32],
+                           texcoords: NDArray[np.float32], indices: NDArray[np.uint32]) -> MeshData:
         """For a loader (shaderlab's own) that has checked every value already: finite, indices
         within the vertices. Shapes and dtypes are still checked; the values are not scanned again."""
         mesh = cls.__new__(cls)
         mesh._init(positions, normals, texcoords, indices, None, None, scan=False)
         return mesh
 
-    def _init(self, positions: np.ndarray, normals: np.ndarray, texcoords: np.ndarray, indices: np.ndarray,
-              tangents: np.ndarray | None, binormals: np.ndarray | None, *, scan: bool) -> None:
+    def _init(self, positions: NDArray[np.float32], normals: NDArray[np.float32], texcoords: NDArray[np.float32],
+              indices: NDArray[np.uint32], tangents: NDArray[np.float32] | None, binormals: NDArray[np.float32] | None,
+              *, scan: bool) -> None:
         if (tangents is None) != (binormals is None):
             given = "tangents" if binormals is None else "binormals"
             raise GeometryError(f"{given} given without {'binormals' if given == 'tangents' else 'tangents'}; "
@@ -79,8 +81,8 @@ class MeshData:
             _check("tangents", tangents, n)
             _check("binormals", binormals, n)
             frame = (tangents, binormals)
-        for a in (positions, normals, texcoords, indices, *(frame or ())):
-            a.setflags(write=False)
+        for array in (positions, normals, texcoords, indices, *(frame or ())):
+            array.setflags(write=False)
         for name, value in (("positions", positions), ("normals", normals), ("texcoords", texcoords),
                             ("indices", indices), ("_frame", frame)):
             object.__setattr__(self, name, value)
@@ -106,12 +108,12 @@ class MeshData:
                 f"tangents {'ready' if self.tangents_ready else 'not yet generated'})")
 
     @property
-    def tangents(self) -> np.ndarray:
+    def tangents(self) -> NDArray[np.float32]:
         """Unit tangents (N, 3) float32, along dp/du; generated on first access if not given."""
         return self._tangent_frame()[0]
 
     @property
-    def binormals(self) -> np.ndarray:
+    def binormals(self) -> NDArray[np.float32]:
         """Unit binormals (N, 3) float32, along dp/dv; generated on first access if not given."""
         return self._tangent_frame()[1]
 
@@ -129,7 +131,7 @@ class MeshData:
     def triangle_count(self) -> int:
         return int(self.indices.shape[0])
 
-    def _tangent_frame(self) -> tuple[np.ndarray, np.ndarray]:
+    def _tangent_frame(self) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
         frame = self._frame
         if frame is None:
             t, b = generate_tangents(self.positions, self.normals, self.texcoords, self.indices)
@@ -143,8 +145,9 @@ class MeshData:
         return frame
 
 
-def _rebuild(positions: np.ndarray, normals: np.ndarray, texcoords: np.ndarray, indices: np.ndarray,
-             tangents: np.ndarray | None, binormals: np.ndarray | None) -> MeshData:
+def _rebuild(positions: NDArray[np.float32], normals: NDArray[np.float32], texcoords: NDArray[np.float32],
+             indices: NDArray[np.uint32], tangents: NDArray[np.float32] | None,
+             binormals: NDArray[np.float32] | None) -> MeshData:
     """A pickled MeshData made again (and checked again)."""
     return MeshData(positions=positions, normals=normals, texcoords=texcoords, indices=indices,
                     tangents=tangents, binormals=binormals)
