@@ -3,21 +3,22 @@
 A worker (:mod:`shaderlab.course._worker`) grades one submission's techniques in turn. Each
 technique gets ``timeout`` seconds of wall-clock time from its start (the worker's start-up, its
 imports and GL context, gets :data:`STARTUP_SECONDS` of its own); one that runs longer, as a
-shader with an endless loop does on a software rasterizer, has its process group killed and is
-graded ``timed out``. A worker that dies (a crash in the driver, the memory limit) grades the
+shader with an endless loop does on a software rasterizer, has its process tree killed and is
+graded ``timed out`` (how each platform groups, limits and kills a worker is
+:mod:`shaderlab._child`'s). A worker that dies (a crash in the driver, the memory limit) grades the
 technique it was on ``error`` with the end of its messages. Either way the techniques left are
 graded by a fresh worker, so one bad shader costs only its own technique. Workers run ``jobs`` at
 a time; nothing one submission does stops the batch. Stopping the batch itself (Ctrl-C, an
 exception) kills every worker still running, and on Linux a worker dies with the grading process
-however that ends (``PR_SET_PDEATHSIG``): none outlives the command.
+however that ends (``PR_SET_PDEATHSIG``): none outlives the command. On macOS and Windows a
+grader killed outright (not stopped) leaves its workers to finish or to be killed by hand.
 """
 
 from __future__ import annotations
 
 import json
+import logging
 import os
-import selectors
-import signal
 import subprocess
 import sys
 import tempfile
@@ -28,10 +29,13 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
+from shaderlab._child import ChildPolicy, LineReader, exit_text, kill_tree, policy
 from shaderlab.course._results import SubmissionResult, TechniqueResult
 from shaderlab.course._views import DEFAULT_RULE, TECHNIQUES, PassRule
 
 __all__ = ["STARTUP_SECONDS", "Limits", "default_jobs", "grade_batch", "grade_submission"]
+
+log = logging.getLogger(__name__)
 
 #: Seconds a worker may take to start (import, make its GL context) before it is killed.
 STARTUP_SECONDS = 120.0
@@ -40,7 +44,8 @@ STARTUP_SECONDS = 120.0
 @dataclass(frozen=True)
 class Limits:
     """``timeout``: seconds of wall-clock time per technique; ``memory_mb``: the worker's address
-    space in MiB (``RLIMIT_AS``; 0 for none)."""
+    space in MiB (``RLIMIT_AS``, where the platform enforces it: see :mod:`shaderlab._child`; 0
+    for none)."""
 
     timeout: float = 60.0
     memory_mb: int = 4096
@@ -52,36 +57,6 @@ def default_jobs() -> int:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # not Linux
         return max(1, os.cpu_count() or 1)
-
-
-class _Lines:
-    """Lines from a pipe, each read with a deadline."""
-
-    def __init__(self, stream: object) -> None:
-        self.fd = stream.fileno()  # type: ignore[attr-defined]
-        self.selector = selectors.DefaultSelector()
-        self.selector.register(self.fd, selectors.EVENT_READ)
-        self.buffer = b""
-        self.eof = False
-
-    def next(self, deadline: float) -> str | None:
-        """The next line; None at the deadline; ``""`` at the end of the stream."""
-        while b"\n" not in self.buffer:
-            if self.eof:
-                rest, self.buffer = self.buffer, b""
-                return rest.decode("utf-8", "replace")
-            left = deadline - time.monotonic()
-            if left <= 0 or not self.selector.select(left):
-                return None
-            chunk = os.read(self.fd, 65536)
-            if not chunk:
-                self.eof = True
-            self.buffer += chunk
-        line, self.buffer = self.buffer.split(b"\n", 1)
-        return line.decode("utf-8", "replace") + "\n"
-
-    def close(self) -> None:
-        self.selector.close()
 
 
 class _Live:
@@ -97,7 +72,7 @@ class _Live:
             self.cancelled = True
             procs = list(self.procs)
         for proc in procs:
-            _kill(proc)
+            kill_tree(proc)
 
 
 def _tail(path: Path, limit: int = 600) -> str:
@@ -110,33 +85,36 @@ def _tail(path: Path, limit: int = 600) -> str:
     return tail[-limit:]
 
 
-def _memory_note(limits: Limits) -> str:
-    return f"; its memory limit is {limits.memory_mb} MiB (--memory)" if limits.memory_mb else ""
+def _memory_note(limits: Limits, rules: ChildPolicy) -> str:
+    """What a crash's message says of the memory limit: only one that was set."""
+    return f"; its memory limit is {limits.memory_mb} MiB (--memory)" if limits.memory_mb and rules.memory_limit else ""
 
 
-def _exit_text(code: int | None) -> str:
-    if code is None:
-        return "did not exit"
-    if code < 0:
-        try:
-            name = signal.Signals(-code).name
-        except ValueError:
-            name = f"signal {-code}"
-        return f"killed by {name}" + (" (out of memory?)" if -code == signal.SIGKILL else "")
-    return f"exit status {code}"
+def _note_unlimited_memory(limits: Limits, rules: ChildPolicy, level: int) -> None:
+    if limits.memory_mb and not rules.memory_limit:
+        log.log(level, "the workers' memory is not limited to %d MiB (--memory) here: %s; a submission that "
+                "allocates without end is stopped only by the time limit", limits.memory_mb, rules.memory_note)
 
 
-def _run_worker(folder: Path, references: Path, techniques: list[str], limits: Limits, diff_dir: Path | None,
-                results: dict[str, TechniqueResult], live: _Live, rule: PassRule) -> list[str]:
-    """One worker over ``techniques``; fills ``results``; returns the techniques still to grade."""
+def _worker_command(folder: Path, references: Path, techniques: list[str], limits: Limits, diff_dir: Path | None,
+                    rule: PassRule, rules: ChildPolicy) -> list[str]:
+    """The worker's command line (``--memory-mb`` only where the platform enforces it)."""
     cmd = [sys.executable, "-m", "shaderlab.course._worker", str(folder), "--references", str(references)]
     for t in techniques:
         cmd += ["--technique", t]
     if diff_dir is not None:
         cmd += ["--diff", str(diff_dir)]
-    if limits.memory_mb:
+    if limits.memory_mb and rules.memory_limit:
         cmd += ["--memory-mb", str(limits.memory_mb)]
-    cmd += ["--parent", str(os.getpid()), "--off-levels", str(rule.off_levels), "--max-off-share", repr(rule.max_off_share)]
+    return cmd + ["--parent", str(os.getpid()), "--off-levels", str(rule.off_levels),
+                  "--max-off-share", repr(rule.max_off_share)]
+
+
+def _run_worker(folder: Path, references: Path, techniques: list[str], limits: Limits, diff_dir: Path | None,
+                results: dict[str, TechniqueResult], live: _Live, rule: PassRule) -> list[str]:
+    """One worker over ``techniques``; fills ``results``; returns the techniques still to grade."""
+    rules = policy()
+    cmd = _worker_command(folder, references, techniques, limits, diff_dir, rule, rules)
     env = dict(os.environ)
     env.setdefault("LP_NUM_THREADS", "1")  # one worker per core: each rasterizes on one thread
     with tempfile.TemporaryDirectory(prefix="shaderlab-grade-") as tmp:
@@ -145,13 +123,14 @@ def _run_worker(folder: Path, references: Path, techniques: list[str], limits: L
             if live.cancelled:
                 return []
             with err_path.open("wb") as err:
-                proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=err,
-                                        start_new_session=True, env=env)
+                proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=err, env=env,
+                                        start_new_session=rules.start_new_session,
+                                        creationflags=rules.creationflags)
             live.procs.add(proc)
         try:
-            return _follow(proc, techniques, limits, results, err_path)
+            return _follow(proc, techniques, limits, results, err_path, rules)
         except BaseException:  # Ctrl-C, or anything else: the worker must not outlive this
-            _kill(proc)
+            kill_tree(proc)
             raise
         finally:
             with live.lock:
@@ -159,59 +138,57 @@ def _run_worker(folder: Path, references: Path, techniques: list[str], limits: L
 
 
 def _follow(proc: subprocess.Popen[bytes], techniques: list[str], limits: Limits, results: dict[str, TechniqueResult],
-            err_path: Path) -> list[str]:
-    """Read ``proc``'s events until it ends or a technique runs out of time (see _run_worker)."""
+            err_path: Path, rules: ChildPolicy | None = None) -> list[str]:
+    """Read ``proc``'s events until it ends or a technique runs out of time (see _run_worker).
+    ``proc`` was started in its own group by ``rules`` (this platform's :func:`policy` unless given)."""
     assert proc.stdout is not None
-    lines = _Lines(proc.stdout)
+    rules = rules or policy()
+    lines = LineReader(proc.stdout)  # it closes the pipe at its end
     current: str | None = None
     started = False
     deadline = time.monotonic() + STARTUP_SECONDS
-    try:
-        while True:
-            line = lines.next(deadline)
-            if line is None:  # past the deadline: kill the whole process group
-                _kill(proc)
-                if not started:
-                    why = f"the grader did not start within {STARTUP_SECONDS:g} s"
-                    for t in techniques:
-                        results[t] = TechniqueResult(t, "error", error=why)
-                    return []
-                if current is None:  # stuck between techniques (or on its way out): a fresh one goes on
-                    return [t for t in techniques if t not in results]
-                results[current] = TechniqueResult(current, "timed out",
-                                                   error=f"timed out: still drawing after {limits.timeout:g} s "
-                                                         "(an endless loop in a shader?); the process was killed")
-                return [t for t in techniques if t not in results]
-            if line == "":
-                break
-            try:
-                event = json.loads(line)
-            except json.JSONDecodeError:
-                continue
-            kind = event.get("event") if isinstance(event, dict) else None
-            if kind == "fatal":  # it cannot render at all: no point in another worker
-                why = str(event.get("error")) + _memory_note(limits)
+    while True:
+        line = lines.next(deadline)
+        if line is None:  # past the deadline: kill the worker and all it started
+            kill_tree(proc, rules.platform)
+            if not started:
+                why = f"the grader did not start within {STARTUP_SECONDS:g} s"
                 for t in techniques:
-                    results.setdefault(t, TechniqueResult(t, "error", error=why))
-                proc.wait()
+                    results[t] = TechniqueResult(t, "error", error=why)
                 return []
-            if kind == "start":
-                current = str(event.get("technique"))
-                started = True
-                deadline = time.monotonic() + limits.timeout
-            elif kind == "result":
-                result = TechniqueResult.from_json(event.get("result"), "worker")
-                results[result.technique] = result
-                current = None
-                deadline = time.monotonic() + limits.timeout
-    finally:
-        lines.close()
-        proc.stdout.close()
+            if current is None:  # stuck between techniques (or on its way out): a fresh one goes on
+                return [t for t in techniques if t not in results]
+            results[current] = TechniqueResult(current, "timed out",
+                                               error=f"timed out: still drawing after {limits.timeout:g} s "
+                                                     "(an endless loop in a shader?); the process was killed")
+            return [t for t in techniques if t not in results]
+        if line == "":
+            break
+        try:
+            event = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        kind = event.get("event") if isinstance(event, dict) else None
+        if kind == "fatal":  # it cannot render at all: no point in another worker
+            why = str(event.get("error")) + _memory_note(limits, rules)
+            for t in techniques:
+                results.setdefault(t, TechniqueResult(t, "error", error=why))
+            proc.wait()
+            return []
+        if kind == "start":
+            current = str(event.get("technique"))
+            started = True
+            deadline = time.monotonic() + limits.timeout
+        elif kind == "result":
+            result = TechniqueResult.from_json(event.get("result"), "worker")
+            results[result.technique] = result
+            current = None
+            deadline = time.monotonic() + limits.timeout
     code = proc.wait()
     left = [t for t in techniques if t not in results]
     if not left:
         return []
-    why = f"the grader crashed ({_exit_text(code)}{_memory_note(limits)})"
+    why = f"the grader crashed ({exit_text(code, rules.platform)}{_memory_note(limits, rules)})"
     tail = _tail(err_path)
     if tail:
         why += f": {tail}"
@@ -225,18 +202,12 @@ def _follow(proc: subprocess.Popen[bytes], techniques: list[str], limits: Limits
     return left
 
 
-def _kill(proc: subprocess.Popen[bytes]) -> None:
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
-    proc.wait()
-
-
 def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), *,
                      techniques: Sequence[str] = TECHNIQUES, diff_dir: Path | None = None,
                      rule: PassRule = DEFAULT_RULE, _live: _Live | None = None) -> SubmissionResult:
     """Grade one submission folder in worker processes (see the module docstring)."""
+    if _live is None:  # graded alone (a self-check): a note for whoever asks with -v
+        _note_unlimited_memory(limits, policy(), logging.INFO)
     live = _live or _Live()
     result = SubmissionResult(str(folder))
     if not folder.is_dir():
@@ -266,6 +237,7 @@ def grade_batch(submissions: Sequence[Path], references: Path, *, jobs: int | No
     clash = {n for n in names if names.count(n) > 1}
     dirs = [None if diff_dir is None else diff_dir / (f"{i + 1}-{n}" if n in clash else n) for i, n in enumerate(names)]
 
+    _note_unlimited_memory(limits, policy(), logging.WARNING)  # a class: the teacher should know
     live = _Live()
     done_lock = threading.Lock()
 

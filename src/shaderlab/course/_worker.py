@@ -19,31 +19,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import IO, Any
 
-
-def _limit_memory(megabytes: int) -> None:
-    import resource
-
-    limit = megabytes * 1024 * 1024
-    try:
-        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
-    except (ValueError, OSError) as exc:  # a hard limit below it already: keep that one
-        print(f"shaderlab grade: cannot limit memory to {megabytes} MiB: {exc}", file=sys.stderr)
-
-
-def _die_with_parent(parent: int) -> None:
-    """On Linux, be killed when the grading process dies, however it dies (SIGKILL included)."""
-    if not sys.platform.startswith("linux"):
-        return
-    import ctypes
-    import signal
-
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        return
-    if os.getppid() != parent:  # it died before the line above: nobody is waiting for us
-        os._exit(1)
+from shaderlab._child import die_with_parent, limit_memory
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,12 +34,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--max-off-share", type=float)
     args = parser.parse_args(argv)
     if args.parent:
-        _die_with_parent(args.parent)
+        die_with_parent(args.parent)
     if args.memory_mb:
-        _limit_memory(args.memory_mb)
+        note = limit_memory(args.memory_mb)
+        if note:
+            print(f"shaderlab grade: {note}", file=sys.stderr)
     # The events go out on a copy of standard output; the real one becomes standard error, so
-    # nothing a library prints can break a line of the protocol.
-    events: IO[str] = os.fdopen(os.dup(1), "w", buffering=1, encoding="utf-8")
+    # nothing a library prints can break a line of the protocol. newline="\n": one line ending on
+    # every platform (Windows would write \r\n).
+    events: IO[str] = os.fdopen(os.dup(1), "w", buffering=1, encoding="utf-8", newline="\n")
     os.dup2(2, 1)
 
     def emit(event: dict[str, Any]) -> None:

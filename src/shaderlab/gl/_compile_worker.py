@@ -8,6 +8,9 @@ what the worker accepted. The worker answers with the stage and link logs; if it
 longer than :data:`COMPILE_TIMEOUT_S`, the caller gets a :class:`WorkerFailure` saying which, the
 worker is killed, and the next request starts a fresh one. The viewer, ``render``, ``check`` and
 ``grade`` all go through it, because they all build through :class:`~shaderlab.gl.Program`.
+It runs alike on Linux, macOS and Windows: its answers are read by a thread with a deadline
+(:class:`shaderlab._child.LineReader`, as ``select`` on a pipe is POSIX only), and a hung worker
+is killed alone, since it starts no process of its own.
 
 Protocol: one JSON object per line each way. Request ``{"stages": [[stage, text], ...]}``; answer
 ``{"ok": bool, "stages": {stage: log}, "link": log}``, or ``{"unknown": true}`` when the worker's
@@ -22,7 +25,6 @@ import atexit
 import json
 import logging
 import os
-import select
 import subprocess
 import sys
 import threading
@@ -30,6 +32,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from shaderlab._child import LineReader, no_window_flag
 from shaderlab.gl._infolog import BuildLogs
 
 __all__ = ["COMPILE_TIMEOUT_S", "WorkerFailure", "isolated_build_logs", "shutdown_worker"]
@@ -62,8 +65,10 @@ class _Worker:
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "shaderlab.gl._compile_worker"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, env=env,
+            creationflags=no_window_flag(),
         )
-        self.buffer = b""
+        assert self.proc.stdout is not None
+        self.lines = LineReader(self.proc.stdout)  # read with a deadline on every platform; it closes the pipe
         ready = self.read(_START_TIMEOUT_S)  # its context made: from now on a death is the shader's
         if isinstance(ready, WorkerFailure) or not ready.get("ready"):
             self.kill()
@@ -82,22 +87,12 @@ class _Worker:
         return self.read(timeout)
 
     def read(self, timeout: float) -> dict[str, object] | WorkerFailure:
-        assert self.proc.stdout is not None
-        deadline = time.monotonic() + timeout
-        fd = self.proc.stdout.fileno()
-        while b"\n" not in self.buffer:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                self.kill()
-                return WorkerFailure(crashed=False, seconds=timeout)
-            ready, _, _ = select.select([fd], [], [], left)
-            if not ready:
-                continue
-            chunk = os.read(fd, 1 << 20)
-            if not chunk:
-                return self._died()
-            self.buffer += chunk
-        line, _, self.buffer = self.buffer.partition(b"\n")
+        line = self.lines.next(time.monotonic() + timeout)
+        if line is None:
+            self.kill()
+            return WorkerFailure(crashed=False, seconds=timeout)
+        if not line.endswith("\n"):  # the end of the pipe, or half an answer and then the end
+            return self._died()
         try:
             answer = json.loads(line)
         except ValueError:
@@ -120,12 +115,11 @@ class _Worker:
             self.proc.wait(timeout=5)
         except subprocess.TimeoutExpired:
             pass
-        for stream in (self.proc.stdin, self.proc.stdout):
-            if stream is not None:
-                try:
-                    stream.close()
-                except OSError:
-                    pass
+        if self.proc.stdin is not None:  # standard output is the reader's to close, at its end
+            try:
+                self.proc.stdin.close()
+            except OSError:
+                pass
 
 
 _lock = threading.Lock()
@@ -134,9 +128,7 @@ _disabled = False
 
 
 def _enabled() -> bool:
-    # select() on pipes is POSIX only: on Windows the caller compiles in-process, unprotected.
-    return (not _disabled and sys.platform != "win32"
-            and os.environ.get("SHADERLAB_COMPILE_WORKER", "1") != "0")
+    return not _disabled and os.environ.get("SHADERLAB_COMPILE_WORKER", "1") != "0"
 
 
 def isolated_build_logs(stages: Sequence[tuple[str, str]],

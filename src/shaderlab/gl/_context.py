@@ -15,6 +15,7 @@ from collections.abc import Mapping
 
 import moderngl
 
+from shaderlab._child import platform_name as _platform_name  # one owner of "which system is this"
 from shaderlab.errors import ContextError
 
 __all__ = ["BACKEND_ENV", "GL_TEXTURE_CUBE_MAP_SEAMLESS", "create_headless_context", "describe_context",
@@ -25,14 +26,6 @@ log = logging.getLogger(__name__)
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 BACKEND_ENV = "SHADERLAB_GL_BACKEND"
 _BACKENDS = ("egl", "native")
-
-
-def _platform_name(platform: str) -> str:
-    if platform.startswith("win"):
-        return "windows"
-    if platform == "darwin":
-        return "macos"
-    return "linux"
 
 
 def headless_backend(platform: str | None = None, environ: Mapping[str, str] | None = None) -> str:
