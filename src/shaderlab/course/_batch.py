@@ -117,7 +117,9 @@ def _run_worker(folder: Path, references: Path, techniques: list[str], limits: L
     cmd = _worker_command(folder, references, techniques, limits, diff_dir, rule, rules)
     env = dict(os.environ)
     env.setdefault("LP_NUM_THREADS", "1")  # one worker per core: each rasterizes on one thread
-    with tempfile.TemporaryDirectory(prefix="shaderlab-grade-") as tmp:
+    # Windows cannot delete a file a process still holds: should a worker's stderr outlive it
+    # there, a stray temporary folder is better than a grade lost to the clean-up.
+    with tempfile.TemporaryDirectory(prefix="shaderlab-grade-", ignore_cleanup_errors=True) as tmp:
         err_path = Path(tmp) / "stderr"
         with live.lock:
             if live.cancelled:
@@ -130,7 +132,7 @@ def _run_worker(folder: Path, references: Path, techniques: list[str], limits: L
         try:
             return _follow(proc, techniques, limits, results, err_path, rules)
         except BaseException:  # Ctrl-C, or anything else: the worker must not outlive this
-            kill_tree(proc)
+            kill_tree(proc, rules.platform)
             raise
         finally:
             with live.lock:
