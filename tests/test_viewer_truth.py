@@ -263,3 +263,90 @@ def test_a_program_switch_changes_the_picture_not_the_diagnosis(display, tmp_pat
     # The viewer's own notices have a group of their own, never a compile's.
     assert r["clock_group"] == "viewer" and r["last_compile"].startswith("reload: mine"), r
     assert r["groups"]["viewer"] == ["info"], r["groups"]
+
+
+REFERENCE = r"""
+import io, json, time
+from pathlib import Path
+import glfw
+import numpy as np
+from shaderlab.app import Viewer
+from shaderlab.compare import load_rgb
+from shaderlab.scene import load_scene
+from shaderlab.starter import starter_files
+
+def frames(viewer, n=2):
+    assert all(viewer.frame() for _ in range(n))
+
+def until(viewer, condition, what, timeout=120.0):
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, f"timed out waiting for {what}"
+        viewer.window.poll()
+        viewer.frame()
+
+def press(viewer, key):
+    viewer.window.events.keys_pressed.append((key, 0))  # what glfw's key callback appends
+    frames(viewer, 1)
+
+def shown(viewer):
+    # The window as drawn: the picture sits centred in the 3D view, each pixel a scale x scale block.
+    viewer.capture_window = True
+    frames(viewer, 1)
+    picture = viewer.reference.pixels()
+    h, w = picture.shape[:2]
+    v = viewer.view
+    scale = max(1, min(v.width // w, v.height // h))
+    x, y = v.x + (v.width - w * scale) // 2, v.y + (v.height - h * scale) // 2
+    # The status line covers the top or bottom rows: compare the middle half of the picture.
+    block = viewer.window_image[y + scale * h // 4: y + scale * 3 * h // 4: scale, x: x + scale * w: scale]
+    return bool(np.array_equal(block, picture[h // 4: 3 * h // 4])), scale
+
+viewer = Viewer(load_scene("scene.toml"), stream=io.StringIO(), load_scene=lambda: load_scene("scene.toml"))
+frames(viewer)
+out = {"selected": viewer.state.selected}
+press(viewer, glfw.KEY_G)
+out["start"] = {"active": viewer.reference.active, "line": viewer.reference.describe(),
+                "picture": viewer.reference.picture, "verdict": viewer.reference.verdict()}
+out["render_shown"], out["scale"] = shown(viewer)
+press(viewer, glfw.KEY_G)
+out["reference_is_file"] = bool(np.array_equal(viewer.reference.pixels(), load_rgb("references/phong.png")[..., :3]))
+out["reference_shown"], _ = shown(viewer)
+press(viewer, glfw.KEY_G)
+out["difference"] = viewer.reference.picture
+# The solution saved: the mode renders again by itself and the verdict turns.
+for rel, text in starter_files().items():
+    if rel in ("shaders/phong.vert", "shaders/phong.frag"):
+        Path(rel).write_text(text)
+until(viewer, lambda: viewer.reference.verdict() == "PASS", "the verdict after the save")
+out["after"] = {"line": viewer.reference.describe(), "share": viewer.reference.current.off_share}
+press(viewer, glfw.KEY_ESCAPE)  # leaves the mode, not the viewer
+out["after_esc"] = {"active": viewer.reference.active, "closing": viewer.window.should_close()}
+print("RESULT " + json.dumps(out))
+viewer.close()
+"""
+
+
+def test_reference_mode_shows_the_graders_pictures_and_verdict_live(display, tmp_path):
+    folder = tmp_path / "ex"
+    made = subprocess.run([sys.executable, "-m", "shaderlab", "init", str(folder), "--exercise"],
+                          capture_output=True, text=True, timeout=300)
+    assert made.returncode == 0, made.stderr
+    out = subprocess.run([sys.executable, "-c", REFERENCE], cwd=folder, capture_output=True, text=True,
+                         timeout=300, env={**display.env, "XDG_CONFIG_HOME": str(tmp_path / "cfg")})
+    assert out.returncode == 0, out.stderr[-4000:]
+    r = json.loads(next(ln for ln in out.stdout.splitlines() if ln.startswith("RESULT "))[7:])
+    start = r["start"]
+    # G on the demo sphere (drawn with phong): the phong view, the starter's placeholder failing.
+    assert r["selected"] == "demo" and start["active"] and start["picture"] == "render", r
+    assert start["verdict"] == "FAIL" and "phong, view 'phong' (1/1), showing your render" in start["line"], start
+    assert re.search(r"\d+\.\d\d% of pixels off \(fail\)", start["line"]), start["line"]
+    assert r["render_shown"] and r["scale"] >= 1, "the window does not show the grader's render pixel for pixel"
+    assert r["reference_is_file"] and r["reference_shown"], "G did not show references/phong.png"
+    assert r["difference"] == "difference"
+    # After the solution is saved: what grade says, and the mode says the same.
+    assert "0.00% of pixels off (pass); phong: PASS" in r["after"]["line"] and r["after"]["share"] == 0.0, r["after"]
+    graded = subprocess.run([sys.executable, "-m", "shaderlab", "grade", "."], cwd=folder, capture_output=True,
+                            text=True, timeout=300)
+    assert re.search(r"^\s*phong\b.*PASS", graded.stdout, re.MULTILINE), graded.stdout + graded.stderr
+    assert r["after_esc"] == {"active": False, "closing": False}

@@ -501,7 +501,8 @@ def test_the_log_shows_the_first_error_of_the_newest_compile_and_opens_it_in_the
     shot = tmp_path / "log.png"
     env_script = f"import os\nos.environ['VISUAL'] = {str(editor)!r}\n" + LOG
     r = _run(display, env_script, BROKEN_INCLUDE, str(shot), cwd=tmp_path, config=config)
-    assert r["groups"][-1] == "reload: mine"
+    # The newest compile's group; the editor's notice after the click is the viewer's own.
+    assert [g for g in r["groups"] if g != "viewer"][-1] == "reload: mine" and r["groups"][-1] == "viewer"
     rect, visible = r["rect"], r["visible"]
     assert rect is not None, "no first error was drawn in the newest group"
     assert visible[1] <= rect[1] and rect[3] <= visible[3], f"the first error {rect} is scrolled out of {visible}"

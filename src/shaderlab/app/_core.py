@@ -24,12 +24,13 @@ from shaderlab.app._camera import CameraController
 from shaderlab.app._layout import Layout, ViewRect, initial_window_size
 from shaderlab.app._log import LogBuffer
 from shaderlab.app._overlays import Overlays
+from shaderlab.app._reference import ReferenceMode
 from shaderlab.app._state import ViewerState
 from shaderlab.app._uniform_widgets import UniformWidgets
 from shaderlab.app._watcher import FileWatcher
 from shaderlab.app._window import Window
 from shaderlab.clock import Clock
-from shaderlab.gl import LineOverlay, Presenter, Program, describe_context
+from shaderlab.gl import LineOverlay, PixelImage, Presenter, Program, describe_context
 from shaderlab.render import Offscreen, Renderer
 from shaderlab.scene import Scene, scene_edits
 from shaderlab.scene._save import Key
@@ -73,6 +74,8 @@ class ViewerCore:
             self.window.destroy()
             raise
         self.presenter = Presenter(self.ctx)
+        self.reference = ReferenceMode()  # G: the grader's picture beside the student's
+        self.reference_image = PixelImage(self.ctx)
         self.overlays = Overlays(LineOverlay(self.ctx))
         self.camera = CameraController(scene.camera)
         # One clock for every time uniform, by wall time; the mouse as Shadertoy's iMouse.

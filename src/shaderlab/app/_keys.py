@@ -27,6 +27,8 @@ HELP = (
     ("O", "switch between fly and orbit camera"),
     ("Home", "back to the scene's camera"),
     ("R", "reload every program"),
+    ("G", "reference mode (an exercise): the grader's view; again: the reference, the difference, your render"),
+    ("V", "reference mode: the technique's next graded view"),
     ("P", "pause or resume the clock (time, iTime, u_time...; the Time panel)"),
     ("F1", "this help"),
     ("F2", "hide or show the panels (the 3D view takes the window)"),
@@ -34,7 +36,7 @@ HELP = (
     ("F11", "fullscreen"),
     ("F12", "save the 3D view (just the view) as a PNG under shaderlab-out/"),
     ("Ctrl+S", "save the GUI's edits (and the camera) into the scene file; not while W/A/D/Q/E is held"),
-    ("Esc", "close a popup, then this help; else quit (twice with unsaved edits; the camera is not one)"),
+    ("Esc", "close a popup, then this help, then reference mode; else quit (twice with unsaved edits; the camera is not one)"),
 )
 
 
@@ -49,6 +51,8 @@ def handle_keys(viewer: ViewerApi, keys: list[tuple[int, int]]) -> None:
                 imgui.internal.close_popups_except_modals()
             elif viewer.state.show_help:
                 viewer.state.show_help = False
+            elif viewer.reference.active:
+                viewer.leave_reference()
             else:
                 viewer.request_quit()
         elif key == glfw.KEY_F1:
@@ -71,6 +75,11 @@ def handle_keys(viewer: ViewerApi, keys: list[tuple[int, int]]) -> None:
         elif key == glfw.KEY_R:
             viewer.reload(group="R: reload every program")
             viewer.log.add("info", "reloading every program (R)")
+            viewer.refresh_reference()
+        elif key == glfw.KEY_G:
+            viewer.reference_key()
+        elif key == glfw.KEY_V:
+            viewer.reference_next_view()
         elif key == glfw.KEY_HOME:
             viewer.camera.reset()
         elif key == glfw.KEY_P:

@@ -13,7 +13,7 @@ import moderngl
 from imgui_bundle import ImVec2, ImVec4, imgui
 
 from shaderlab.app._keys import HELP
-from shaderlab.app._log import LogEntry, line_location, message_severity, split_messages
+from shaderlab.app._log import VIEWER_GROUP, LogEntry, line_location, message_severity, split_messages
 from shaderlab.app._state import POLYGON_MODES, ViewerApi
 from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import (
@@ -44,6 +44,7 @@ _FLOATS = imgui.ColorEditFlags_.float  # colours as 0..1, as the scene file writ
 def draw(viewer: ViewerApi) -> None:
     _banner(viewer)
     _notice(viewer)
+    _reference_line(viewer)
     _hint(viewer)
     _inspection(viewer)
     if viewer.state.show_help:
@@ -70,6 +71,14 @@ def _notice(viewer: ViewerApi) -> None:
     text = viewer.state.notice
     if text is not None:
         _view_message(viewer, "##notice", text, ImVec4(0.45, 0.35, 0.0, 0.92), top=False)
+
+
+def _reference_line(viewer: ViewerApi) -> None:
+    """Reference mode's status: the view, the picture shown, the share off and the verdict."""
+    if viewer.reference.active:
+        text = f"reference mode (G: next picture, V: next view, Esc: leave): {viewer.reference.describe()}"
+        colour = ImVec4(0.1, 0.3, 0.5, 0.92)
+        _view_message(viewer, "##reference", text, colour, top=viewer.banner() is None and viewer.state.notice is None)
 
 
 def _view_message(viewer: ViewerApi, name: str, text: str, colour: ImVec4, *, top: bool) -> None:
@@ -401,7 +410,9 @@ def _log_groups(viewer: ViewerApi, entries: list[LogEntry]) -> None:
     each error shows its first message, the follow-on ones folded under it."""
     state = viewer.state
     groups = viewer.log.groups
-    newest = len(groups) - 1
+    # The newest compile's group, not the viewer's own notices (a save, the editor opened) after it.
+    compiles = [i for i, g in enumerate(groups) if g.title != VIEWER_GROUP]
+    newest = compiles[-1] if compiles else len(groups) - 1
     arrived = state.log_seen != newest or state.log_seen_count > len(viewer.log.entries)
     by_group: dict[int, list[LogEntry]] = {}
     for entry in entries:

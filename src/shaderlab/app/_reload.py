@@ -73,6 +73,7 @@ class Reloading(ViewerCore):
             self.state.selected = nodes[0].name if nodes else None
         self.log.add("info", f"scene reloaded: {scene.path}" + (f" (kept {len(kept)} GUI edit(s))" if kept else ""))
         self.compile_declared()
+        self.refresh_reference()
         return True
 
     def compile_declared(self) -> None:
@@ -169,7 +170,29 @@ class Reloading(ViewerCore):
         names = [n for n, p in self.renderer.programs.items() if changed & program_files(p)]
         if names:
             self.reload(names, only_if_changed=True)
+        self.refresh_reference()
         return True
+
+    # -- reference mode (its state is ReferenceMode's; this is the glue to the scene and the Log) --
+
+    def reference_key(self) -> None:
+        """G: enter reference mode for the technique the selected node draws, or flip the picture."""
+        node = self.scene.find_node(self.state.selected) if self.state.selected else None
+        self.log.note("info", self.reference.press(self.ctx, self._file_scene, node.program if node else None))
+
+    def reference_next_view(self) -> None:
+        """V: the technique's next graded view."""
+        self.log.note("info", self.reference.next_view(self.ctx, self._file_scene))
+
+    def leave_reference(self) -> None:
+        self.reference.leave()
+        self.log.note("info", "reference mode off")
+
+    def refresh_reference(self) -> None:
+        """After a save: the grader's pictures again, and the verdict they give."""
+        if self.reference.active:
+            self.reference.refresh(self.ctx, self._file_scene)
+            self.log.note("info", f"reference mode: {self.reference.describe()}")
 
     def banner(self) -> str | None:
         """The red banner's text: the first error's place and message and what draws meanwhile,

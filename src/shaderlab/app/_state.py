@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from shaderlab.app._layout import Layout, ViewRect
     from shaderlab.app._log import LogBuffer
     from shaderlab.app._overlays import Inspection
+    from shaderlab.app._reference import ReferenceMode
     from shaderlab.app._uniform_widgets import UniformWidgets
     from shaderlab.app._window import Window
     from shaderlab.clock import Clock
@@ -74,6 +75,7 @@ class ViewerApi(Protocol):
     window: Window
     layout: Layout
     view: ViewRect
+    reference: ReferenceMode
 
     def banner(self) -> str | None: ...
 
@@ -97,6 +99,14 @@ class ViewerApi(Protocol):
     def request_quit(self) -> None: ...
 
     def request_screenshot(self) -> None: ...
+
+    def reference_key(self) -> None: ...
+
+    def reference_next_view(self) -> None: ...
+
+    def leave_reference(self) -> None: ...
+
+    def refresh_reference(self) -> None: ...
 
     def toggle_clock(self) -> None: ...
 

@@ -31,6 +31,7 @@ from shaderlab.app._layout import Layout, config_dir
 from shaderlab.app._reload import Reloading
 from shaderlab.app._save import Saving
 from shaderlab.app._state import ViewerState
+from shaderlab.render import Offscreen
 from shaderlab.scene import Scene
 
 __all__ = ["SCREENSHOT_DIR", "Viewer", "ViewerState"]
@@ -119,11 +120,13 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         if self._screenshot_requested:
             self._screenshot_requested = False
             self.save_screenshot()
-        self._inspect_and_overlay(target)  # after the screenshot: F12 stays a headless render
+        if self.reference.active:  # the picture shown is the grader's: no inspector or overlays over it
+            self.state.inspection = None
+        else:
+            self._inspect_and_overlay(target)  # after the screenshot: F12 stays a headless render
         self._draw_panels()
         imgui.render()
-        self.presenter.present(target.color, size, (self.view.x, self.view.y),  # type: ignore[arg-type]
-                               self.scene.render.background)
+        self._present(target, size)
         imgui.backends.opengl3_render_draw_data(imgui.get_draw_data())
         if self.capture_window:
             self.capture_window = False
@@ -132,6 +135,20 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         elapsed = (time.perf_counter() - start) * 1000.0
         self.state.frame_ms = elapsed if not self.state.frame_ms else 0.9 * self.state.frame_ms + 0.1 * elapsed
         return True
+
+    def _present(self, target: Offscreen, size: tuple[int, int]) -> None:
+        """The 3D view into the window; in reference mode the grader's picture instead, centred
+        and enlarged by a whole factor (still pixel for pixel)."""
+        picture = self.reference.pixels() if self.reference.active else None
+        if picture is None:
+            self.presenter.present(target.color, size, (self.view.x, self.view.y),  # type: ignore[arg-type]
+                                   self.scene.render.background)
+            return
+        h, w = picture.shape[:2]
+        scale = max(1, min(self.view.width // w, self.view.height // h))
+        texture = self.reference_image.show(picture, scale)
+        at = (self.view.x + (self.view.width - w * scale) // 2, self.view.y + (self.view.height - h * scale) // 2)
+        self.presenter.present(texture, size, at, (0.12, 0.12, 0.12))
 
     def run(self, *, max_frames: int | None = None, on_frame: Callable[[Viewer, int], None] | None = None) -> int:
         """The main loop until Esc or the window closes; returns the exit status (0)."""
@@ -162,6 +179,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
             self._target.release()
             self._target = None
         self.renderer.release()
+        self.reference_image.release()
         self.presenter.release()
         self.overlays.lines.release()
         self.window.destroy()

@@ -68,10 +68,6 @@ def check_references(references: Path, techniques: Sequence[str] = TECHNIQUES) -
     return None
 
 
-def _off_share(a: np.ndarray, b: np.ndarray, levels: int) -> float:
-    return float(np.mean(np.abs(a.astype(np.int16) - b.astype(np.int16)).max(axis=2) > levels))
-
-
 def _thumbnail(pixels: np.ndarray) -> str:
     img = Image.fromarray(np.ascontiguousarray(pixels[..., :3]))
     if img.width > THUMBNAIL_WIDTH:
@@ -108,13 +104,13 @@ def grade_technique(ctx: moderngl.Context, folder: Path, references: Path, techn
             comparison = compare_images(pixels, ref, names=("the render", str(references / view.file)))
         except ShaderlabError as exc:
             return TechniqueResult(technique, "error", error=str(exc))
-        share = _off_share(pixels, ref, rule.off_levels)
+        share = rule.off_share(pixels, ref)
         heat = diff_heatmap(pixels, ref)
         if diff_dir is not None:
             _save(heat, diff_dir / view.file)
         shares.append(share)
         psnrs.append(comparison.psnr)
-        failed |= share > rule.max_off_share
+        failed |= not rule.passes(share)
         results.append(ViewResult(view.name, None if math.isinf(comparison.psnr) else comparison.psnr, share,
                                   _thumbnail(pixels), _thumbnail(heat)))
     worst = min(psnrs)
@@ -137,9 +133,8 @@ def _likely_cause(references: Path, technique: str, renders: dict[str, np.ndarra
             except ShaderlabError:
                 worst = math.inf  # no picture of this mistake: it cannot be told
                 break
-            worst = max(worst, _off_share(pixels, picture, rule.off_levels) if picture.shape == pixels.shape
-                        else math.inf)
-        if worst <= rule.max_off_share and (best is None or worst < best[0]):
+            worst = max(worst, rule.off_share(pixels, picture) if picture.shape == pixels.shape else math.inf)
+        if rule.passes(worst) and (best is None or worst < best[0]):
             best = (worst, mistake)
     return best[1] if best is not None else None
 

@@ -19,6 +19,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+from numpy.typing import NDArray
+
 from shaderlab.errors import SceneError
 from shaderlab.scene import Camera, Scene, UniformValue, parse_scene
 
@@ -41,6 +44,16 @@ class PassRule:
 
     off_levels: int = OFF_LEVELS
     max_off_share: float = MAX_OFF_SHARE
+
+    def off_share(self, pixels: NDArray[np.uint8], reference: NDArray[np.uint8]) -> float:
+        """The share (0..1) of pixels off: any channel more than ``off_levels`` from the reference's.
+        Both (H, W, C) uint8 of one size; only the first three channels count."""
+        a, b = pixels[..., :3].astype(np.int16), reference[..., :3].astype(np.int16)
+        return float(np.mean(np.abs(a - b).max(axis=2) > self.off_levels))
+
+    def passes(self, off_share: float) -> bool:
+        """Whether a view with ``off_share`` of its pixels off passes."""
+        return off_share <= self.max_off_share
 
     def describe(self) -> str:
         return (f"a view passes when at most {self.max_off_share * 100:g}% of its pixels differ from the reference "

@@ -5,7 +5,7 @@ from __future__ import annotations
 from shaderlab.gl._context import create_headless_context, describe_context
 from shaderlab.gl._mesh import GpuMesh, upload
 from shaderlab.gl._overlay import LineOverlay
-from shaderlab.gl._present import Presenter
+from shaderlab.gl._present import PixelImage, Presenter
 from shaderlab.gl._program import ATTRIBUTE_SLOTS, Program
 from shaderlab.gl._texture import cube_map, texture_2d
 from shaderlab.gl._uniforms import UniformInfo, glsl_type_name, pack_uniform
@@ -14,6 +14,7 @@ __all__ = [
     "ATTRIBUTE_SLOTS",
     "GpuMesh",
     "LineOverlay",
+    "PixelImage",
     "Presenter",
     "Program",
     "UniformInfo",

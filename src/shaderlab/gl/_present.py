@@ -9,8 +9,10 @@ triangle that fetches texels by window coordinate works at any size.
 from __future__ import annotations
 
 import moderngl
+import numpy as np
+from numpy.typing import NDArray
 
-__all__ = ["Presenter"]
+__all__ = ["PixelImage", "Presenter"]
 
 _VERTEX = """#version 410
 void main() {
@@ -60,3 +62,39 @@ class Presenter:
     def release(self) -> None:
         self.vao.release()
         self.program.release()
+
+
+class PixelImage:
+    """A texture holding a picture made on the CPU (a reference picture, a difference heat map),
+    for :meth:`Presenter.present`; written again only when another picture is given."""
+
+    def __init__(self, ctx: moderngl.Context) -> None:
+        self.ctx = ctx
+        self.texture: moderngl.Texture | None = None
+        self._shown: NDArray[np.uint8] | None = None
+
+    def show(self, pixels: NDArray[np.uint8], scale: int = 1) -> moderngl.Texture:
+        """The texture of ``pixels`` ((H, W, 3) uint8, top row first, as renders are read),
+        each pixel made a ``scale`` x ``scale`` block (nearest: still pixel for pixel)."""
+        if self.texture is None or self._shown is not pixels or self.texture.size != (
+                pixels.shape[1] * scale, pixels.shape[0] * scale):
+            big = np.repeat(np.repeat(pixels[..., :3], scale, axis=0), scale, axis=1) if scale > 1 else pixels[..., :3]
+            rgba = np.empty((*big.shape[:2], 4), np.uint8)
+            rgba[..., :3] = big[::-1]  # GL rows run bottom first
+            rgba[..., 3] = 255
+            size = (rgba.shape[1], rgba.shape[0])
+            if self.texture is None or self.texture.size != size:
+                if self.texture is not None:
+                    self.texture.release()
+                self.texture = self.ctx.texture(size, 4, rgba.tobytes())
+                self.texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            else:
+                self.texture.write(rgba.tobytes())
+            self._shown = pixels
+        return self.texture
+
+    def release(self) -> None:
+        if self.texture is not None:
+            self.texture.release()
+            self.texture = None
+        self._shown = None
