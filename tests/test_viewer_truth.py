@@ -350,3 +350,54 @@ def test_reference_mode_shows_the_graders_pictures_and_verdict_live(display, tmp
                             text=True, timeout=300)
     assert re.search(r"^\s*phong\b.*PASS", graded.stdout, re.MULTILINE), graded.stdout + graded.stderr
     assert r["after_esc"] == {"active": False, "closing": False}
+
+
+MODIFIERS = r"""
+import io, json
+import glfw
+from shaderlab.app import Viewer
+from shaderlab.scene import load_scene
+
+viewer = Viewer(load_scene("scene.toml"), stream=io.StringIO())
+viewer.frame()
+held = set()
+viewer.window.key_down = lambda key: key in held  # the keys glfw reports held
+out = {}
+for name, keys in {"shift": {glfw.KEY_W, glfw.KEY_LEFT_SHIFT}, "ctrl": {glfw.KEY_W, glfw.KEY_LEFT_CONTROL},
+                   "both": {glfw.KEY_W, glfw.KEY_LEFT_SHIFT, glfw.KEY_LEFT_CONTROL}, "plain": {glfw.KEY_W}}.items():
+    held.clear(); held.update(keys)
+    move = viewer.move_input(0.0)
+    before = viewer.camera.position.copy()
+    viewer.camera.update(0.1, move)
+    out[name] = {"fast": move.fast, "slow": move.slow, "step": float(((viewer.camera.position - before) ** 2).sum() ** 0.5)}
+# Ctrl+S with W held: a slow step back, no save; with nothing else held: a save, and S moves nothing.
+held.clear(); held.update({glfw.KEY_W, glfw.KEY_LEFT_CONTROL, glfw.KEY_S})
+out["moving"] = viewer.moving()
+held.clear(); held.update({glfw.KEY_LEFT_CONTROL, glfw.KEY_S})
+out["still"] = viewer.moving()
+viewer.claim_save_key()
+out["after_save_forward"] = viewer.move_input(0.0).forward
+held.discard(glfw.KEY_S); viewer.move_input(0.0); held.add(glfw.KEY_S)
+out["pressed_again_forward"] = viewer.move_input(0.0).forward
+print("RESULT " + json.dumps(out))
+viewer.close()
+"""
+
+
+def test_speed_modifiers_are_the_courses_and_the_save_key_does_not_move(display, tmp_path):
+    (tmp_path / "scene.toml").write_text(DIAGNOSIS_SCENE)
+    (tmp_path / "mine.vert").write_text(DIAGNOSIS_VERT)
+    (tmp_path / "mine.frag").write_text(DIAGNOSIS_FRAG)
+    out = subprocess.run([sys.executable, "-c", MODIFIERS], cwd=tmp_path, capture_output=True, text=True,
+                         timeout=240, env={**display.env, "XDG_CONFIG_HOME": str(tmp_path / "cfg")})
+    assert out.returncode == 0, out.stderr[-4000:]
+    r = json.loads(next(ln for ln in out.stdout.splitlines() if ln.startswith("RESULT "))[7:])
+    plain = r["plain"]["step"]
+    assert plain == pytest.approx(0.3, rel=1e-6)  # 3 units per second for 0.1 s
+    # As CG_Labs' FPSCamera: Shift x4, Ctrl x0.25, Shift first when both are held.
+    assert (r["shift"]["fast"], r["shift"]["slow"]) == (True, False) and r["shift"]["step"] == pytest.approx(4 * plain)
+    assert (r["ctrl"]["fast"], r["ctrl"]["slow"]) == (False, True) and r["ctrl"]["step"] == pytest.approx(plain / 4)
+    assert r["both"]["step"] == pytest.approx(4 * plain)
+    assert r["moving"] is True and r["still"] is False
+    assert r["after_save_forward"] == 0.0, "the S of a Ctrl+S that saved moved the camera back"
+    assert r["pressed_again_forward"] == -1.0, "S pressed again after the save must move back"

@@ -53,7 +53,8 @@ class PointerInput(ViewerCore):
         moved = light + (delta[0] * cam.right - delta[1] * cam.view_up) * per_pixel
         self.scene.light.position = (float(moved[0]), float(moved[1]), float(moved[2]))
 
-    def _move_input(self, scroll: float) -> MoveInput:
+    def move_input(self, scroll: float) -> MoveInput:
+        """This frame's camera input from the mouse, the wheel (``scroll``) and the held keys."""
         io = imgui.get_io()
         win = self.window
         look = (0.0, 0.0)

@@ -113,7 +113,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         dt = start - self._last_frame if self._last_frame is not None else 1.0 / 60.0
         self._last_frame = start
         self.view = self.layout.frame(self.state.show_gui)
-        self.camera.update(dt, self._move_input(events.scroll))
+        self.camera.update(dt, self.move_input(events.scroll))
         self.clock.tick(time.monotonic())
         self._track_mouse()
         target = self.draw_scene(self.view.size)
