@@ -227,10 +227,15 @@ def test_viewer_live_session(display, folder):
 
 def test_viewer_starts_with_a_broken_shader_and_recovers(display, folder):
     frag = folder / "mine.frag"
-    frag.write_text(_frag("vec3(0.9, 0.3, 0.2)").replace("out vec4 frag_color;", "out vec4 frag_color"))
+    broken = _frag("vec3(0.9, 0.3, 0.2)").replace("out vec4 frag_color;", "out vec4 frag_color")
+    frag.write_text(broken)
+    line = broken.splitlines().index("out vec4 frag_color") + 1
     s = Session(display, folder)
     try:
         s.wait_stderr(re.escape(f"{frag.resolve()}:") + r"\d+")
+        # The Log (mirrored on stderr) shows the hint with the error: where the ';' goes.
+        s.wait_stderr(re.escape(f"{frag.resolve()}:{line}:{len('out vec4 frag_color') + 1}: hint: missing ';' "
+                                f"at the end of line {line}?"))
         s.wait_stderr(r"draws with 'fallback' until it compiles")
         fallback = s.screenshot()
         mark = len(s.stderr())

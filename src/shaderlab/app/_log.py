@@ -14,8 +14,8 @@ from typing import TextIO
 
 from shaderlab.shaders import Diagnostic
 
-__all__ = ["SEVERITIES", "VIEWER_GROUP", "LogBuffer", "LogEntry", "LogGroup", "line_location", "line_severity", "message_severity",
-           "split_messages"]
+__all__ = ["SEVERITIES", "VIEWER_GROUP", "LogBuffer", "LogEntry", "LogGroup", "hint_location", "line_location",
+           "line_severity", "message_severity", "split_messages"]
 
 SEVERITIES = ("error", "warning", "info")
 VIEWER_GROUP = "viewer"
@@ -30,6 +30,13 @@ def line_location(line: str) -> tuple[str, int] | None:
     return (m.group("file"), int(m.group("line"))) if m else None
 
 
+def hint_location(line: str) -> tuple[str, int] | None:
+    """The (file, line) a ``path:line[:col]: hint: ...`` line (a diagnostic's hint) points at,
+    None for other lines."""
+    m = _LOCATION.match(line)
+    return (m.group("file"), int(m.group("line"))) if m and line[m.end():].startswith("hint: ") else None
+
+
 def message_severity(head: str, entry_severity: str) -> str:
     """The severity a message's first line is shown in: the one it announces, else its entry's
     (a scene-file mistake, ``scene.toml:12: node 'x': ...``, is an error: red like a shader's)."""
@@ -38,10 +45,12 @@ def message_severity(head: str, entry_severity: str) -> str:
 
 def split_messages(text: str) -> list[list[str]]:
     """An entry's text as messages: each starts at a line that names a place or a severity
-    (``path:12:3: error: ...``) and holds the lines under it (the source line, the caret)."""
+    (``path:12:3: error: ...``) and holds the lines under it (the source line, the caret, and a
+    hint, ``path:11:9: hint: ...``, with its own source line: a hint belongs to its message)."""
     blocks: list[list[str]] = []
     for line in text.split("\n"):
-        if not blocks or line_severity(line) is not None or line_location(line) is not None:
+        starts = line_severity(line) is not None or line_location(line) is not None
+        if not blocks or (starts and hint_location(line) is None):
             blocks.append([line])
         else:
             blocks[-1].append(line)

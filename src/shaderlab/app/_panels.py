@@ -13,7 +13,7 @@ import moderngl
 from imgui_bundle import ImVec2, ImVec4, imgui
 
 from shaderlab.app._keys import HELP
-from shaderlab.app._log import VIEWER_GROUP, LogEntry, line_location, message_severity, split_messages
+from shaderlab.app._log import VIEWER_GROUP, LogEntry, hint_location, line_location, message_severity, split_messages
 from shaderlab.app._state import POLYGON_MODES, ViewerApi
 from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import (
@@ -472,18 +472,28 @@ def _log_entry(viewer: ViewerApi, entry: LogEntry, *, first_error: bool) -> None
 
 def _log_block(viewer: ViewerApi, block: list[str], severity: str, *, mark: bool) -> None:
     """A message: its first line wrapped and coloured (clickable when it names a file and line),
-    the source line and caret under it as they are."""
+    the source line and caret under it as they are, its hint in the info colour (clickable too)."""
     head, rest = block[0], block[1:]
     colour = _COLOURS.get(message_severity(head, severity), _COLOURS[None])
     _wrapped(colour, head)
     where = line_location(head)
     if where is not None:
-        if imgui.is_item_hovered():
-            imgui.set_mouse_cursor(imgui.MouseCursor_.hand)
-            imgui.set_tooltip(f"click: open {where[0]} at line {where[1]} in your editor")
-        if imgui.is_item_clicked():
-            viewer.open_in_editor(*where)
+        _clickable(viewer, where)
         if mark:
             _mark(viewer, "log first error")
     for line in rest:
-        imgui.text_colored(_COLOURS[None], line)
+        hinted = hint_location(line)
+        if hinted is None:
+            imgui.text_colored(_COLOURS[None], line)
+        else:
+            _wrapped(_COLOURS["info"], line)
+            _clickable(viewer, hinted)
+
+
+def _clickable(viewer: ViewerApi, where: tuple[str, int]) -> None:
+    """The item just drawn opens ``where`` (file, line) in the editor when clicked."""
+    if imgui.is_item_hovered():
+        imgui.set_mouse_cursor(imgui.MouseCursor_.hand)
+        imgui.set_tooltip(f"click: open {where[0]} at line {where[1]} in your editor")
+    if imgui.is_item_clicked():
+        viewer.open_in_editor(*where)

@@ -18,6 +18,11 @@ said ``0:7(11)``: it counts the indentation as one column, and parse_log maps th
     # shaders/phong.frag:7:14: error: `x' undeclared
     #     vec3 n = x;
     #              ^
+    # shaders/phong.frag:7:14: hint: did you mean 'n'?
+
+An error gets a :class:`Hint` where the driver's words call for one: a syntax error at a line's
+first token points at the end of the line before (``missing ';' at the end of line 6?``), an
+undeclared name gets the close built-in or declared name (``did you mean 'normalize'?``).
 
 Checks no driver makes for you: :func:`check_interface` (a vertex ``out`` no fragment ``in``
 reads, and the reverse), :func:`check_uniforms` (a uniform nothing sets, with a did-you-mean);
@@ -30,6 +35,7 @@ from shaderlab.shaders._conditionals import DefineValue, define_text, parse_defi
 from shaderlab.shaders._declarations import Declaration, InterfaceBlock, StageDeclarations, declarations
 from shaderlab.shaders._diagnostics import (
     Diagnostic,
+    Hint,
     format_diagnostic,
     format_diagnostics,
     parse_log,
@@ -54,6 +60,7 @@ __all__ = [
     "BlockLayout",
     "BlockMember",
     "GLSLANG_HINT",
+    "Hint",
     "LINE_STRIDE",
     "STAGES",
     "Declaration",

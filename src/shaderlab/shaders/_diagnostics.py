@@ -32,6 +32,9 @@ Decisions, so nothing a driver says is lost by surprise:
   compiler counts columns in its preprocessor's output, where each run of white space and comments
   is one space, and its preprocessor counts bytes; with the source at hand both are mapped back.
   A column inside a macro expansion cannot be mapped and is kept as the driver gave it.
+* With the source at hand, an error gets a hint where its words call for one (a missing ``;``,
+  a misspelt name: :mod:`shaderlab.shaders._hints`); the driver's message stays, its parser
+  token names followed by words. :func:`format_diagnostic` shows the hint under the caret.
 """
 
 from __future__ import annotations
@@ -40,10 +43,11 @@ import re
 from collections.abc import Iterable, Sequence
 from dataclasses import replace
 
-from shaderlab._diagnostic import Diagnostic
+from shaderlab._diagnostic import Diagnostic, Hint
+from shaderlab.shaders._hints import add_hints
 from shaderlab.shaders._source import ShaderSource, blank_comments
 
-__all__ = ["MAX_SHOWN", "Diagnostic", "format_diagnostic", "format_diagnostics", "parse_log"]
+__all__ = ["MAX_SHOWN", "Diagnostic", "Hint", "format_diagnostic", "format_diagnostics", "parse_log"]
 
 
 # Each pattern is matched against the line with its surrounding white space removed. Named groups:
@@ -219,8 +223,9 @@ def parse_log(
 ) -> list[Diagnostic]:
     """Parse a driver's info log into diagnostics, in log order.
 
-    ``source`` maps source-string numbers to files and lets columns be mapped to the file's text;
-    ``stage`` defaults to ``source.stage``. Pass ``stage=None`` and no source for a link log.
+    ``source`` maps source-string numbers to files, lets columns be mapped to the file's text
+    and hints be read from it; ``stage`` defaults to ``source.stage``. Pass ``stage=None`` and no
+    source for a link log.
     """
     if stage is None and source is not None:
         stage = source.stage
@@ -248,6 +253,8 @@ def parse_log(
             diagnostics[-1] = _continued(diagnostics[-1], raw.rstrip(), raw)
         else:
             diagnostics.append(_unlocated(text, raw, stage))
+    if source is not None:
+        diagnostics = add_hints(diagnostics, source)
     return diagnostics or summaries
 
 
@@ -263,7 +270,7 @@ def _caret(line: str, column: int | None) -> str:
     return "".join("\t" if char == "\t" else " " for char in line[:index]) + "^"
 
 
-def _file_number(d: Diagnostic, source: ShaderSource) -> int | None:
+def _file_number(d: Diagnostic | Hint, source: ShaderSource) -> int | None:
     """The source number whose text ``d`` points into: its own, or the one its file name has."""
     number = d.source
     known = number is not None and 0 <= number < len(source.files)
@@ -305,16 +312,34 @@ def format_diagnostic(d: Diagnostic, source: Sources = None) -> str:
 
 def _with_line(d: Diagnostic, source: ShaderSource | None) -> str:
     number = _file_number(d, source) if source is not None else None
-    line = d.line
-    if source is None or number is None or line is None:
-        return d.format()
-    if d.file is None:
+    if source is not None and number is not None and d.file is None:
         d = replace(d, file=source.files[number])
-    text = source.original_line(number, line)
+    return _quoted(d.format(), d, source) + _hint(d, source)
+
+
+def _quoted(head: str, d: Diagnostic | Hint, source: ShaderSource | None) -> str:
+    """``head``, then the line ``d`` is about and a caret under its column, when that line exists."""
+    number = _file_number(d, source) if source is not None else None
+    if source is None or number is None or d.line is None:
+        return head
+    text = source.original_line(number, d.line)
     if text is None:
-        return d.format()
+        return head
     text = text.rstrip()
-    return f"{d.format()}\n{text}\n{_caret(text, d.column)}"
+    return f"{head}\n{text}\n{_caret(text, d.column)}"
+
+
+def _hint(d: Diagnostic, source: ShaderSource | None) -> str:
+    """The hint's line, with its own source line and caret where it is about another line than
+    ``d`` (``path:line:col: hint: ...``: the place, so it reads and clicks like a message)."""
+    hint = d.hint
+    if hint is None:
+        return ""
+    if hint.file is None and hint.source is None:
+        hint = replace(hint, file=d.file, source=d.source)
+    if (hint.file, hint.line) == (d.file, d.line):
+        return f"\n{hint.format()}"
+    return "\n" + _quoted(hint.format(), hint, source)
 
 
 #: How many messages :func:`format_diagnostics` shows before it sums up the rest.
