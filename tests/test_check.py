@@ -28,7 +28,14 @@ ROOT = Path(__file__).parent.parent
 # case -> diagnostics: (file relative to tests/corpus, line, column, severity, message part).
 CASES: dict[str, list[tuple[str | None, int | None, int | None, str, str]]] = {
     "syntax_error": [
-        ("syntax_error/shader.frag", 8, 2, "error", "syntax error, unexpected IDENTIFIER, expecting ',' or ';'"),
+        ("syntax_error/shader.frag", 8, 2, "error", "syntax error, unexpected IDENTIFIER (a name), expecting ',' or ';'"),
+    ],
+    "missing_semicolon": [
+        ("missing_semicolon/shader.frag", 10, 2, "error",
+         "syntax error, unexpected BASIC_TYPE_TOK (a type name), expecting ',' or ';'"),
+    ],
+    "misspelt_function": [
+        ("misspelt_function/shader.frag", 8, 11, "error", "no function with name 'normalise'"),
     ],
     "undeclared": [
         ("undeclared/shader.frag", 8, 20, "error", "`color' undeclared"),
@@ -122,13 +129,16 @@ def test_json_is_exactly_the_documented_shape() -> None:
     data = json.loads(result.stdout)
     assert list(data) == ["diagnostics"]
     for row in data["diagnostics"]:
-        assert list(row) == ["file", "line", "column", "severity", "message", "program"]
+        assert list(row) == ["file", "line", "column", "severity", "message", "program", "hint"]
         assert row["program"] == "interface_mismatch/shader"
         assert row["severity"] in ("error", "warning", "info")
         assert all(row[k] is None or isinstance(row[k], int) for k in ("line", "column"))
     assert {"file": None, "line": None, "column": None, "severity": "warning",
             "message": "fragment shader varying shde not written by vertex shader",
-            "program": "interface_mismatch/shader"} in data["diagnostics"]
+            "program": "interface_mismatch/shader", "hint": None} in data["diagnostics"]
+    (row,) = json.loads(run_check("missing_semicolon", "--format", "json").stdout)["diagnostics"]
+    assert row["hint"] == {"message": "missing ';' at the end of line 8?", "file": "missing_semicolon/shader.frag",
+                           "line": 8, "column": 63}
 
 
 def test_text_output_has_carets_and_a_summary() -> None:
@@ -141,6 +151,34 @@ def test_text_output_has_carets_and_a_summary() -> None:
         "\t                  ^",
     ]
     assert lines[-1] == "checked 1 program: 2 errors, 0 warnings"
+
+
+def test_a_missing_semicolon_is_pointed_at_the_end_of_the_line_before() -> None:
+    """Mesa reports the missing ';' at the next statement's first token (line 10, after a comment
+    line); the hint names line 8's end, where the ';' goes, with its line and a caret."""
+    result = run_check("missing_semicolon")
+    assert result.returncode == 1 and result.stderr == ""
+    assert result.stdout.splitlines() == [
+        "missing_semicolon/shader.frag:10:2: error: syntax error, unexpected BASIC_TYPE_TOK (a type name), "
+        "expecting ',' or ';'",
+        "\tvec3 colour = vec3(k);",
+        "\t^",
+        "missing_semicolon/shader.frag:8:63: hint: missing ';' at the end of line 8?",
+        "\tfloat k = max(dot(light_direction, vec3(0.0, 0.0, 1.0)), 0.0)",
+        "\t                                                             ^",
+        "checked 1 program: 1 error, 0 warnings",
+    ]
+
+
+def test_a_misspelt_builtin_function_gets_did_you_mean() -> None:
+    result = run_check("misspelt_function")
+    assert result.returncode == 1 and result.stderr == ""
+    assert result.stdout.splitlines()[:4] == [
+        "misspelt_function/shader.frag:8:11: error: no function with name 'normalise'",
+        "\tvec3 l = normalise(light_direction);",
+        "\t         ^",
+        "misspelt_function/shader.frag:8:11: hint: did you mean 'normalize'?",
+    ]
 
 
 def test_exit_codes_clean_warnings_werror_and_errors() -> None:

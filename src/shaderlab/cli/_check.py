@@ -433,13 +433,21 @@ def _plural(count: int, word: str) -> str:
     return f"{count} {word}{'' if count == 1 else 's'}"
 
 
+def _hint_row(d: Diagnostic) -> dict[str, object] | None:
+    """The JSON of ``d``'s hint: its message and place (a missing ';' is about the line before)."""
+    if d.hint is None:
+        return None
+    return {"message": d.hint.message, "file": d.hint.file, "line": d.hint.line, "column": d.hint.column}
+
+
 def _print(run: _Run, findings: Sequence[_Finding]) -> None:
     from shaderlab.shaders import format_diagnostic
     from shaderlab.shaders._diagnostics import MAX_SHOWN
 
     if run.args.format == "json":
         rows = [{"file": f.diagnostic.file, "line": f.diagnostic.line, "column": f.diagnostic.column,
-                 "severity": f.diagnostic.severity, "message": f.diagnostic.message, "program": f.program}
+                 "severity": f.diagnostic.severity, "message": f.diagnostic.message, "program": f.program,
+                 "hint": _hint_row(f.diagnostic)}
                 for f in findings]
         print(json.dumps({"diagnostics": rows}, indent=2))
         return
