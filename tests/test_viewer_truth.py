@@ -394,10 +394,10 @@ def test_speed_modifiers_are_the_courses_and_the_save_key_does_not_move(display,
     r = json.loads(next(ln for ln in out.stdout.splitlines() if ln.startswith("RESULT "))[7:])
     plain = r["plain"]["step"]
     assert plain == pytest.approx(0.3, rel=1e-6)  # 3 units per second for 0.1 s
-    # As CG_Labs' FPSCamera: Shift x4, Ctrl x0.25, Shift first when both are held.
+    # As the course framework's camera: Ctrl x0.25, Shift x4, Ctrl first when both are held.
     assert (r["shift"]["fast"], r["shift"]["slow"]) == (True, False) and r["shift"]["step"] == pytest.approx(4 * plain)
     assert (r["ctrl"]["fast"], r["ctrl"]["slow"]) == (False, True) and r["ctrl"]["step"] == pytest.approx(plain / 4)
-    assert r["both"]["step"] == pytest.approx(4 * plain)
+    assert r["both"]["step"] == pytest.approx(plain / 4)
     assert r["moving"] is True and r["still"] is False
     assert r["after_save_forward"] == 0.0, "the S of a Ctrl+S that saved moved the camera back"
     assert r["pressed_again_forward"] == -1.0, "S pressed again after the save must move back"

@@ -109,8 +109,8 @@ class CameraController:
         """Advance by ``dt`` seconds (at most ``MAX_STEP``) of ``move``."""
         dt = min(max(dt, 0.0), MAX_STEP)
         dx, dy = move.look
-        # One modifier at a time, the fast one first, as the course's camera chooses.
-        step = self.speed * dt * (4.0 if move.fast else 0.25 if move.slow else 1.0)
+        # One modifier at a time, Ctrl's first, as the course framework's camera tests them.
+        step = self.speed * dt * (0.25 if move.slow else 4.0 if move.fast else 1.0)
         if self.orbit:
             centre = self.target
             # Keys orbit at `step` along the circle: an angle of step / distance.

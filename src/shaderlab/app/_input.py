@@ -88,7 +88,7 @@ class PointerInput(ViewerCore):
             move.forward = float(win.key_down(glfw.KEY_W)) - float(back and not self._save_key_held)
             move.right = axis(glfw.KEY_D, glfw.KEY_A)
             move.up = axis(glfw.KEY_E, glfw.KEY_Q)
-            # As the course's camera (FPSCamera): Shift x4, Ctrl x0.25.
+            # As the course framework's camera: Ctrl x0.25 (first), Shift x4.
             move.fast = win.key_down(glfw.KEY_LEFT_SHIFT) or win.key_down(glfw.KEY_RIGHT_SHIFT)
             move.slow = win.key_down(glfw.KEY_LEFT_CONTROL) or win.key_down(glfw.KEY_RIGHT_CONTROL)
         return move
