@@ -127,6 +127,17 @@ def test_report_programs_names_rows_scene_program(tmp_path: Path, ctx, capsys):
     assert "--node picks the nodes --programs redraws" in capsys.readouterr().err
 
 
+@pytest.mark.gpu
+def test_report_programs_passes_against_the_shipped_references(tmp_path: Path, capsys):
+    # The documented command: every row, default_skybox included (the demo sphere drawn with `skybox`
+    # must get the scene's cube map, as the reference was made, not draw black).
+    refs = Path(__file__).parent / "references"
+    out = tmp_path / "r.html"
+    assert main(["report", "default", "--programs", "--references", str(refs), "-o", str(out)]) == 0
+    assert "9 rows: 9 passed" in capsys.readouterr().out
+    assert re.search(r'data-name="default_skybox" data-status="pass"', out.read_text())
+
+
 def test_report_argument_mistakes(tmp_path: Path, capsys):
     assert main(["report", "sphere", "--references", str(tmp_path), "-o", str(tmp_path / "r.txt")]) == 1
     assert "ending in .html" in capsys.readouterr().err

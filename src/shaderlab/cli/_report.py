@@ -2,7 +2,8 @@
 image, and write one self-contained HTML page.
 
 Reference names: ``DIR/<scene name>.png`` per scene; with ``--programs``, ``DIR/<scene
-name>_<program>.png`` per built-in program (the names ``tests/references`` uses). Exit status: 0
+name>_<program>.png`` per built-in program (the names ``tests/references`` uses); a redrawn node also
+gets the scene's cube maps under sampler names it leaves free (see ``_redraw``). Exit status: 0
 when every row passed, 1 when any failed or could not render, 3 when none failed but some
 references are missing, 2 on bad arguments.
 """
@@ -131,14 +132,28 @@ def _scene_rows(ctx: moderngl.Context, source: str, args: argparse.Namespace, to
         label = f"{source}: {', '.join(names)} drawn with {program}"
         try:
             variant = _load(source, args)
-            for node in variant.all_nodes():
-                if node.name in names:
-                    node.program = program
+            _redraw(variant, names, program)
         except ShaderlabError as exc:
             rows.append(error_row(f"{scene.name}_{program}", label, str(exc)))
             continue
         rows.append(_render_row(ctx, variant, f"{scene.name}_{program}", label, args, tol))
     return rows
+
+
+def _redraw(scene: Scene, names: list[str], program: str) -> None:
+    """Draw the nodes ``names`` with ``program``, each also bound to the cube maps the scene's other nodes
+    bind under sampler names it leaves free. A cube map is the scene's surroundings, not one node's
+    material: the ``skybox`` program on the demo sphere samples ``cube_map``, which only the sky node
+    binds, and would draw black without it (``tests/references/default_skybox.png`` shows the sky).
+    2D textures are a node's own material and are not shared."""
+    cubes = {sampler: texture for node in scene.all_nodes() if node.name not in names
+             for sampler, texture in node.textures.items()
+             if texture in scene.textures and scene.textures[texture].kind == "cube"}
+    for node in scene.all_nodes():
+        if node.name in names:
+            node.program = program
+            for sampler, texture in cubes.items():
+                node.textures.setdefault(sampler, texture)
 
 
 def _render_row(ctx: moderngl.Context, scene: Scene, name: str, label: str, args: argparse.Namespace,
