@@ -380,10 +380,11 @@ def test_every_name_the_issue_lists_is_in_the_table() -> None:
     assert "| model to world | mat4 or mat3 |" in table and "`iTime`" in table
 
 
-def test_readme_prints_the_table() -> None:
-    readme = (Path(__file__).parents[1] / "README.md").read_text()
-    assert "## Conventions shaderlab speaks" in readme
-    assert conventions_table() in readme, "README's table is stale: paste shaderlab.conventions.conventions_table()"
+def test_the_conventions_page_prints_the_table() -> None:
+    page = (Path(__file__).parents[1] / "docs" / "conventions.md").read_text()
+    assert "## The tutorials' names" in page
+    assert conventions_table() in page, (
+        "docs/conventions.md's table is stale: paste shaderlab.conventions.conventions_table()")
 
 
 def test_mat3_and_mat4_of_one_name_both_work(tmp_path: Path, ctx) -> None:

@@ -305,11 +305,11 @@ def test_a_shadertoy_file_saved_as_glsl_renders_and_checks(tmp_path: Path, capsy
 
 
 @gpu
-def test_the_readme_examples_of_each_style_check_clean_and_draw(tmp_path: Path, capsys):
+def test_the_documented_examples_of_each_style_check_clean_and_draw(tmp_path: Path, capsys):
     import re
 
-    readme = (Path(__file__).parents[1] / "README.md").read_text()
-    section = readme[readme.index("## One shader, no scene"):readme.index("### A clock in every render")]
+    page = (Path(__file__).parents[1] / "docs" / "single-file.md").read_text()
+    section = page[page.index("## Shadertoy"):page.index("## Textures, defines")]
     blocks = re.findall(r"```glsl\n(.*?)```", section, re.DOTALL)
     assert len(blocks) == 3, "one example of each style: Shadertoy, The Book of Shaders, a surface shader"
     files = [tmp_path / name for name in ("toy.frag", "book.frag", "rim.frag")]

@@ -4,7 +4,7 @@ Pure data. Every uniform name the renderer fills is a row: a name, the GLSL type
 declared with, and a *semantic* (the model matrix, the camera position, the time...) that the
 renderer computes once per frame or per node. A program resolves its active uniforms against the
 table once, when it links; ``shaderlab check`` and ``render``'s warnings compare a shader's names
-against it (``light_pos`` -> did you mean ``light_position``?), and the README prints it. Adding a
+against it (``light_pos`` -> did you mean ``light_position``?), and docs/conventions.md prints it. Adding a
 convention is adding rows here, never a branch in the renderer.
 
 Vertex inputs are matched the same way: an input whose name says what it is (``aPos``,
@@ -310,7 +310,7 @@ def attribute_array(name: str) -> int | None:
 
 
 def conventions_table() -> str:
-    """The uniform table as Markdown, one row per semantic: the README's "Conventions shaderlab speaks"."""
+    """The uniform table as Markdown, one row per semantic: what docs/conventions.md prints."""
     lines = ["| meaning | GLSL type | names |", "|---|---|---|"]
     for semantic in SEMANTICS.values():
         rows = [r for r in UNIFORM_CONVENTIONS if r.semantic == semantic.name]
