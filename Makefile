@@ -99,6 +99,11 @@ latest:
 	if [ $$status = 0 ]; then echo "latest: lint and tests pass; adopt with cp .venv-latest/constraints.txt constraints.txt (keep its header)"; \
 	else echo "latest: something above fails with the newest versions"; fi; exit $$status
 
+# The documentation site (mkdocs.yml, docs/) into site/; a warning (a broken link, a page left out of
+# the nav) fails it. tests/test_docs.py runs the pages' examples.
+docs: setup-docs
+	$(VENV)/bin/mkdocs build --strict --site-dir site
+
 # Style and types (ruff, mypy; settings in pyproject.toml).
 lint: setup-lint
 	$(VENV)/bin/ruff check src tests bench tools examples
@@ -132,4 +137,4 @@ readme-image: setup
 	$(PY) -m shaderlab render default --size 960x540 -o docs/default.png
 
 clean:
-	rm -rf $(VENV) .venv-lowest .venv-latest $(OUT) tests/_output bench/results fuzz-failures
+	rm -rf $(VENV) .venv-lowest .venv-latest site $(OUT) tests/_output bench/results fuzz-failures
