@@ -28,4 +28,5 @@ nav:
   - Course mode: course.md
   - From Python: python.md
   - Portability: portability.md
+  - Grading and compiling on Linux, macOS and Windows: portability-grading.md
   - Development: development.md
