@@ -12,7 +12,7 @@ normals, one node), each measured three ways against its baseline in the same ru
   moderngl) setting up and drawing the same frame;
 - steady frame: the median of later frames, each finished, of both.
 Writes JSON (default bench/results/scale.json) and a log-log plot (default docs/scale.png, which
-the README shows), drawn with Pillow.
+docs/development.md shows), drawn with Pillow.
 """
 
 from __future__ import annotations
