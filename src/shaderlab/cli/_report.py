@@ -2,8 +2,7 @@
 image, and write one self-contained HTML page.
 
 Reference names: ``DIR/<scene name>.png`` per scene; with ``--programs``, ``DIR/<scene
-name>_<program>.png`` per built-in program (the names ``tests/references`` uses); a redrawn node also
-gets the scene's cube maps under sampler names it leaves free (see ``_redraw``). Exit status: 0
+name>_<program>.png`` per built-in program (the names ``tests/references`` uses). Exit status: 0
 when every row passed, 1 when any failed or could not render, 3 when none failed but some
 references are missing, 2 on bad arguments.
 """
