@@ -28,5 +28,5 @@ nav:
   - Course mode: course.md
   - From Python: python.md
   - Portability: portability.md
-  - Grading and compiling on Linux, macOS and Windows: portability-grading.md
+  - Workers on each platform: portability-grading.md
   - Development: development.md
