@@ -103,13 +103,13 @@ def commands(block: Block) -> list[Command]:
     return found
 
 
-def _environment(folder: Path) -> dict[str, str]:
+def _environment() -> dict[str, str]:
     env = dict(os.environ)
     env["PATH"] = f"{Path(sys.executable).parent}{os.pathsep}{env.get('PATH', '')}"
-    env["HOME"] = str(folder / ".home")  # the viewer's and editors' per-user files stay out of the real home
+    # As in CI, and as `make run` tells: no display, so nothing a page runs can open a window.
     env.pop("DISPLAY", None)
     env.pop("WAYLAND_DISPLAY", None)
-    env["COLUMNS"] = "100"
+    env["COLUMNS"] = "100"  # rich wraps at the terminal width: one width, as the pages show the output
     return env
 
 
@@ -122,8 +122,7 @@ def _run_page(page: Path, folder: Path) -> None:
         link = folder / shipped
         link.parent.mkdir(parents=True, exist_ok=True)
         link.symlink_to(ROOT / shipped, target_is_directory=True)
-    env = _environment(folder)
-    (folder / ".home").mkdir()
+    env = _environment()
     for n, block in enumerate(blocks(page)):
         if block.file is not None:
             target = folder / block.file
