@@ -99,3 +99,29 @@ def test_the_starter_folder_checks_clean(tmp_path: Path, capsys):
     captured = capsys.readouterr()
     assert status == 0, captured.out + captured.err
     assert "error" not in captured.err.lower()
+
+
+def test_the_exercise_folder_names_its_schema_as_plain_init_does(tmp_path: Path):
+    from shaderlab.course import write_exercise_files
+    from shaderlab.scene._schema import schema_text
+    from shaderlab.starter import SCHEMA_FILE
+
+    plain, exercise = tmp_path / "plain", tmp_path / "exercise"
+    init_folder(plain)
+    result = write_exercise_files(exercise)
+    assert exercise / SCHEMA_FILE in result.written
+    for folder in (plain, exercise):
+        scene = (folder / "scene.toml").read_text(encoding="utf-8")
+        assert scene.splitlines()[0] == f"#:schema ./{SCHEMA_FILE}", folder
+        assert (folder / SCHEMA_FILE).read_text(encoding="utf-8") == schema_text()
+    assert load_scene(exercise / "scene.toml").name == "assignment"  # the line is a comment to the loader
+
+
+@pytest.mark.gpu
+def test_init_exercise_on_the_command_line_writes_the_schema(tmp_path: Path, capsys):
+    folder = tmp_path / "lab"
+    assert main(["init", str(folder), "--exercise", "--reference-size", "16x12"]) == 0
+    out = capsys.readouterr().out
+    assert f"wrote   {folder / 'scene.schema.json'}" in out
+    assert (folder / "scene.toml").read_text(encoding="utf-8").startswith("#:schema ./scene.schema.json\n")
+    assert (folder / "references").is_dir()

@@ -24,15 +24,18 @@ from shaderlab._atomic import atomic_file
 from shaderlab.errors import ShaderlabError, what_is
 from shaderlab.scene import glsl_dir
 
-__all__ = ["STARTER_PROGRAMS", "InitResult", "init_folder", "starter_files", "write_files"]
+__all__ = ["SCHEMA_FILE", "STARTER_PROGRAMS", "InitResult", "init_folder", "scene_with_schema", "starter_files",
+           "write_files"]
 
 #: The technique programs the starter scene draws with, copied into ``shaders/``.
 STARTER_PROGRAMS: tuple[str, ...] = ("phong", "normal_mapping", "skybox")
 
 _INCLUDE = re.compile(r'^[ \t]*#[ \t]*include[ \t]*(?:"([^"\n]+)"|<([^>\n]+)>)', re.MULTILINE)
 
+#: The JSON schema written beside a folder's ``scene.toml``, which the scene's first line names.
+SCHEMA_FILE = "scene.schema.json"
+
 _SCENE = """\
-#:schema ./scene.schema.json
 # A starter scene: a brick sphere with normal mapping, a Phong torus and a cube-map skybox.
 # Shaders in shaders/ are yours to edit: they replace the built-in programs of the same name.
 # With `shaderlab view scene.toml` running, save a shader and the picture updates.
@@ -156,10 +159,16 @@ def starter_files() -> dict[str, str]:
             files[f"shaders/{program}.{stage}"] = source.read_text(encoding="utf-8")
             _copy_includes(source, "shaders/", root, files, library)
     note = _LIBRARY_NOTE.format(names=", ".join(f"`{n}`" for n in library)) if library else ""
-    # The schema beside the scene, for editors that read the `#:schema` line (completion, checks).
+    return {**scene_with_schema(_SCENE), **files, "README.md": _README.format(library=note)}
+
+
+def scene_with_schema(scene: str) -> dict[str, str]:
+    """``scene.toml`` holding ``scene`` under a ``#:schema`` first line, and the schema it names
+    beside it: editors that read the line (Taplo, Even Better TOML) complete and check the keys.
+    Both ``init`` and ``init --exercise`` write their scene through this."""
     from shaderlab.scene._schema import schema_text
 
-    return {"scene.toml": _SCENE, "scene.schema.json": schema_text(), **files, "README.md": _README.format(library=note)}
+    return {"scene.toml": f"#:schema ./{SCHEMA_FILE}\n{scene}", SCHEMA_FILE: schema_text()}
 
 
 def init_folder(folder: str | os.PathLike[str]) -> InitResult:

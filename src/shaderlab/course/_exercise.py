@@ -1,6 +1,7 @@
 """``shaderlab init DIR --exercise``: the assignment's folder, the techniques left to write. No GL.
 
-It holds the course's scene (:func:`~shaderlab.course.exercise_scene_text`), the ``phong``,
+It holds the course's scene (:func:`~shaderlab.course.exercise_scene_text`, with the ``#:schema``
+line and ``scene.schema.json`` beside it, as plain ``init`` writes them), the ``phong``,
 ``skybox`` and ``normal_mapping`` shaders with TODO bodies that compile and draw a placeholder, at
 the paths plain ``shaderlab init`` writes the finished ones (``shaders/NAME.vert`` and ``.frag``),
 and a README of the steps. The reference pictures in ``references/`` are rendered by
@@ -17,7 +18,7 @@ from pathlib import Path
 
 from shaderlab.course._views import TECHNIQUES, VIEWS, exercise_scene_text
 from shaderlab.errors import ShaderlabError
-from shaderlab.starter import InitResult, write_files
+from shaderlab.starter import InitResult, scene_with_schema, write_files
 
 __all__ = ["REFERENCES", "exercise_files", "starter_shader_files"]
 
@@ -42,7 +43,7 @@ def exercise_files() -> dict[str, str]:
     """Every text file of the exercise folder by relative path (``/``-separated)."""
     shaders = {f"shaders/{name}": text for name, text in starter_shader_files().items()}
     views = "\n".join(f"| `{REFERENCES}/{v.file}` | {v.technique} |" for v in VIEWS)
-    return {"scene.toml": exercise_scene_text(), **shaders, "README.md": _README.format(views=views)}
+    return {**scene_with_schema(exercise_scene_text()), **shaders, "README.md": _README.format(views=views)}
 
 
 def write_exercise_files(folder: str | os.PathLike[str]) -> InitResult:
