@@ -256,7 +256,7 @@ def test_one_image_size_limit_for_every_command(tmp_path: Path, monkeypatch, cap
     assert load_rgb(tmp_path / "a.png").shape == (40, 40, 3)
     assert main(["compare", str(tmp_path / "a.png"), str(tmp_path / "a.png")]) == 0
     Image.fromarray(np.zeros((1, MAX_IMAGE_SIDE + 1), np.uint8)).save(tmp_path / "wide.png")
-    assert main(["compare", str(tmp_path / "wide.png"), str(tmp_path / "a.png")]) == 2
+    assert main(["compare", str(tmp_path / "wide.png"), str(tmp_path / "a.png")]) == 1
     err = capsys.readouterr().err
     assert "Traceback" not in err
     assert f"image {tmp_path / 'wide.png'} is {MAX_IMAGE_SIDE + 1}x1 pixels; shaderlab reads images of at most " \

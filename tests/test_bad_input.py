@@ -252,7 +252,7 @@ def test_a_reference_larger_than_any_render(tmp_path: Path, capsys: pytest.Captu
     from shaderlab.compare import compare_images
 
     Image.new("RGB", (20000, 1)).save(tmp_path / "wide.png")
-    err = run(capsys, "render", "sphere", "--compare", str(tmp_path / "wide.png"), status=2)
+    err = run(capsys, "render", "sphere", "--compare", str(tmp_path / "wide.png"))
     assert "wide.png is 20000x1 pixels" in err and "at most 16384x16384" in err
     with pytest.raises(AssetError) as info:
         compare_images(np.zeros((1, 8, 3), np.uint8), np.zeros((1, 20000, 3), np.uint8))
@@ -268,7 +268,7 @@ def test_init_and_compare_into_a_file(tmp_path: Path, capsys: pytest.CaptureFixt
     assert f"{tmp_path / 'afile'} is a file, not a folder" in err
     Image.new("RGB", (4, 4)).save(tmp_path / "a.png")
     err = run(capsys, "compare", str(tmp_path / "a.png"), str(tmp_path / "a.png"), "--diff",
-              str(tmp_path / "afile" / "d.png"), status=2)
+              str(tmp_path / "afile" / "d.png"))
     assert f"cannot write {tmp_path / 'afile' / 'd.png'}: {tmp_path / 'afile'} is a file" in err
 
 

@@ -200,12 +200,13 @@ def test_exit_codes_clean_warnings_werror_and_errors() -> None:
         (("nested_include/lib/inner.glsl",), "an include file has no stage of its own"),
     ],
 )
-def test_bad_usage_exits_2_with_one_message(tmp_path: Path, args: tuple[str, ...], message: str) -> None:
+def test_a_target_that_cannot_be_checked_exits_1_with_one_message(tmp_path: Path, args: tuple[str, ...],
+                                                                   message: str) -> None:
     (tmp_path / "empty_folder").mkdir()
     (tmp_path / "nested_include/lib").mkdir(parents=True)
     (tmp_path / "nested_include/lib/inner.glsl").write_text("// lib\n")
     result = run_check(*args, cwd=tmp_path)
-    assert result.returncode == 2, result.stdout + result.stderr
+    assert result.returncode == 1, result.stdout + result.stderr
     assert result.stdout == "" and "Traceback" not in result.stderr
     assert result.stderr.startswith("shaderlab: error: ") and message in result.stderr
 
@@ -282,7 +283,7 @@ def test_strict_without_glslang_says_how_to_get_it(monkeypatch, capsys) -> None:
     import shaderlab.shaders
 
     monkeypatch.setattr(shaderlab.shaders, "find_glslang", lambda: None)
-    assert main(["check", str(CORPUS / "clean"), "--strict"]) == 2
+    assert main(["check", str(CORPUS / "clean"), "--strict"]) == 1
     captured = capsys.readouterr()
     assert captured.out == ""
     assert "--strict needs glslangValidator" in captured.err and "apt-get install glslang-tools" in captured.err
@@ -340,7 +341,7 @@ def test_check_dir_pairs_common_file_names(tmp_path: Path, vertex: str, fragment
 def test_an_include_file_is_not_a_stage(tmp_path: Path) -> None:
     (tmp_path / "lighting.glsl").write_text("vec3 lambert(vec3 n, vec3 l) { return vec3(max(dot(n, l), 0.0)); }\n")
     result = run_check("lighting.glsl", cwd=tmp_path)
-    assert result.returncode == 2 and "an include file has no stage of its own" in result.stderr
+    assert result.returncode == 1 and "an include file has no stage of its own" in result.stderr
 
 
 def test_every_suggested_uniform_fix_is_toml_that_loads(tmp_path: Path) -> None:

@@ -150,7 +150,7 @@ def test_compare_exit_codes_and_output(tmp_path: Path, capsys: pytest.CaptureFix
     assert main(["compare", str(a), str(c), "--min-psnr", "40"]) == 1
 
 
-def test_compare_bad_input_exits_2_with_one_message(tmp_path: Path):
+def test_compare_bad_input_exits_1_with_one_message(tmp_path: Path):
     save(tmp_path / "a.png", image(10, 20))
     save(tmp_path / "small.png", image(5, 5))
     (tmp_path / "junk.png").write_bytes(b"junk")
@@ -161,7 +161,7 @@ def test_compare_bad_input_exits_2_with_one_message(tmp_path: Path):
         (("a.png", "a.png", "--diff", "d.jpg"), "give a file name ending in .png"),
     ):
         result = run_cli(tmp_path, "compare", *args)
-        assert result.returncode == 2, result.stdout + result.stderr
+        assert result.returncode == 1, result.stdout + result.stderr
         assert result.stderr.startswith("shaderlab: error: ") and part in result.stderr, result.stderr
         assert "Traceback" not in result.stderr
     result = run_cli(tmp_path, "compare", "a.png", "a.png", "--max-diff", "300")
@@ -182,10 +182,10 @@ def test_render_compare_checks_a_fresh_render(tmp_path: Path, capsys: pytest.Cap
                "--set", "sphere.shininess_value=2.0", "--diff", str(diff)]
     assert main(changed) == 1
     assert "FAIL" in capsys.readouterr().out and diff.is_file()
-    assert main(["render", "sphere", "--size", "40x40", "-o", str(out), "--compare", str(ref)]) == 2
+    assert main(["render", "sphere", "--size", "40x40", "-o", str(out), "--compare", str(ref)]) == 1
     assert "different sizes" in capsys.readouterr().err
     # Without --size it renders at the reference's size.
     assert main(["render", "sphere", "-o", str(out), "--compare", str(ref)]) == 0
     assert "(48x32)" in capsys.readouterr().out
-    assert main(["render", "sphere", "-o", str(out), "--compare", str(tmp_path / "none.png")]) == 2
-    assert main(["render", "sphere", "-o", str(out), "--max-diff", "3"]) == 1  # without --compare
+    assert main(["render", "sphere", "-o", str(out), "--compare", str(tmp_path / "none.png")]) == 1
+    assert main(["render", "sphere", "-o", str(out), "--max-diff", "3"]) == 2  # without --compare: usage

@@ -168,7 +168,7 @@ def test_shards_and_merge(tmp_path: Path, capsys):
     assert main(["grade", subs[0], "--references", str(refs), "--off-levels", "3", "-o", str(tmp_path / "p3.json")]) == 1
     assert json.loads((tmp_path / "p3.json").read_text())["rule"] == {"off_levels": 3, "max_off_share": 0.01}
     capsys.readouterr()
-    assert main(["grade", "--merge", str(parts[0]), str(tmp_path / "p3.json"), "-o", str(out)]) == 2
+    assert main(["grade", "--merge", str(parts[0]), str(tmp_path / "p3.json"), "-o", str(out)]) == 1
     assert "graded by different rules" in capsys.readouterr().err
 
 
@@ -181,15 +181,15 @@ def _pictures(folder: Path, size: tuple[int, int] = (8, 6)) -> Path:
     return folder
 
 
-def test_unusable_references_are_a_usage_error(tmp_path: Path, capsys):
+def test_unusable_references_are_an_input_error(tmp_path: Path, capsys):
     refs = _pictures(tmp_path / "refs")
     (refs / "skybox_negative.png").write_bytes(b"not a png")
-    assert main(["grade", str(tmp_path), "--references", str(refs)]) == 2
+    assert main(["grade", str(tmp_path), "--references", str(refs)]) == 1
     assert f"reference picture: cannot read image {refs / 'skybox_negative.png'}" in capsys.readouterr().err
     from PIL import Image
 
     Image.new("RGB", (9, 6)).save(refs / "skybox_negative.png")
-    assert main(["grade", str(tmp_path), "--references", str(refs)]) == 2
+    assert main(["grade", str(tmp_path), "--references", str(refs)]) == 1
     assert "differ in size (phong.png is 8x6, skybox_negative.png is 9x6)" in capsys.readouterr().err
 
 
@@ -238,16 +238,18 @@ def test_a_worker_crash_is_the_error_of_the_technique_it_was_on(tmp_path: Path):
                                       "llvmpipe: out of cheese")
 
 
-@pytest.mark.parametrize(("argv", "message"), [
-    (["grade"], "give the submission folder(s) to grade"),
-    (["grade", "a", "b"], "give the teacher's reference pictures with --references REF"),
-    (["grade", "{tmp}"], "no reference pictures: {tmp}/references is not a folder; run shaderlab init DIR --exercise"),
-    (["grade", "{tmp}", "--references", "{tmp}"], "missing reference pictures phong.png, skybox_positive.png"),
-    (["grade", "{tmp}", "-o", "x.txt"], "-o x.txt: give a name ending in .html, .json or .csv"),
-    (["grade", "{tmp}", "--merge", "p.json"], "--merge joins reports: give only the JSON files and -o"),
+@pytest.mark.parametrize(("argv", "status", "message"), [
+    # The command line itself is wrong (2): nothing to grade, or options that do not go together.
+    (["grade"], 2, "give the submission folder(s) to grade"),
+    (["grade", "a", "b"], 2, "give the teacher's reference pictures with --references REF"),
+    (["grade", "{tmp}", "--merge", "p.json"], 2, "--merge joins reports: give only the JSON files and -o"),
+    # What it names cannot be used (1), as for every other command.
+    (["grade", "{tmp}"], 1, "no reference pictures: {tmp}/references is not a folder; run shaderlab init DIR --exercise"),
+    (["grade", "{tmp}", "--references", "{tmp}"], 1, "missing reference pictures phong.png, skybox_positive.png"),
+    (["grade", "{tmp}", "-o", "x.txt"], 1, "-o x.txt: give a name ending in .html, .json or .csv"),
 ])
-def test_usage_errors_exit_2(tmp_path: Path, capsys, argv: list[str], message: str):
-    assert main([a.format(tmp=tmp_path) for a in argv]) == 2
+def test_usage_errors_exit_2_and_input_errors_1(tmp_path: Path, capsys, argv: list[str], status: int, message: str):
+    assert main([a.format(tmp=tmp_path) for a in argv]) == status
     assert message.format(tmp=tmp_path) in capsys.readouterr().err
 
 

@@ -252,7 +252,7 @@ def test_devices_and_pipes_are_not_called_files_or_folders(tmp_path: Path, capsy
     os.mkfifo(fifo)
     assert main(["init", os.devnull]) == 1
     assert f"{os.devnull} is a device, pipe or socket, not a folder" in capsys.readouterr().err
-    assert main(["check", str(fifo)]) == 2
+    assert main(["check", str(fifo)]) == 1
     assert f"{fifo}: is a device, pipe or socket; name a scene .toml file" in capsys.readouterr().err
     assert main(["report", "sphere", "--references", os.devnull, "-o", str(tmp_path / "r.html")]) == 1
     assert f"--references {os.devnull} is a device, pipe or socket, not a folder" in capsys.readouterr().err

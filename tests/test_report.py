@@ -123,14 +123,14 @@ def test_report_programs_names_rows_scene_program(tmp_path: Path, ctx, capsys):
     for program in builtin_programs():
         assert f'data-name="default_{program}"' in page
     assert re.search(r'data-name="default_phong" data-status="pass"', page)
-    assert main(["report", "default", "--node", "demo", "--references", str(refs), "-o", str(out)]) == 1
+    assert main(["report", "default", "--node", "demo", "--references", str(refs), "-o", str(out)]) == 2  # usage
     assert "--node picks the nodes --programs redraws" in capsys.readouterr().err
 
 
 def test_report_argument_mistakes(tmp_path: Path, capsys):
     assert main(["report", "sphere", "--references", str(tmp_path), "-o", str(tmp_path / "r.txt")]) == 1
     assert "ending in .html" in capsys.readouterr().err
-    assert main(["report", "sphere", "--references", str(tmp_path), "--diff", "d.png"]) == 1
+    assert main(["report", "sphere", "--references", str(tmp_path), "--diff", "d.png"]) == 2  # usage
     assert "heat map in every row" in capsys.readouterr().err
 
 

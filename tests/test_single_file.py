@@ -291,7 +291,7 @@ def test_defines_includes_and_set_in_single_file_mode(tmp_path: Path):
 
 
 def test_single_file_flags_are_refused_with_a_scene(capsys):
-    assert main(["render", "default", "--shape", "torus"]) == 1
+    assert main(["render", "default", "--shape", "torus"]) == 2  # options that do not go together
     assert "--shape is for one shader with no scene" in capsys.readouterr().err
 
 

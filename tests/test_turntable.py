@@ -210,9 +210,9 @@ def test_render_orbit_to_an_mp4(tmp_path: Path, capsys):
 
 
 def test_sequence_flag_mistakes(tmp_path: Path, capsys):
-    assert main(["render", "sphere", "--frames", "3"]) == 1
+    assert main(["render", "sphere", "--frames", "3"]) == 2  # the command line is wrong
     assert "add --orbit" in capsys.readouterr().err
     assert main(["render", "sphere", "--orbit", "-o", str(tmp_path / "a.png")]) == 1
     assert "a .gif, an .mp4 or a folder" in capsys.readouterr().err
-    assert main(["render", "sphere", "--orbit", "--compare", str(tmp_path / "r.png")]) == 1
+    assert main(["render", "sphere", "--orbit", "--compare", str(tmp_path / "r.png")]) == 2
     assert "--compare checks one picture" in capsys.readouterr().err

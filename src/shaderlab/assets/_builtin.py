@@ -76,6 +76,6 @@ def resolve_builtin(ref: str) -> Path:
         hint = f"did you mean {close[0]}? " if close else ""
         raise AssetError(
             f"builtin asset not found: {ref!r}; {hint}available builtin assets: "
-            f"{', '.join(available) or '(none: run tools/make_assets.py)'}"
+            f"{', '.join(available) or '(none: this installation lacks its data; pip install --force-reinstall shaderlab)'}"
         )
     return path

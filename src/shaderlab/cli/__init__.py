@@ -2,8 +2,10 @@
 
 Each command lives in its own module with a ``register(subparsers)`` that adds its parser and sets
 ``run``; heavy imports (moderngl, the viewer) happen inside the commands, so ``--help`` is quick and
-``render`` needs no display. User mistakes end as one message on stderr and exit status 1;
-``--debug`` shows the traceback.
+``render`` needs no display. Every command ends with a status of one table
+(:class:`~shaderlab.cli._common.ExitStatus`): a user mistake is one message on stderr and status
+1, a command line argparse cannot parse is 2 (with a did-you-mean, :mod:`shaderlab.cli._suggest`).
+``--debug`` shows the traceback and shaderlab's debug log; ``-v`` its info log; ``-q`` errors only.
 """
 
 from __future__ import annotations
@@ -17,10 +19,16 @@ from collections.abc import Sequence
 from typing import Any
 
 from shaderlab.cli import _check, _compare, _grade, _init, _render, _report, _view
-from shaderlab.cli._common import add_common_flags
+from shaderlab.cli._common import ExitStatus, UsageError, add_common_flags, exit_status_help
+from shaderlab.cli._suggest import check_command, check_extras
 from shaderlab.errors import ShaderlabError
 
-__all__ = ["build_parser", "main"]
+__all__ = ["build_parser", "commands", "main"]
+
+log = logging.getLogger(__name__)
+
+# The logger whose hierarchy -v and --debug open up; every other library's stays at WARNING.
+_OWN_LOGGER = "shaderlab"
 
 # The command modules, in the order `shaderlab --help` lists them.
 _COMMANDS = (_render, _view, _compare, _report, _init, _check, _grade)
@@ -42,13 +50,23 @@ class _VersionAction(argparse.Action):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.")
+    # RawDescription: the exit status table keeps its lines.
+    parser = argparse.ArgumentParser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.",
+                                     epilog=exit_status_help(), formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--version", action=_VersionAction)
     add_common_flags(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module in _COMMANDS:
         module.register(sub)
     return parser
+
+
+def commands(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+    """Every command's parser by name, read from ``parser`` (what :func:`build_parser` made)."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return dict(action.choices)
+    return {}
 
 
 def _native_paths(args: argparse.Namespace) -> None:
@@ -69,27 +87,63 @@ def main(argv: Sequence[str] | None = None) -> int:
     # numpy's OpenBLAS starts a thread pool per core as it is imported (25-50 ms of CPU on a 2-core
     # machine) for the 4x4 products shaderlab does; a single thread unless the user asks for more.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
-    args = parser.parse_args(argv)
-    level = logging.DEBUG if args.debug else logging.INFO if args.verbose else logging.WARNING
-    logging.basicConfig(level=level, format="%(levelname)s: %(message)s", stream=sys.stderr)
+    by_name = commands(parser)
+    check_command(parser, by_name, argv)
+    args, extras = parser.parse_known_args(argv)
+    check_extras(by_name.get(args.command, parser), extras)
+    if args.quiet and (args.verbose or args.debug):
+        by_name.get(args.command, parser).error("-q/--quiet asks for errors only, -v/--verbose and --debug for more: "
+                                                "give one of them")
     if args.command is None:
         parser.print_help()
-        return 2
+        return int(ExitStatus.USAGE)
+    own = logging.getLogger(_OWN_LOGGER)
+    level_before = own.level
+    _configure_logging(args)
+    if args.debug:
+        import shaderlab
+
+        log.debug("shaderlab %s on Python %s: shaderlab %s", shaderlab.__version__, sys.version.split()[0],
+                  " ".join(argv))
+    try:
+        return int(_run(args))
+    finally:
+        own.setLevel(level_before)  # main() called again in one process (tests) starts as a fresh run
+
+
+def _configure_logging(args: argparse.Namespace) -> None:
+    """Warnings on stderr; ``-q`` errors only. ``-v`` and ``--debug`` lower the level of shaderlab's
+    own loggers only: Pillow's PNG chunk lines, trimesh's and other libraries' debug logs stay out."""
+    level = logging.ERROR if args.quiet else logging.WARNING
+    debug_format = "%(levelname)s %(name)s: %(message)s"
+    logging.basicConfig(level=level, format=debug_format if args.debug else "%(levelname)s: %(message)s",
+                        stream=sys.stderr)
+    own = level if args.quiet else logging.DEBUG if args.debug else logging.INFO if args.verbose else logging.WARNING
+    logging.getLogger(_OWN_LOGGER).setLevel(own)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         _native_paths(args)
         return int(args.run(args))
+    except UsageError as exc:
+        if args.debug:
+            raise
+        print(f"shaderlab {args.command}: error: {exc}", file=sys.stderr)
+        return ExitStatus.USAGE
     except ShaderlabError as exc:
         if args.debug:
             raise
         print(f"shaderlab: error: {exc}", file=sys.stderr)
-        return 1
+        return ExitStatus.FAILED
     except KeyboardInterrupt:
-        return 130
+        return ExitStatus.INTERRUPTED
     except BrokenPipeError:
         # stdout was closed early (`shaderlab check --format json | head -1`): no more to say there,
         # and no traceback when Python flushes it at exit.
         with contextlib.suppress(OSError, ValueError):
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         print("shaderlab: error: the output pipe was closed before everything was written", file=sys.stderr)
-        return 1
+        return ExitStatus.FAILED

@@ -7,9 +7,10 @@ shader file (with the partner of the same name beside it, else alone). A stage c
 linked with a stub partner from the library (``shaderlab/stub.vert`` / ``stub.frag``) and its
 interface is not checked. Without a scene, uniforms are compared with the framework's names only.
 
-Exit status: 0 clean (warnings allowed), 1 on any error (or any warning with ``--werror``), 2
-when the command could not run as asked: a target that does not exist, a folder with no
-shaders, ``--strict`` without glslangValidator.
+Exit status (:class:`~shaderlab.cli._common.ExitStatus`): 0 clean (warnings allowed); 1 on any error
+(or any warning with ``--werror``), and 1 too when a target cannot be checked (one that does not
+exist, a folder with no shaders, ``--strict`` without glslangValidator: one message on stderr and
+nothing on stdout); 2 on a wrong command line.
 """
 
 from __future__ import annotations
@@ -19,13 +20,12 @@ import difflib
 import json
 import os
 import re
-import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.cli._common import add_common_flags, include_dir, shader_dir
+from shaderlab.cli._common import ExitStatus, add_common_flags, include_dir, shader_dir
 from shaderlab.cli._progress import load_progress
 from shaderlab.errors import ShaderError, ShaderlabError, what_is
 
@@ -40,10 +40,6 @@ __all__ = ["register"]
 
 _SHADER_STAGES = ("vertex", "fragment")
 _EXTENSIONS = {"vertex": ".vert", "fragment": ".frag"}
-
-
-class _Usage(Exception):
-    """The command cannot run as asked: exit status 2."""
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -249,10 +245,10 @@ def _folder_jobs(folder: Path, run: _Run) -> list[_Job]:
     try:
         entries = sorted(p for p in folder.iterdir() if p.is_file())
     except OSError as exc:
-        raise _Usage(f"{folder}: cannot list the folder ({exc.strerror}); check its permissions") from None
+        raise ShaderlabError(f"{folder}: cannot list the folder ({exc.strerror}); check its permissions") from None
     groups = _pairs(entries)
     if not groups:
-        raise _Usage(f"{folder}: no vertex or fragment shaders in this folder (.vert/.frag, .vs/.fs, .vsh/.fsh, "
+        raise ShaderlabError(f"{folder}: no vertex or fragment shaders in this folder (.vert/.frag, .vs/.fs, .vsh/.fsh, "
                      ".vertexshader/.fragmentshader, NAME_vs.glsl/NAME_fs.glsl, or .glsl with a main); name a folder "
                      "of shaders, a shader file or a scene")
     return [_files_job(files, run, str(folder / _stem(next(iter(files.values()))))) for files in groups.values()]
@@ -266,10 +262,10 @@ def _file_job(path: Path, run: _Run) -> _Job:
             return job
     if stage not in _SHADER_STAGES:
         if stage is None and path.suffix.lower() == ".glsl":
-            raise _Usage(f"{path}: an include file has no stage of its own (it has no main); check the shaders that "
+            raise ShaderlabError(f"{path}: an include file has no stage of its own (it has no main); check the shaders that "
                          "#include it")
         what = f"a {stage} shader" if stage else "not a shader file (.vert or .frag)"
-        raise _Usage(f"{path}: {what}; check compiles vertex + fragment programs: name a .vert or .frag file, a "
+        raise ShaderlabError(f"{path}: {what}; check compiles vertex + fragment programs: name a .vert or .frag file, a "
                      "folder or a scene")
     files = {stage: path}
     try:
@@ -336,12 +332,12 @@ def _jobs(run: _Run) -> list[_Job]:
             except ShaderlabError as exc:  # a broken scene file is an error found, not bad usage
                 run.add([_error_diagnostic(exc, [scene_path])], None)
         elif os.path.exists(path):
-            raise _Usage(f"{target}: is {what_is(path)}; name a scene .toml file, a folder of shaders or a shader file")
+            raise ShaderlabError(f"{target}: is {what_is(path)}; name a scene .toml file, a folder of shaders or a shader file")
         else:
             scenes = builtin_scenes()
             close = difflib.get_close_matches(target, scenes, n=1, cutoff=0.6)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
-            raise _Usage(f"{target}: no such file or folder, and no built-in scene of that name{hint}; "
+            raise ShaderlabError(f"{target}: no such file or folder, and no built-in scene of that name{hint}; "
                          f"built-in scenes: {', '.join(scenes)}")
     return jobs
 
@@ -466,18 +462,15 @@ def cmd_check(args: argparse.Namespace) -> int:
     from shaderlab.shaders import GLSLANG_HINT, find_glslang
 
     run = _Run(args, None)
-    with load_progress("check") as progress:  # a bar only for a load over a second, on a terminal
+    # A bar only for a load over a second, on a terminal. A target that cannot be checked raises
+    # ShaderlabError through it (the bar closes), before anything is printed on stdout.
+    with load_progress("check", quiet=args.quiet) as progress:
         run.progress = progress
-        try:
-            if args.strict:
-                run.glslang = find_glslang()
-                if run.glslang is None:
-                    raise _Usage(f"--strict needs glslangValidator, which is not installed; {GLSLANG_HINT}")
-            jobs = _jobs(run)
-        except _Usage as exc:
-            progress.close()
-            print(f"shaderlab: error: {exc}", file=sys.stderr)
-            return 2
+        if args.strict:
+            run.glslang = find_glslang()
+            if run.glslang is None:
+                raise ShaderlabError(f"--strict needs glslangValidator, which is not installed; {GLSLANG_HINT}")
+        jobs = _jobs(run)
         if jobs:
             ctx = create_headless_context()
             built: dict[tuple[object, ...], Program] = {}
@@ -496,4 +489,4 @@ def cmd_check(args: argparse.Namespace) -> int:
     _print(run, findings)
     errors = any(f.diagnostic.severity == "error" for f in findings)
     warnings = any(f.diagnostic.severity == "warning" for f in findings)
-    return 1 if errors or (args.werror and warnings) else 0
+    return ExitStatus.FAILED if errors or (args.werror and warnings) else ExitStatus.OK

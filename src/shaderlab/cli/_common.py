@@ -1,4 +1,5 @@
-"""Pieces every command shares: argument types, the scene arguments, loading a scene."""
+"""Pieces every command shares: the exit status table, argument types, the scene arguments,
+loading a scene."""
 
 from __future__ import annotations
 
@@ -6,6 +7,7 @@ import argparse
 import logging
 import os
 from collections.abc import Callable
+from enum import IntEnum
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -14,12 +16,57 @@ from shaderlab.errors import ShaderlabError, what_is
 if TYPE_CHECKING:
     from shaderlab.scene import Scene
 
-__all__ = ["DEFAULT_OUT_DIR", "add_common_flags", "add_scene_arguments", "check_png", "define_arg", "include_dir", "levels",
-           "load_scene_from_args", "positive_int", "shader_dir", "single_file_args", "size"]
+__all__ = ["DEFAULT_OUT_DIR", "EXIT_MEANINGS", "ExitStatus", "UsageError", "add_common_flags", "add_scene_arguments",
+           "check_png", "define_arg", "exit_status_help", "include_dir", "levels", "load_scene_from_args",
+           "positive_int", "shader_dir", "single_file_args", "size"]
 
 DEFAULT_OUT_DIR = Path("shaderlab-out")
 
 log = logging.getLogger(__name__)
+
+
+class ExitStatus(IntEnum):
+    """The exit status of every command, one table (:data:`EXIT_MEANINGS` says what each means;
+    ``shaderlab --help`` and docs/cli.md show it).
+
+    The line between 1 and 2: 2 when shaderlab cannot tell what was asked (argparse's own status
+    for a command line it cannot parse, and options that do not go together); 1 when it can, and
+    what the command line names is missing, unreadable or wrong, or a check it ran failed.
+    """
+
+    OK = 0
+    FAILED = 1
+    USAGE = 2
+    UNCHECKED = 3
+    INTERRUPTED = 130
+
+
+#: What each :class:`ExitStatus` means, in the words ``shaderlab --help`` prints.
+EXIT_MEANINGS: dict[ExitStatus, str] = {
+    ExitStatus.OK: "done, and every check passed (warnings allowed, unless --werror)",
+    ExitStatus.FAILED: "the input is wrong (a file missing or unreadable, a scene or shader with an error, an output "
+                       "that cannot be written) or a check failed (check found errors, a comparison over its "
+                       "tolerance, a grade FAIL, a report row that failed, warnings with --werror)",
+    ExitStatus.USAGE: "the command line is wrong: an unknown command or option, a value of the wrong form, a missing "
+                      "argument, options that do not go together",
+    # A verdict of its own, not a failure: those rows were compared with nothing.
+    ExitStatus.UNCHECKED: "report only: nothing failed, but some references are missing, so those rows were not "
+                          "checked (--write-missing saves the renders as references)",
+    ExitStatus.INTERRUPTED: "stopped with Ctrl+C (128 + SIGINT, as shells report it)",
+}
+
+
+def exit_status_help(width: int = 79) -> str:
+    """The exit status table as ``--help`` text: each status with its meaning wrapped beside it."""
+    import textwrap
+
+    rows = (textwrap.fill(EXIT_MEANINGS[s], width, initial_indent=f"  {int(s):>3}  ", subsequent_indent=" " * 7)
+            for s in ExitStatus)
+    return "exit status:\n" + "\n".join(rows)
+
+
+class UsageError(ShaderlabError):
+    """Options that do not go together, found after argparse accepted each one: exit status 2."""
 
 
 def size(text: str) -> tuple[int, int]:
@@ -99,8 +146,12 @@ def add_common_flags(parser: argparse.ArgumentParser, *, top: bool) -> None:
     # Also accepted after the command (``shaderlab render x --debug``); there the default is
     # SUPPRESS so an absent flag leaves the value given before the command.
     default = False if top else argparse.SUPPRESS
-    parser.add_argument("--debug", action="store_true", default=default, help="show tracebacks and debug logging")
-    parser.add_argument("-v", "--verbose", action="store_true", default=default, help="log what happens")
+    parser.add_argument("-q", "--quiet", action="store_true", default=default,
+                        help="print only errors on stderr (no warnings, notes or progress bars)")
+    parser.add_argument("-v", "--verbose", action="store_true", default=default,
+                        help="also log what shaderlab does (scene loaded, programs compiled, files written)")
+    parser.add_argument("--debug", action="store_true", default=default,
+                        help="show shaderlab's tracebacks and its debug log (other libraries' logs stay quiet)")
 
 
 def add_scene_arguments(parser: argparse.ArgumentParser) -> None:
@@ -161,11 +212,11 @@ def load_scene_from_args(args: argparse.Namespace, progress: Callable[[str, int,
     include_dirs = [Path(d) for d in getattr(args, "include_dirs", [])]
     if single_file_args(args):
         if len(args.scene) > 2:
-            raise ShaderlabError(f"{' '.join(args.scene)}: give one scene, or one fragment shader and at most one "
-                                 "vertex shader")
+            raise UsageError(f"{' '.join(args.scene)}: give one scene, or one fragment shader and at most one "
+                             "vertex shader")
         if args.program:
-            raise ShaderlabError(f"--program {args.program[0]}: with one shader and no scene there is one program, the "
-                                 "shader itself; leave --program out")
+            raise UsageError(f"--program {args.program[0]}: with one shader and no scene there is one program, the "
+                             "shader itself; leave --program out")
         scene, found = single_file_scene(args.scene, shape=args.shape, textures=args.texture, defines=defines,
                                          include_dirs=[*include_dirs, *(Path(d) for d in args.shader_dir)])
         log.info("%s", found.describe())
@@ -173,9 +224,12 @@ def load_scene_from_args(args: argparse.Namespace, progress: Callable[[str, int,
     else:
         if args.shape is not None or args.texture:
             flag = "--shape" if args.shape is not None else "--texture"
-            raise ShaderlabError(f"{flag} is for one shader with no scene (shaderlab render FILE.frag {flag} ...); in a "
-                                 "scene file, give nodes their shape and textures")
+            raise UsageError(f"{flag} is for one shader with no scene (shaderlab render FILE.frag {flag} ...); in a "
+                             "scene file, give nodes their shape and textures")
         scene = load_scene(args.scene[0], args.shader_dir, progress=progress)
+        nodes, textures = len(scene.all_nodes()), len(scene.textures)
+        log.info("loaded scene '%s' from %s: %d node%s, %d texture%s", scene.name, scene.path or args.scene[0],
+                 nodes, "" if nodes == 1 else "s", textures, "" if textures == 1 else "s")
         apply_overrides(scene, args.program, args.set)
         if defines or include_dirs:
             specs = {**builtin_programs(), **scene.programs}

@@ -1,18 +1,18 @@
 """``compare``: two images' difference figures, a verdict in the exit status, a diff heat map.
 
-Exit status: 0 within tolerance, 1 not, 2 on bad input (a file missing or unreadable, different
-sizes). ``render --compare`` shares the flags and the printing through :func:`add_tolerance_flags`
+Exit status (:class:`~shaderlab.cli._common.ExitStatus`): 0 within tolerance, 1 not, and 1 too when
+the images cannot be compared (a file missing or unreadable, different sizes): the message on stderr
+tells the two apart. ``render --compare`` shares the flags and the printing through :func:`add_tolerance_flags`
 and :func:`report_comparison`.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.cli._common import add_common_flags, levels
+from shaderlab.cli._common import ExitStatus, add_common_flags, levels
 from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
@@ -20,16 +20,14 @@ if TYPE_CHECKING:
 
     from shaderlab.compare import Tolerance
 
-__all__ = ["EXIT_BAD_INPUT", "EXIT_DIFFERENT", "add_tolerance_flags", "register", "report_comparison", "tolerance"]
-
-EXIT_DIFFERENT = 1
-EXIT_BAD_INPUT = 2
+__all__ = ["add_tolerance_flags", "register", "report_comparison", "tolerance"]
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser = sub.add_parser(
         "compare", help="compare two images: difference figures, a heat map, exit 0 when within tolerance",
-        description="Compare two images. Exit status 0 within tolerance, 1 not, 2 on bad input.",
+        description="Compare two images. Exit status 0 within tolerance; 1 not, or the images cannot be compared "
+                    "(a file missing or unreadable, different sizes); 2 a wrong command line.",
     )
     parser.add_argument("first", type=Path, metavar="A.png", help="an image (e.g. a fresh render)")
     parser.add_argument("second", type=Path, metavar="B.png", help="the image to compare it with (e.g. a reference)")
@@ -61,25 +59,20 @@ def tolerance(args: argparse.Namespace) -> Tolerance:
 def cmd_compare(args: argparse.Namespace) -> int:
     from shaderlab.compare import load_rgb
 
-    try:
-        first = load_rgb(args.first)
-        second = load_rgb(args.second)
-    except ShaderlabError as exc:
-        return _bad_input(exc)
+    first = load_rgb(args.first)
+    second = load_rgb(args.second)
     return report_comparison(first, second, args, names=(str(args.first), str(args.second)))
 
 
 def report_comparison(actual: np.ndarray, expected: np.ndarray, args: argparse.Namespace, *,
                       names: tuple[str, str]) -> int:
-    """Print the figures of ``actual`` against ``expected``, write ``--diff``; return the exit status."""
+    """Print the figures of ``actual`` against ``expected``, write ``--diff``; return the exit status.
+    Images that cannot be compared (different sizes) raise :class:`ShaderlabError`."""
     from shaderlab.compare import compare_images, diff_heatmap, format_psnr
 
     if args.diff is not None and args.diff.suffix.lower() != ".png":
-        return _bad_input(ShaderlabError(f"--diff {args.diff}: the heat map is a PNG; give a file name ending in .png"))
-    try:
-        result = compare_images(actual, expected, tolerance(args), names=names)
-    except ShaderlabError as exc:
-        return _bad_input(exc)
+        raise ShaderlabError(f"--diff {args.diff}: the heat map is a PNG; give a file name ending in .png")
+    result = compare_images(actual, expected, tolerance(args), names=names)
     tol = result.tolerance
     width, height = result.size
     over = round(result.over_share * width * height)
@@ -92,18 +85,10 @@ def report_comparison(actual: np.ndarray, expected: np.ndarray, args: argparse.N
     if args.diff is not None:
         from shaderlab.render import save_png
 
-        try:
-            save_png(diff_heatmap(actual, expected), args.diff)
-        except ShaderlabError as exc:  # the write's own message (a file in the way, a full disk)
-            return _bad_input(exc)
+        save_png(diff_heatmap(actual, expected), args.diff)  # its own message: a file in the way, a full disk
         print(f"  diff:            {args.diff}")
     print(f"  result:          {'ok' if result.passed else 'FAIL'} (allowed: {tol.describe()})")
-    return 0 if result.passed else EXIT_DIFFERENT
-
-
-def _bad_input(exc: Exception) -> int:
-    print(f"shaderlab: error: {exc}", file=sys.stderr)
-    return EXIT_BAD_INPUT
+    return ExitStatus.OK if result.passed else ExitStatus.FAILED
 
 
 def _decibels(text: str) -> float:

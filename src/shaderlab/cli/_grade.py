@@ -4,7 +4,10 @@
 --references REF`` grades a class. Each submission runs in worker processes with a time limit per
 technique and a memory limit (:mod:`shaderlab.course._batch`). ``--shard K/N`` grades every Nth
 submission from the Kth; ``--merge part.json...`` joins the JSON of several runs into one report.
-Exit status: 0 when every technique of every submission passes, 1 otherwise, 2 on bad usage.
+Exit status (:class:`~shaderlab.cli._common.ExitStatus`): 0 when every technique of every submission
+passes; 1 otherwise, or when what is named cannot be graded (no reference pictures, unreadable parts
+to merge, a report that cannot be written); 2 on a wrong command line (nothing to grade, options that
+do not go together).
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from shaderlab._atomic import atomic_file
-from shaderlab.cli._common import add_common_flags, levels, positive_int
+from shaderlab.cli._common import ExitStatus, UsageError, add_common_flags, levels, positive_int
 from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
@@ -26,7 +29,6 @@ if TYPE_CHECKING:
 
 __all__ = ["register"]
 
-EXIT_USAGE = 2
 _OUTPUTS = {".html": "html", ".htm": "html", ".json": "json", ".csv": "csv"}
 
 
@@ -35,8 +37,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "grade", help="grade course submissions against reference pictures (self-check or a whole class)",
         description="Render each technique (phong, skybox, normal_mapping) of each submission from the reference "
                     "views, compare with the reference pictures and print PASS or FAIL per technique with the PSNR, "
-                    "the share of pixels off and a likely cause. Exit status 0 when all pass, 1 otherwise, 2 on "
-                    "bad usage.",
+                    "the share of pixels off and a likely cause. Exit status 0 when all pass, 1 otherwise (or when "
+                    "there is nothing to grade against), 2 on a wrong command line.",
     )
     parser.add_argument("submissions", nargs="*", type=Path, metavar="DIR",
                         help="submission folders (one: a self-check against DIR/references)")
@@ -65,51 +67,43 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     parser.set_defaults(run=cmd_grade)
 
 
-def _usage(message: str) -> int:
-    print(f"shaderlab grade: error: {message}", file=sys.stderr)
-    return EXIT_USAGE
-
-
 def cmd_grade(args: argparse.Namespace) -> int:
-    for out in args.output:
+    for out in args.output:  # as render's -o: a name shaderlab cannot write is the input being wrong (1)
         if out.suffix.lower() not in _OUTPUTS:
-            return _usage(f"-o {out}: give a name ending in .html, .json or .csv")
+            raise ShaderlabError(f"-o {out}: give a name ending in .html, .json or .csv")
         if os.path.isdir(out):
-            return _usage(f"-o {out} is a folder; give a file name ending in .html, .json or .csv")
+            raise ShaderlabError(f"-o {out} is a folder; give a file name ending in .html, .json or .csv")
     if args.merge:
         if args.submissions or args.references or args.diff or args.shard or args.off_levels is not None \
                 or args.max_off is not None:
-            return _usage("--merge joins reports: give only the JSON files and -o (no submissions, --references, "
+            raise UsageError("--merge joins reports: give only the JSON files and -o (no submissions, --references, "
                           "--diff, --shard, --off-levels or --max-off: the parts were graded already)")
         from shaderlab.course._results import read_results, read_rules
 
-        try:
-            subs = read_results(args.merge)
-        except ShaderlabError as exc:
-            return _usage(str(exc))
+        subs = read_results(args.merge)
         rules = read_rules(args.merge)
         if len(rules) > 1:
-            return _usage("the parts were graded by different rules (" + "; ".join(r.describe() for r in rules)
+            raise ShaderlabError("the parts were graded by different rules (" + "; ".join(r.describe() for r in rules)
                           + "): grade them alike, then merge")
         return _finish(subs, args, rules[0] if rules else None)
     if not args.submissions:
-        return _usage("give the submission folder(s) to grade, e.g. shaderlab grade . (or --merge PART.json...)")
+        raise UsageError("give the submission folder(s) to grade, e.g. shaderlab grade . (or --merge PART.json...)")
     references = args.references
     if references is None:
         if len(args.submissions) > 1:
-            return _usage("several submissions: give the teacher's reference pictures with --references REF")
+            raise UsageError("several submissions: give the teacher's reference pictures with --references REF")
         references = args.submissions[0] / "references"
     from shaderlab.course._grade import check_references
 
     if not references.is_dir():
         hint = ("run shaderlab init DIR --exercise to make a folder with references/" if args.references is None
                 else "give the references/ folder that shaderlab init --exercise wrote")
-        return _usage(f"no reference pictures: {references} is not a folder; {hint}")
+        raise ShaderlabError(f"no reference pictures: {references} is not a folder; {hint}")
     problem = check_references(references)
     if problem:
-        return _usage(problem)
+        raise ShaderlabError(problem)
     if args.diff is not None and os.path.exists(args.diff) and not os.path.isdir(args.diff):
-        return _usage(f"--diff {args.diff} is a file; give a folder for the heat maps")
+        raise ShaderlabError(f"--diff {args.diff} is a file; give a folder for the heat maps")
     subs_in = list(args.submissions)
     if args.shard:
         k, n = args.shard
@@ -128,6 +122,8 @@ def cmd_grade(args: argparse.Namespace) -> int:
 
         def progress(sub: SubmissionResult) -> None:  # a class takes a while: say how far it is
             count[0] += 1
+            if args.quiet:
+                return
             passed = sum(1 for r in sub.results if r.status == "pass")
             print(f"graded {count[0]}/{len(subs_in)}: {sub.path}: {passed} of {len(sub.results)} pass", file=sys.stderr)
 
@@ -152,7 +148,7 @@ def _finish(subs: list[SubmissionResult], args: argparse.Namespace, rule: PassRu
         sys.stdout.write(results_csv(subs))
     else:
         _print_text(subs, args)
-    return 0 if subs and all(s.passed for s in subs) else 1
+    return ExitStatus.OK if subs and all(s.passed for s in subs) else ExitStatus.FAILED
 
 
 def _print_text(subs: list[SubmissionResult], args: argparse.Namespace) -> None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from shaderlab.cli._common import add_common_flags, size
+from shaderlab.cli._common import ExitStatus, UsageError, add_common_flags, size
 
 __all__ = ["register"]
 
@@ -33,11 +33,10 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def cmd_init(args: argparse.Namespace) -> int:
-    from shaderlab.errors import ShaderlabError
     from shaderlab.starter import InitResult, init_folder
 
     if args.reference_size and not args.exercise:
-        raise ShaderlabError("--reference-size is the size of the exercise's reference pictures; add --exercise")
+        raise UsageError("--reference-size is the size of the exercise's reference pictures; add --exercise")
     result: InitResult
     if args.exercise:
         from shaderlab.course import write_exercise_files
@@ -65,4 +64,4 @@ def cmd_init(args: argparse.Namespace) -> int:
             print(f"then: shaderlab grade {result.folder}   (checks your shaders against the reference pictures)")
     else:
         print(f"nothing written: every starter file is already in {result.folder}")
-    return 0
+    return ExitStatus.OK

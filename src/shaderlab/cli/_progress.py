@@ -5,7 +5,7 @@ loading in :func:`load_progress`, whose callback the loaders call as ``progress(
 (``total`` 0 when the stage has no count, e.g. while trimesh parses a file). Nothing is drawn
 during the first second, so quick loads (most of them) print nothing; nothing is drawn at all when
 stderr is not a terminal (pipes, CI logs, tests). The bar is transient: it is gone when the load
-ends, leaving the terminal as it was.
+ends, leaving the terminal as it was. ``-q`` turns it off.
 """
 
 from __future__ import annotations
@@ -31,11 +31,12 @@ class LoadProgress:
     its own thread, so the elapsed time keeps moving.
     """
 
-    def __init__(self, label: str, *, stream: IO[str] | None = None, delay: float = DELAY_S) -> None:
+    def __init__(self, label: str, *, stream: IO[str] | None = None, delay: float = DELAY_S,
+                 quiet: bool = False) -> None:
         self.label = label
         self.stream = stream if stream is not None else sys.stderr
         self.delay = delay
-        self.enabled = bool(getattr(self.stream, "isatty", lambda: False)())
+        self.enabled = not quiet and bool(getattr(self.stream, "isatty", lambda: False)())
         self.stage, self.done, self.total = "starting", 0, 0
         self._shown_total = 0
         self._lock = threading.Lock()
@@ -105,9 +106,10 @@ class LoadProgress:
 
 
 @contextmanager
-def load_progress(label: str, *, stream: IO[str] | None = None, delay: float | None = None) -> Iterator[LoadProgress]:
-    """``with load_progress("render") as progress:`` pass ``progress`` to the loaders."""
-    progress = LoadProgress(label, stream=stream, delay=DELAY_S if delay is None else delay)
+def load_progress(label: str, *, stream: IO[str] | None = None, delay: float | None = None,
+                  quiet: bool = False) -> Iterator[LoadProgress]:
+    """``with load_progress("render") as progress:`` pass ``progress`` to the loaders (``quiet``: no bar)."""
+    progress = LoadProgress(label, stream=stream, delay=DELAY_S if delay is None else delay, quiet=quiet)
     progress.open()
     try:
         yield progress

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import math
 import statistics
 import sys
@@ -18,13 +19,15 @@ from typing import TypeVar
 
 from shaderlab.cli._common import (
     DEFAULT_OUT_DIR,
+    ExitStatus,
+    UsageError,
     add_common_flags,
     add_scene_arguments,
     check_png,
     load_scene_from_args,
     positive_int,
 )
-from shaderlab.cli._compare import EXIT_BAD_INPUT, add_tolerance_flags, report_comparison
+from shaderlab.cli._compare import add_tolerance_flags, report_comparison
 from shaderlab.cli._progress import load_progress
 from shaderlab.errors import ShaderlabError, cannot_write
 
@@ -35,6 +38,8 @@ DEFAULT_FRAMES = 60
 
 _T = TypeVar("_T")
 
+log = logging.getLogger(__name__)
+
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     render = sub.add_parser("render", help="render a scene to PNG with no display")
@@ -43,7 +48,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     render.add_argument("-o", "--output", type=Path, metavar="PNG",
                         help=f"output file (default: {DEFAULT_OUT_DIR}/<scene>.png); for a frame sequence a .gif, "
                              f"an .mp4 or a folder (default: {DEFAULT_OUT_DIR}/<scene>.gif)")
-    check = render.add_argument_group("comparing with a reference (exit 0 within tolerance, 1 not, 2 bad input)")
+    check = render.add_argument_group("comparing with a reference (exit 0 within tolerance, 1 not or cannot compare)")
     check.add_argument("--compare", type=Path, metavar="REF.png",
                        help="compare the render with this image (rendered at its size unless --size is given)")
     add_tolerance_flags(check)
@@ -91,22 +96,22 @@ def cmd_render(args: argparse.Namespace) -> int:
         try:
             reference = load_rgb(args.compare)
         except ShaderlabError as exc:
-            print(f"shaderlab: error: --compare: {exc}", file=sys.stderr)
-            return EXIT_BAD_INPUT
+            raise ShaderlabError(f"--compare: {exc}") from None
     elif args.max_diff is not None or args.min_psnr is not None or args.diff is not None:
-        raise ShaderlabError("--max-diff, --min-psnr and --diff go with --compare REF.png")
+        raise UsageError("--max-diff, --min-psnr and --diff go with --compare REF.png")
     if reference is not None and not args.size and max(reference.shape[:2]) > 16384:
-        print(f"shaderlab: error: --compare: {args.compare} is {reference.shape[1]}x{reference.shape[0]} pixels; "
-              "shaderlab renders at most 16384x16384: compare with a smaller reference", file=sys.stderr)
-        return EXIT_BAD_INPUT
+        raise ShaderlabError(f"--compare: {args.compare} is {reference.shape[1]}x{reference.shape[0]} pixels; "
+                             "shaderlab renders at most 16384x16384: compare with a smaller reference")
     warnings: list[str] = []
 
     def warn(message: str) -> None:
         warnings.append(message)
+        if args.quiet and not args.werror:  # with --werror a warning is an error: it is shown
+            return
         print(message if ": warning: " in message or message.startswith("warning: ") else f"warning: {message}",
               file=sys.stderr)
 
-    with load_progress("render") as progress:  # a bar only for a load over a second, on a terminal
+    with load_progress("render", quiet=args.quiet) as progress:  # a bar only for a load over a second, on a terminal
         scene = load_scene_from_args(args, progress)
         if reference is not None and not args.size:  # compare like with like: the reference's size
             scene.render.size = (reference.shape[1], reference.shape[0])
@@ -118,14 +123,15 @@ def cmd_render(args: argparse.Namespace) -> int:
         path = save_png(pixels, out)
     except (OSError, ValueError) as exc:
         raise cannot_write(out, exc) from None
+    log.info("wrote %s (%dx%d)", path, pixels.shape[1], pixels.shape[0])
     print(path)
-    status = 0
+    status = ExitStatus.OK
     if reference is not None:
-        status = report_comparison(pixels, reference, args, names=(str(path), str(args.compare)))
-    if warnings and args.werror and status == 0:
+        status = ExitStatus(report_comparison(pixels, reference, args, names=(str(path), str(args.compare))))
+    if warnings and args.werror and status == ExitStatus.OK:
         print(f"shaderlab: error: {len(warnings)} warning{'s' if len(warnings) != 1 else ''} and --werror",
               file=sys.stderr)
-        return 1
+        return ExitStatus.FAILED
     return status
 
 
@@ -133,23 +139,26 @@ def _render_sequence(args: argparse.Namespace) -> int:
     from shaderlab.render._turntable import frame_format, render_frames, write_frames
 
     if args.compare is not None:
-        raise ShaderlabError("--compare checks one picture; leave out --orbit, --time and --frames to use it")
+        raise UsageError("--compare checks one picture; leave out --orbit, --time and --frames to use it")
     if not (args.orbit or args.time):
-        raise ShaderlabError(f"--frames {args.frames}: say what changes between frames: add --orbit (the camera "
+        raise UsageError(f"--frames {args.frames}: say what changes between frames: add --orbit (the camera "
                              "turns around its target) or --time (the clock runs), or both")
     if args.output is not None:
         frame_format(args.output)  # a bad extension should not cost a render
-    with load_progress("render") as progress:
+    with load_progress("render", quiet=args.quiet) as progress:
         scene = load_scene_from_args(args, progress)
     out = args.output or DEFAULT_OUT_DIR / f"{scene.name}.gif"
     frame_format(out)
     count = args.frames or DEFAULT_FRAMES
     frames = render_frames(scene, count, orbit=args.orbit, time=args.time, fps=args.fps,
                            start=args.at)
-    written = write_frames(_with_progress(frames, count, f"rendering {scene.name}"), out, count=count, fps=args.fps)
+    if not args.quiet:
+        frames = _with_progress(frames, count, f"rendering {scene.name}")
+    written = write_frames(frames, out, count=count, fps=args.fps)
+    log.info("wrote %d frame%s to %s", len(written), "" if len(written) == 1 else "s", out)
     print(out if len(written) == 1 else f"{out}{'' if str(out).endswith('/') else '/'} ({len(written)} frames: "
           f"{written[0].name} .. {written[-1].name})")
-    return 0
+    return ExitStatus.OK
 
 
 def _with_progress(items: Iterable[_T], total: int, label: str) -> Iterator[_T]:
@@ -221,7 +230,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     target.release()
     renderer.release()
     ctx.release()
-    return 0
+    return ExitStatus.OK
 
 
 def cmd_list(args: argparse.Namespace) -> int:
@@ -233,6 +242,6 @@ def cmd_list(args: argparse.Namespace) -> int:
     print("assets:")
     for asset in list_builtin_assets():
         print(f"  {asset}")
-    return 0
+    return ExitStatus.OK
 
 

@@ -2,9 +2,10 @@
 image, and write one self-contained HTML page.
 
 Reference names: ``DIR/<scene name>.png`` per scene; with ``--programs``, ``DIR/<scene
-name>_<program>.png`` per built-in program (the names ``tests/references`` uses). Exit status: 0
-when every row passed, 1 when any failed or could not render, 3 when none failed but some
-references are missing, 2 on bad arguments.
+name>_<program>.png`` per built-in program (the names ``tests/references`` uses). Exit status
+(:class:`~shaderlab.cli._common.ExitStatus`): 0 when every row passed, 1 when any failed or could
+not render, 3 (UNCHECKED, this command's own) when none failed but some references are missing, so
+those rows were checked against nothing; 2 on a wrong command line.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from shaderlab.cli._common import add_common_flags, shader_dir, size
+from shaderlab.cli._common import ExitStatus, UsageError, add_common_flags, shader_dir, size
 from shaderlab.cli._compare import add_tolerance_flags, tolerance
 from shaderlab.errors import ShaderlabError, cannot_write, what_is
 
@@ -26,9 +27,7 @@ if TYPE_CHECKING:
     from shaderlab.report import ReportRow
     from shaderlab.scene import Scene
 
-__all__ = ["EXIT_MISSING", "register"]
-
-EXIT_MISSING = 3
+__all__ = ["register"]
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -36,7 +35,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "report", help="render scenes, compare them with reference images, write one HTML page",
         description="Render each scene (or, with --programs, each built-in program on a scene), compare it "
                     "with DIR/<name>.png and write a self-contained HTML page. Exit status 0 all passed, "
-                    "1 some failed or could not render, 3 some references missing, 2 bad arguments.",
+                    "1 some failed or could not render, 3 none failed but some references are missing, 2 a wrong "
+                    "command line.",
     )
     parser.add_argument("scenes", nargs="+", metavar="SCENE", help="scene .toml files or built-in scene names")
     parser.add_argument("--references", type=Path, required=True, metavar="DIR",
@@ -70,9 +70,9 @@ def cmd_report(args: argparse.Namespace) -> int:
         raise ShaderlabError(f"--references {args.references} is {what_is(args.references)}, not a folder; give the "
                              "folder of reference PNGs")
     if args.diff is not None:
-        raise ShaderlabError("--diff writes one heat map; the report shows a heat map in every row instead")
+        raise UsageError("--diff writes one heat map; the report shows a heat map in every row instead")
     if args.node and not args.programs:
-        raise ShaderlabError("--node picks the nodes --programs redraws; add --programs, or leave --node out")
+        raise UsageError("--node picks the nodes --programs redraws; add --programs, or leave --node out")
     tol = tolerance(args)
     ctx = create_headless_context()
     try:
@@ -103,12 +103,12 @@ def cmd_report(args: argparse.Namespace) -> int:
     print(out)
     print(f"{len(rows)} rows: {counts['pass']} passed, {counts['fail']} failed, {counts['missing']} missing, "
           f"{counts['error']} could not render")
-    if counts["missing"] and not args.write_missing and not os.path.isdir(args.references):
+    if counts["missing"] and not args.write_missing and not os.path.isdir(args.references) and not args.quiet:
         print(f"note: the references folder {args.references} does not exist yet; add --write-missing to "
               "save these renders there as the references (look at them first)", file=sys.stderr)
     if counts["fail"] or counts["error"]:
-        return 1
-    return EXIT_MISSING if counts["missing"] else 0
+        return ExitStatus.FAILED
+    return ExitStatus.UNCHECKED if counts["missing"] else ExitStatus.OK
 
 
 def _scene_rows(ctx: moderngl.Context, source: str, args: argparse.Namespace, tol: Tolerance) -> list[ReportRow]:

@@ -19,7 +19,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
-    with load_progress("view") as progress:  # a bar only for a load over a second, on a terminal
+    with load_progress("view", quiet=args.quiet) as progress:  # a bar only for a load over a second, on a terminal
         scene = load_scene_from_args(args, progress)
     try:
         from shaderlab.app import Viewer
@@ -27,8 +27,7 @@ def cmd_view(args: argparse.Namespace) -> int:
         if (exc.name or "").split(".")[0] not in _VIEW_EXTRA:
             raise  # a bug in shaderlab, not a missing extra
         raise ShaderlabError(
-            f"the viewer needs the 'view' extra, and {exc.name} is missing: pip install 'shaderlab[view]' "
-            "(or make run, which installs it)"
+            f"the viewer needs the 'view' extra, and {exc.name} is missing: pip install 'shaderlab[view]'"
         ) from None
     return Viewer(scene, load_scene=lambda: load_scene_from_args(args)).run()
 

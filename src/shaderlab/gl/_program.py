@@ -169,7 +169,8 @@ class Program(Releasable):
         self._introspect(vs)
         self.warnings = warnings
         self._warning_sources = (vs, fs)
-        log.debug("compiled program '%s' (generation %d, %d warnings)", self.name, self.generation, len(self.warnings))
+        # info, not debug: "what shaderlab does" for `shaderlab render -v`, and each reload in the viewer's log.
+        log.info("compiled program '%s' (generation %d, %d warnings)", self.name, self.generation, len(self.warnings))
 
     def reload(self, *, only_if_changed: bool = False) -> ShaderError | None:
         """Recompile for the live loop: returns the error instead of raising (None on success or
