@@ -248,9 +248,9 @@ def _folder_jobs(folder: Path, run: _Run) -> list[_Job]:
         raise ShaderlabError(f"{folder}: cannot list the folder ({exc.strerror}); check its permissions") from None
     groups = _pairs(entries)
     if not groups:
-        raise ShaderlabError(f"{folder}: no vertex or fragment shaders in this folder (.vert/.frag, .vs/.fs, .vsh/.fsh, "
-                     ".vertexshader/.fragmentshader, NAME_vs.glsl/NAME_fs.glsl, or .glsl with a main); name a folder "
-                     "of shaders, a shader file or a scene")
+        raise ShaderlabError(f"{folder}: no vertex or fragment shaders in this folder (.vert/.frag, .vs/.fs, "
+                             ".vsh/.fsh, .vertexshader/.fragmentshader, NAME_vs.glsl/NAME_fs.glsl, or .glsl with a "
+                             "main); name a folder of shaders, a shader file or a scene")
     return [_files_job(files, run, str(folder / _stem(next(iter(files.values()))))) for files in groups.values()]
 
 
@@ -262,11 +262,11 @@ def _file_job(path: Path, run: _Run) -> _Job:
             return job
     if stage not in _SHADER_STAGES:
         if stage is None and path.suffix.lower() == ".glsl":
-            raise ShaderlabError(f"{path}: an include file has no stage of its own (it has no main); check the shaders that "
-                         "#include it")
+            raise ShaderlabError(f"{path}: an include file has no stage of its own (it has no main); check the "
+                                 "shaders that #include it")
         what = f"a {stage} shader" if stage else "not a shader file (.vert or .frag)"
-        raise ShaderlabError(f"{path}: {what}; check compiles vertex + fragment programs: name a .vert or .frag file, a "
-                     "folder or a scene")
+        raise ShaderlabError(f"{path}: {what}; check compiles vertex + fragment programs: name a .vert or .frag "
+                             "file, a folder or a scene")
     files = {stage: path}
     try:
         siblings = sorted(p for p in path.parent.iterdir() if p.is_file() and p != path)
@@ -332,13 +332,14 @@ def _jobs(run: _Run) -> list[_Job]:
             except ShaderlabError as exc:  # a broken scene file is an error found, not bad usage
                 run.add([_error_diagnostic(exc, [scene_path])], None)
         elif os.path.exists(path):
-            raise ShaderlabError(f"{target}: is {what_is(path)}; name a scene .toml file, a folder of shaders or a shader file")
+            raise ShaderlabError(f"{target}: is {what_is(path)}; name a scene .toml file, a folder of shaders or a "
+                                 "shader file")
         else:
             scenes = builtin_scenes()
             close = difflib.get_close_matches(target, scenes, n=1, cutoff=0.6)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise ShaderlabError(f"{target}: no such file or folder, and no built-in scene of that name{hint}; "
-                         f"built-in scenes: {', '.join(scenes)}")
+                                 f"built-in scenes: {', '.join(scenes)}")
     return jobs
 
 
