@@ -77,14 +77,14 @@ def cmd_grade(args: argparse.Namespace) -> int:
         if args.submissions or args.references or args.diff or args.shard or args.off_levels is not None \
                 or args.max_off is not None:
             raise UsageError("--merge joins reports: give only the JSON files and -o (no submissions, --references, "
-                          "--diff, --shard, --off-levels or --max-off: the parts were graded already)")
+                             "--diff, --shard, --off-levels or --max-off: the parts were graded already)")
         from shaderlab.course._results import read_results, read_rules
 
         subs = read_results(args.merge)
         rules = read_rules(args.merge)
         if len(rules) > 1:
-            raise ShaderlabError("the parts were graded by different rules (" + "; ".join(r.describe() for r in rules)
-                          + "): grade them alike, then merge")
+            raise ShaderlabError("the parts were graded by different rules ("
+                                 + "; ".join(r.describe() for r in rules) + "): grade them alike, then merge")
         return _finish(subs, args, rules[0] if rules else None)
     if not args.submissions:
         raise UsageError("give the submission folder(s) to grade, e.g. shaderlab grade . (or --merge PART.json...)")
