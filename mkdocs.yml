@@ -19,6 +19,7 @@ validation:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - The command line: cli.md
   - Scene files: scenes.md
   - Rendering: rendering.md
   - Conventions: conventions.md
