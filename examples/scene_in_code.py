@@ -49,7 +49,9 @@ def build(shader_dir: Path) -> Scene:
 
 def main(out_dir: Path) -> Path:
     try:
-        ShapeSpec.sphere(radus=1.0)  # a typo is the same error a scene file gets
+        # A bad value is the error a scene file gets (a misspelt parameter is a TypeError, which
+        # mypy finds before the script runs).
+        ShapeSpec.sphere(radius=-1.0)
     except SceneError as exc:
         print(f"as expected: {exc}")
     scene = build(out_dir / "shaders")

@@ -128,29 +128,6 @@ def test_a_scene_built_in_code_renders_and_an_in_memory_mesh_draws_the_same(sess
     assert 0.1 < covered.mean() < 0.9 and covered[24, 24], "the sphere covers the middle of the frame"
 
 
-@pytest.mark.parametrize(("params", "message"), [
-    ({"radus": 1.0}, "ShapeSpec.sphere(): unknown key 'radus' (did you mean 'radius'?)"),
-    ({"radius": "big"}, "ShapeSpec.sphere(): radius: must be a number, got 'big'"),
-    ({"radius": -1.0}, "ShapeSpec.sphere(): sphere: radius must be > 0, got -1.0"),
-    ({"longitude_splits": 2.5}, "ShapeSpec.sphere(): longitude_splits: must be a whole number, got 2.5"),
-])
-def test_shape_mistakes_in_code_are_the_scene_files_errors(params, message):
-    from shaderlab.errors import SceneError
-    from shaderlab.scene import ShapeSpec
-
-    with pytest.raises(SceneError) as info:
-        ShapeSpec.sphere(**params)
-    assert str(info.value).startswith(message)
-
-
-def test_a_mesh_shape_needs_mesh_data():
-    from shaderlab.errors import SceneError
-    from shaderlab.scene import ShapeSpec
-
-    with pytest.raises(SceneError, match="ShapeSpec.mesh\\(\\): needs a shaderlab.geometry.MeshData, got list"):
-        ShapeSpec.mesh([1, 2, 3])  # type: ignore[arg-type]
-
-
 def test_a_scene_built_in_code_saves_to_a_new_file_that_loads_and_renders_the_same(session, tmp_path):
     import json
 

@@ -20,15 +20,13 @@ from shaderlab.scene._builtins import glsl_dir
 from shaderlab.scene._model import ShapeSpec, TextureSpec
 from shaderlab.scene._paths import scene_path
 from shaderlab.scene._text import _did_you_mean, _Locator, _show
+from shaderlab.scene._values import FLOAT32_MAX, number_problem
 from shaderlab.shaders._include import is_inside
 
 __all__ = ["Progress", "_Checks"]
 
 #: ``progress(stage, done, total)``: told how a load goes (``total`` 0 when a stage has no count).
 Progress = Callable[[str, int, int], None]
-
-# Vertex data, uniforms and matrices are 32-bit floats: a larger value would become infinity.
-_FLOAT32_MAX = 3.4028234663852886e38
 
 
 class _Checks:
@@ -43,7 +41,6 @@ class _Checks:
         # Confined, only the scene's own folder is searched: no shader folders, no built-in fall-back.
         self.shader_dirs = [Path(d) for d in shader_dirs] if self.root is None else []
         self.loc = _Locator(text.splitlines())
-        self.checked_shapes: set[ShapeSpec] = set()
         # Model files read while parsing, and the textures they bring (added to the scene's).
         self.models: dict[ShapeSpec, ModelData] = {}
         self.model_textures: dict[str, TextureSpec] = {}
@@ -73,13 +70,9 @@ class _Checks:
         return value
 
     def number(self, value: Any, where: str, line: int | None, *, positive: bool = False) -> float:
-        # An int is never NaN; math.isfinite would overflow on a 400-digit one (the range check takes it).
-        if isinstance(value, bool) or not isinstance(value, int | float) or (isinstance(value, float) and not math.isfinite(value)):
-            raise self.fail(line, where, f"must be a number, got {_show(value)}")
-        if abs(value) > _FLOAT32_MAX:
-            raise self.fail(line, where, f"must be between -3.4e38 and 3.4e38 (a 32-bit float), got {_show(value)}")
-        if positive and value <= 0:
-            raise self.fail(line, where, f"must be > 0, got {value}")
+        problem = number_problem(value, positive=positive)
+        if problem is not None:
+            raise self.fail(line, where, problem)
         return float(value)
 
     def vec3(self, value: Any, where: str, line: int | None) -> tuple[float, float, float]:
@@ -87,7 +80,7 @@ class _Checks:
             isinstance(v, int | float) and not isinstance(v, bool) and (isinstance(v, int) or math.isfinite(v)) for v in value
         ):
             raise self.fail(line, where, f"must be a list of 3 numbers like [0.0, 1.0, 0.0], got {_show(value)}")
-        if any(abs(v) > _FLOAT32_MAX for v in value):
+        if any(abs(v) > FLOAT32_MAX for v in value):
             raise self.fail(line, where, f"numbers must be between -3.4e38 and 3.4e38 (32-bit floats), got {_show(value)}")
         x, y, z = (float(v) for v in value)
         return (x, y, z)

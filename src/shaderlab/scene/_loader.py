@@ -23,8 +23,8 @@ from shaderlab.errors import SceneError
 from shaderlab.scene._builtins import builtin_scene_path, builtin_scenes
 from shaderlab.scene._checks import Progress
 from shaderlab.scene._model import Scene
-from shaderlab.scene._nodes import SHAPES
 from shaderlab.scene._sections import _Parser
+from shaderlab.scene._shapes import SHAPES
 from shaderlab.scene._text import _did_you_mean
 
 __all__ = ["SHAPES", "load_scene", "parse_scene", "resolve_scene_source"]

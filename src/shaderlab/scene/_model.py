@@ -10,13 +10,27 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 
 from shaderlab.assets import ImageData
+from shaderlab.errors import SceneError
 from shaderlab.geometry import MeshData
 from shaderlab.math import look_at, perspective
+from shaderlab.scene._shapes import (
+    MESH,
+    MODEL,
+    MeshRef,
+    ShapeProblem,
+    check_builds,
+    mesh_data,
+    model_file,
+    shape_params,
+)
+
+if TYPE_CHECKING:
+    import trimesh
 
 __all__ = [
     "Camera",
@@ -121,6 +135,13 @@ class ShapeSpec:
     """Which mesh a node draws: a built-in shape ``type`` and its keyword parameters.
 
     ``type = "model"`` is a model file: its one parameter ``file`` is the absolute path (a str).
+    ``type = "mesh"`` (code only) holds an in-memory mesh as ``data``.
+
+    The constructors check their values as a scene file's shapes are checked (see
+    :mod:`shaderlab.scene._shapes`) and raise SceneError with the parameter, the value and what
+    would do, e.g. ``ShapeSpec.sphere(): radius: must be a number, got 'big'``. Parameters left at
+    the builder's default are not stored: ``ShapeSpec.sphere()`` equals a file's
+    ``shape = { type = "sphere" }``.
     """
 
     type: str
@@ -129,51 +150,66 @@ class ShapeSpec:
     def kwargs(self) -> dict[str, Any]:
         return dict(self.params)
 
-    # Constructors for scenes built in code, checked as a scene file's shapes are (SceneError with
-    # the parameter, the value and the valid names; see :mod:`shaderlab.scene._build`).
+    @classmethod
+    def sphere(cls, radius: float = 1.0, longitude_splits: int = 31, latitude_splits: int = 15) -> ShapeSpec:
+        """A UV sphere (see :func:`shaderlab.geometry.sphere`)."""
+        return cls._built("sphere", {"radius": radius, "longitude_splits": longitude_splits,
+                                     "latitude_splits": latitude_splits})
 
     @classmethod
-    def sphere(cls, **params: Any) -> ShapeSpec:
-        """``radius``, ``longitude_splits``, ``latitude_splits`` (see :func:`shaderlab.geometry.sphere`)."""
-        return cls._checked("sphere", params)
+    def torus(cls, major_radius: float = 1.0, minor_radius: float = 0.25, major_splits: int = 63,
+              minor_splits: int = 31) -> ShapeSpec:
+        """A ring torus around the y axis (see :func:`shaderlab.geometry.torus`)."""
+        return cls._built("torus", {"major_radius": major_radius, "minor_radius": minor_radius,
+                                    "major_splits": major_splits, "minor_splits": minor_splits})
 
     @classmethod
-    def torus(cls, **params: Any) -> ShapeSpec:
-        """``major_radius``, ``minor_radius``, ``major_splits``, ``minor_splits``."""
-        return cls._checked("torus", params)
+    def quad(cls, width: float = 1.0, height: float = 1.0, width_splits: int = 0, height_splits: int = 0) -> ShapeSpec:
+        """A rectangle in the xy plane facing +z (see :func:`shaderlab.geometry.quad`)."""
+        return cls._built("quad", {"width": width, "height": height, "width_splits": width_splits,
+                                   "height_splits": height_splits})
 
     @classmethod
-    def quad(cls, **params: Any) -> ShapeSpec:
-        """``width``, ``height`` and splits (see :func:`shaderlab.geometry.quad`)."""
-        return cls._checked("quad", params)
-
-    @classmethod
-    def circle_ring(cls, **params: Any) -> ShapeSpec:
-        return cls._checked("circle_ring", params)
+    def circle_ring(cls, radius: float = 1.0, spread_length: float = 0.5, circle_splits: int = 63,
+                    spread_splits: int = 3) -> ShapeSpec:
+        """A flat ring in the xz plane (see :func:`shaderlab.geometry.circle_ring`)."""
+        return cls._built("circle_ring", {"radius": radius, "spread_length": spread_length,
+                                          "circle_splits": circle_splits, "spread_splits": spread_splits})
 
     @classmethod
     def fullscreen_triangle(cls) -> ShapeSpec:
-        return cls._checked("fullscreen_triangle", {})
+        """One triangle that covers the screen (see :func:`shaderlab.geometry.fullscreen_triangle`)."""
+        return cls._built("fullscreen_triangle", {})
 
     @classmethod
     def model(cls, file: str | os.PathLike[str]) -> ShapeSpec:
-        """A model file (OBJ, glTF/GLB, PLY, STL), read now so its errors show here."""
-        return cls._checked("model", {"file": file})
+        """A model file (OBJ, glTF/GLB, PLY, STL; relative to the working folder, or ``builtin:``),
+        read now so its errors show here."""
+        try:
+            path = model_file(file)
+        except ShapeProblem as exc:
+            raise SceneError(f"ShapeSpec.model(): {exc.text}") from None
+        return cls(MODEL, (("file", path),))
 
     @classmethod
-    def mesh(cls, data: MeshData) -> ShapeSpec:
-        """An in-memory mesh, drawn as it is."""
-        from shaderlab.scene._build import mesh_shape
-
-        shape: ShapeSpec = mesh_shape(data)
-        return shape
+    def mesh(cls, data: MeshData | trimesh.Trimesh | trimesh.Scene) -> ShapeSpec:
+        """An in-memory mesh, drawn as it is: a :class:`~shaderlab.geometry.MeshData`, or a
+        trimesh.Trimesh or trimesh.Scene made one now as :func:`~shaderlab.assets.load_model` makes a
+        file's parts one (each part's transform applied; its material is not used)."""
+        try:
+            mesh = mesh_data(data)
+        except ShapeProblem as exc:
+            raise SceneError(f"ShapeSpec.mesh(): {exc.text}") from None
+        return cls(MESH, (("data", MeshRef(mesh)),))
 
     @classmethod
-    def _checked(cls, kind: str, params: dict[str, Any]) -> ShapeSpec:
-        from shaderlab.scene._build import shape_spec
-
-        shape: ShapeSpec = shape_spec(kind, params)
-        return shape
+    def _built(cls, kind: str, values: dict[str, Any]) -> ShapeSpec:
+        try:
+            params = shape_params(kind, values, drop_defaults=True)
+            check_builds(kind, params)
+        except ShapeProblem as exc:
+            raise SceneError(f"ShapeSpec.{kind}(): {exc.text}") from None
+        return cls(kind, params)
 
 
 @dataclass(frozen=True)

@@ -1,34 +1,24 @@
 """The scene parser's nodes: shapes (built-in or a model file), materials, uniforms, children.
 
-``_build`` runs the same checks on shapes and nodes made in code (``ShapeSpec.sphere()``,
-``check_scene``), so they live apart from the file's other sections.
+A built-in shape's parameters are checked by the shape table (``_shapes``), which ``ShapeSpec``'s
+constructors share; this parser adds the file and line. ``_build.check_scene`` runs these node
+checks on scenes made in code, so they live apart from the file's other sections.
 """
 
 from __future__ import annotations
 
-import functools
-import inspect
-from collections.abc import Callable, Mapping
 from dataclasses import replace
 from typing import Any
 
-from shaderlab import geometry
 from shaderlab.assets import ModelData, load_model, model_files
-from shaderlab.errors import AssetError, GeometryError
+from shaderlab.errors import AssetError
 from shaderlab.scene._checks import _Checks
 from shaderlab.scene._model import Material, Node, ShapeSpec, TextureSpec
+from shaderlab.scene._shapes import MODEL, SHAPES, ShapeProblem, check_builds, shape_parameters, shape_params
 from shaderlab.scene._text import _show, uniform_entries
 from shaderlab.shaders._include import is_inside
 
-__all__ = ["SHAPES", "_NodeParser"]
-
-SHAPES: dict[str, Callable[..., geometry.MeshData]] = {
-    "sphere": geometry.sphere,
-    "torus": geometry.torus,
-    "quad": geometry.quad,
-    "circle_ring": geometry.circle_ring,
-    "fullscreen_triangle": geometry.fullscreen_triangle,
-}
+__all__ = ["_NodeParser"]
 
 _NODE_KEYS = (
     "name", "shape", "program", "textures", "material", "uniforms",
@@ -36,8 +26,6 @@ _NODE_KEYS = (
     "visible", "children",
 )
 _MATERIAL_KEYS = ("ambient", "diffuse", "specular", "emissive", "shininess")
-# shape = { type = "model", file = "x.obj" }: a model file instead of a built-in shape.
-_MODEL = "model"
 _CULL_MODES = ("none", "back", "front")
 _BLEND_MODES = ("none", "alpha", "additive")
 # The most instances one node draws: past this a typo (a million) would stall the frame.
@@ -130,44 +118,29 @@ class _NodeParser(_Checks):
         spec = self.table(value, where, line)
         kind = spec.get("type")
         if "type" not in spec:
-            raise self.fail(line, where, f"needs a type, one of {', '.join([*SHAPES, _MODEL])}, "
+            raise self.fail(line, where, f"needs a type, one of {', '.join([*SHAPES, MODEL])}, "
                                          "e.g. shape = { type = \"sphere\", radius = 1.0 }")
         if not isinstance(kind, str):
-            raise self.fail(line, where, f"type must be a string, one of {', '.join([*SHAPES, _MODEL])}; got "
+            raise self.fail(line, where, f"type must be a string, one of {', '.join([*SHAPES, MODEL])}; got "
                                          f"{_show(kind)} (write type = \"sphere\", not a list or table)")
-        if kind == _MODEL:
+        if kind == MODEL:
             return self.model_shape(spec, where, line)
         if kind not in SHAPES:
-            raise self.fail(line, f"{where} type", f"must be one of {', '.join([*SHAPES, _MODEL])}, got {_show(kind)}")
-        params = _shape_parameters(kind)
-        valid = ["type", *params]
-        self.check_keys(spec, valid, f"{where} ({kind})", line)
-        out: list[tuple[str, Any]] = []
-        for key, val in spec.items():
-            if key == "type":
-                continue
-            default = params[key].default
-            if isinstance(default, int) and not isinstance(default, bool):
-                if isinstance(val, bool) or not isinstance(val, int):
-                    raise self.fail(line, f"{where} {key}", f"must be a whole number, got {_show(val)}")
-            else:
-                val = self.number(val, f"{where} {key}", line)
-            out.append((key, val))
-        shape = ShapeSpec(kind, tuple(out))
-        if shape not in self.checked_shapes:
+            raise self.fail(line, f"{where} type", f"must be one of {', '.join([*SHAPES, MODEL])}, got {_show(kind)}")
+        self.check_keys(spec, ["type", *shape_parameters(kind)], f"{where} ({kind})", line)
+        try:
+            params = shape_params(kind, {key: val for key, val in spec.items() if key != "type"})
             # Building the mesh is the one complete check of its parameters (ranges, and how they
-            # combine, like minor_radius < major_radius); done once per distinct shape, so the error
-            # can point at this line instead of surfacing at render time.
-            try:
-                SHAPES[kind](**shape.kwargs())
-            except GeometryError as exc:
-                raise self.fail(line, where, f"{exc}") from None
-            self.checked_shapes.add(shape)
-        return shape
+            # combine, like minor_radius < major_radius): its error points at this line instead of
+            # surfacing at render time.
+            check_builds(kind, params)
+        except ShapeProblem as exc:
+            raise self.fail(line, f"{where} {exc.key}" if exc.key else where, exc.problem) from None
+        return ShapeSpec(kind, params)
 
     def model_shape(self, spec: dict[str, Any], where: str, line: int | None) -> ShapeSpec:
         """``{ type = "model", file = "x.obj" }``: the file is read now, so its errors name this line."""
-        self.check_keys(spec, ("type", "file"), f"{where} ({_MODEL})", line)
+        self.check_keys(spec, ("type", "file"), f"{where} ({MODEL})", line)
         if "file" not in spec:
             raise self.fail(line, where, 'a model needs a file, e.g. shape = { type = "model", file = "models/bunny.obj" }')
         path = self.file(spec["file"], f"{where} file", line)
@@ -177,7 +150,7 @@ class _NodeParser(_Checks):
                     raise self.fail(line, f"{where} file", f"the model '{spec['file']}' names {other.resolve()}, outside "
                                                            f"the folder {self.root}; a submission may read only its own "
                                                            "files: copy it into the folder")
-        shape = ShapeSpec(_MODEL, (("file", str(path)),))
+        shape = ShapeSpec(MODEL, (("file", str(path)),))
         if shape not in self.models:
             try:
                 if self.progress is not None:
@@ -213,12 +186,6 @@ class _NodeParser(_Checks):
         if "shininess" in raw:
             m.shininess = self.number(raw["shininess"], f"{where} shininess", line, positive=True)
         return m
-
-
-@functools.cache
-def _shape_parameters(kind: str) -> Mapping[str, inspect.Parameter]:
-    """A shape builder's parameters, read once (``inspect.signature`` costs more than the node)."""
-    return inspect.signature(SHAPES[kind]).parameters
 
 
 def _model_material(model: ModelData) -> Material:

@@ -37,7 +37,7 @@ def _table(properties: dict[str, Any], required: list[str] | None = None, **extr
 
 
 def _shape_schemas() -> list[dict[str, Any]]:
-    from shaderlab.scene._nodes import _MODEL, SHAPES
+    from shaderlab.scene._shapes import MODEL, SHAPES
 
     shapes = []
     for kind, build in SHAPES.items():
@@ -46,7 +46,7 @@ def _shape_schemas() -> list[dict[str, Any]]:
             whole = isinstance(param.default, int) and not isinstance(param.default, bool)
             props[name] = {"type": "integer"} if whole else _NUMBER
         shapes.append(_table(props, ["type"]))
-    shapes.append(_table({"type": {"const": _MODEL}, "file": _PATH}, ["type", "file"]))
+    shapes.append(_table({"type": {"const": MODEL}, "file": _PATH}, ["type", "file"]))
     return shapes
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import bisect
-import datetime
 import difflib
 import math
 import re
@@ -13,6 +12,7 @@ from typing import Any
 
 from shaderlab.errors import SceneError
 from shaderlab.scene._model import UniformValue
+from shaderlab.scene._values import show as _show
 
 __all__ = ["_Locator", "_did_you_mean", "_show", "_toml_key", "_uniform_value", "_vec", "parse_uniform_value", "uniform_entries"]
 
@@ -230,21 +230,3 @@ def _vec(values: Sequence[float]) -> str:
 def _toml_key(name: str) -> str:
     """``name`` as a TOML key: bare where it may be (``my_phong``), else quoted (``"my phong"``)."""
     return name if re.fullmatch(r"[A-Za-z0-9_-]+", name) else '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-
-def _show(value: Any) -> str:
-    if isinstance(value, str):
-        return repr(value)
-    if isinstance(value, datetime.datetime | datetime.date | datetime.time):  # as TOML writes it, not datetime.date(...)
-        kind = ("a date-time" if isinstance(value, datetime.datetime)
-                else "a date" if isinstance(value, datetime.date) else "a time")
-        return f"{kind} {value.isoformat()}"
-    if isinstance(value, dict):
-        return "a table"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, list):  # as TOML writes it: [true, 'a'], not Python's [True, 'a']
-        return "[" + ", ".join(_show(v) for v in value) + "]"
-    return repr(value)
-
-

@@ -1,0 +1,172 @@
+"""What a node draws: the table of built-in shapes, each one's parameters, and their checks.
+
+One owner for what ``shape = { type = "sphere", radius = 1.5 }`` in a scene file and
+``ShapeSpec.sphere(radius=1.5)`` in code may hold. A check raises :class:`ShapeProblem`: what is
+wrong and what would do, with no place in it. Each caller says where: the scene-file parser as
+``scene.toml:12: node 'ball' shape radius: must be a number, got 'big'``, the code API as
+``ShapeSpec.sphere(): radius: must be a number, got 'big'``.
+
+A parameter's kind comes from its builder's default: an int default takes whole numbers only, a
+float default any finite 32-bit number. Ranges, and how parameters combine (a torus's
+``minor_radius < major_radius``, the most vertices a shape may have), are the builder's own checks:
+building the mesh is the one complete check, and its verdict is kept per distinct shape, so a scene
+of a hundred equal spheres builds one.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import os
+import sys
+from collections.abc import Callable, Mapping
+from numbers import Integral, Real
+from typing import Any
+
+from shaderlab import geometry
+from shaderlab.assets import load_model
+from shaderlab.errors import AssetError, GeometryError
+from shaderlab.geometry import MeshData
+from shaderlab.scene._values import number_problem, show
+
+__all__ = [
+    "MESH",
+    "MODEL",
+    "SHAPES",
+    "MeshRef",
+    "ShapeProblem",
+    "check_builds",
+    "mesh_data",
+    "model_file",
+    "shape_parameters",
+    "shape_params",
+]
+
+#: The built-in shapes by their scene-file ``type``, each with the builder that makes its mesh.
+SHAPES: dict[str, Callable[..., MeshData]] = {
+    "sphere": geometry.sphere,
+    "torus": geometry.torus,
+    "quad": geometry.quad,
+    "circle_ring": geometry.circle_ring,
+    "fullscreen_triangle": geometry.fullscreen_triangle,
+}
+#: ``shape = { type = "model", file = "x.obj" }``: a model file instead of a built-in shape.
+MODEL = "model"
+#: The type of a shape holding an in-memory mesh (code only: no scene file can hold one).
+MESH = "mesh"
+
+
+class ShapeProblem(Exception):
+    """A shape's parameter (``key``), or the shape as a whole (``key`` None), is wrong: ``problem``
+    says how and what would do. It names no place: the caller adds its own."""
+
+    def __init__(self, problem: str, key: str | None = None) -> None:
+        super().__init__(problem)
+        self.problem = problem
+        self.key = key
+
+    @property
+    def text(self) -> str:
+        """``key: problem``, or the problem alone."""
+        return f"{self.key}: {self.problem}" if self.key else self.problem
+
+
+@functools.cache
+def shape_parameters(kind: str) -> Mapping[str, inspect.Parameter]:
+    """Built-in shape ``kind``'s parameters, from its builder (read once: ``inspect.signature``
+    costs more than checking a node)."""
+    return inspect.signature(SHAPES[kind]).parameters
+
+
+def shape_params(kind: str, values: Mapping[str, Any], *, drop_defaults: bool = False) -> tuple[tuple[str, Any], ...]:
+    """``values`` of built-in shape ``kind``, each checked and made an int or a float, in their order.
+
+    ``drop_defaults`` leaves out those equal to the builder's default, so the shape equals the one a
+    scene file writes without them. Raises :class:`ShapeProblem` naming the first bad one.
+    """
+    params = shape_parameters(kind)
+    out: list[tuple[str, Any]] = []
+    for key, value in values.items():
+        if key not in params:
+            raise ShapeProblem(f"{kind} has no parameter '{key}'; its parameters: {', '.join(params) or 'none'}", key)
+        default = params[key].default
+        checked = _whole(key, value) if isinstance(default, int) and not isinstance(default, bool) else _number(key, value)
+        if not (drop_defaults and checked == default):
+            out.append((key, checked))
+    return tuple(out)
+
+
+def check_builds(kind: str, params: tuple[tuple[str, Any], ...]) -> None:
+    """Raise :class:`ShapeProblem` if built-in shape ``kind`` cannot be built with ``params``."""
+    problem = _build_problem(kind, params)
+    if problem is not None:
+        raise ShapeProblem(problem)
+
+
+@functools.lru_cache(maxsize=256)
+def _build_problem(kind: str, params: tuple[tuple[str, Any], ...]) -> str | None:
+    # The verdict only, never the mesh: the renderer builds (and keeps) the meshes it draws.
+    try:
+        SHAPES[kind](**dict(params))
+    except GeometryError as exc:
+        return str(exc)
+    return None
+
+
+def _whole(key: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        raise ShapeProblem(f"must be a whole number, got {show(value)}", key)
+    return int(value)
+
+
+def _number(key: str, value: Any) -> float:
+    # numpy's float32 and int64 are numbers too (a script's values), checked as the Python float.
+    plain = float(value) if isinstance(value, Real) and not isinstance(value, bool | int | float) else value
+    problem = number_problem(plain)
+    if problem is not None:
+        raise ShapeProblem(problem, key)
+    return float(plain)
+
+
+def model_file(file: object) -> str:
+    """The absolute path of model ``file`` (a path, or a ``builtin:`` reference), read now so its
+    errors show where the shape is made; a path is relative to the working folder."""
+    name = os.fspath(file) if isinstance(file, os.PathLike) else file
+    if not isinstance(name, str) or not name:
+        raise ShapeProblem(f"must be a path string, got {show(name)}", "file")
+    try:
+        model = load_model(name)
+    except AssetError as exc:
+        raise ShapeProblem(str(exc)) from None
+    return str(model.path.resolve())
+
+
+class MeshRef:
+    """An in-memory mesh in a ShapeSpec: equal and hashed by identity (meshes are arrays), so the
+    renderer uploads each mesh object once."""
+
+    __slots__ = ("mesh",)
+
+    def __init__(self, mesh: MeshData) -> None:
+        self.mesh = mesh
+
+    def __repr__(self) -> str:
+        return f"<mesh of {self.mesh.vertex_count} vertices, {self.mesh.triangle_count} triangles>"
+
+
+def mesh_data(data: object) -> MeshData:
+    """``data`` as a MeshData: itself, or a trimesh.Trimesh or trimesh.Scene flattened as
+    :func:`shaderlab.assets.load_model` flattens a model file's parts."""
+    if isinstance(data, MeshData):
+        return data
+    trimesh = sys.modules.get("trimesh")  # a trimesh object means trimesh is imported: never import it here
+    if trimesh is not None and isinstance(data, trimesh.Trimesh | trimesh.Scene):
+        from shaderlab.assets import mesh_from_trimesh
+
+        try:
+            return mesh_from_trimesh(data)
+        except AssetError as exc:
+            raise ShapeProblem(str(exc)) from None
+    raise ShapeProblem(f"needs a shaderlab.geometry.MeshData, a trimesh.Trimesh or a trimesh.Scene, got "
+                       f"{type(data).__name__}; make one with shaderlab.geometry (sphere(), MeshData(positions=..., "
+                       "...)) or load_model()")
