@@ -10,7 +10,8 @@
 - :func:`load_model` reads an OBJ, glTF/GLB, PLY or STL file (through trimesh) into
   :class:`ModelData`: one :class:`shaderlab.geometry.MeshData` (tangents generated when first read), and the
   :class:`ModelMaterial` and :class:`ModelTexture` list the file names, keyed by sampler;
-  :func:`model_files` lists the other files a model file names (``.mtl``, glTF buffers and images).
+  :func:`model_files` lists the other files a model file names (``.mtl``, glTF buffers and images);
+  :func:`mesh_from_trimesh` makes a trimesh.Trimesh or trimesh.Scene one MeshData as load_model does.
 - ``builtin:`` references name shipped assets: :func:`resolve_builtin` turns one into a path,
   :func:`list_builtin_assets` lists them (``builtin:cubemaps/sky``,
   ``builtin:textures/brick_diffuse.png``, ...). Both loaders accept these references directly.
@@ -45,7 +46,7 @@ if TYPE_CHECKING:
         load_image,
     )
     from shaderlab.assets._materials import ModelMaterial, ModelTexture
-    from shaderlab.assets._models import MODEL_FORMATS, ModelData, load_model
+    from shaderlab.assets._models import MODEL_FORMATS, ModelData, load_model, mesh_from_trimesh
 
 # Imported on first use: the decoders need numpy and Pillow, which `shaderlab list` (the names of
 # the shipped assets) and `--help` should not pay for.
@@ -53,7 +54,7 @@ _LAZY = {
     **dict.fromkeys(("CUBE_FACE_EXTENSIONS", "CUBE_FACES", "MAX_IMAGE_SIDE", "CubeFaces", "ImageData", "decode_pixels",
                      "image_size", "load_cube_faces", "load_image"), "_images"),
     **dict.fromkeys(("ModelMaterial", "ModelTexture"), "_materials"),
-    **dict.fromkeys(("MODEL_FORMATS", "ModelData", "load_model"), "_models"),
+    **dict.fromkeys(("MODEL_FORMATS", "ModelData", "load_model", "mesh_from_trimesh"), "_models"),
     "model_files": "_dependencies",
 }
 
@@ -81,5 +82,6 @@ __all__ = [
     "load_cube_faces",
     "load_image",
     "load_model",
+    "mesh_from_trimesh",
     "resolve_builtin",
 ]

@@ -3,8 +3,9 @@
 No GL here. :func:`load_model` gives a :class:`ModelData`: one indexed triangle mesh in model space
 with unit normals (the file's, or angle-weighted face normals where it has none),
 texcoords as (u, v, 0) with (0, 0) at the bottom-left of the texture (trimesh flips glTF's v), and
-tangents and binormals generated from the texture coordinates when first read
-(:class:`shaderlab.geometry.MeshData` does it; trimesh keeps no tangents from any of these formats).
+tangents and binormals: a glTF file's own ``TANGENT`` attributes where it has them (read from its
+accessors, as trimesh drops them: see ``_gltf``), else generated from the texture coordinates when
+first read (:class:`shaderlab.geometry.MeshData` does it).
 A file holding several meshes (a glTF scene, an OBJ with several materials) is concatenated with
 each part's transform applied; parts mirrored by their transform get their winding flipped so the
 front faces stay counter-clockwise.
@@ -17,7 +18,6 @@ cloud, lines, faces with fewer than three corners).
 from __future__ import annotations
 
 import functools
-import json
 import logging
 import os
 import re
@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
+from shaderlab.assets._gltf import gltf_json, gltf_tangents
 from shaderlab.assets._materials import (
     ModelMaterial,
     ModelTexture,
@@ -39,9 +40,9 @@ from shaderlab.assets._materials import (
 )
 from shaderlab.assets._scan import marked
 from shaderlab.errors import AssetError, GeometryError
-from shaderlab.geometry import MeshData, crease_normals
+from shaderlab.geometry import MeshData, crease_normals, generate_tangents
 
-__all__ = ["MODEL_FORMATS", "ModelData", "load_model"]
+__all__ = ["MODEL_FORMATS", "ModelData", "load_model", "mesh_from_trimesh"]
 
 log = logging.getLogger(__name__)
 
@@ -129,17 +130,7 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
             f"cannot read {fmt} model {path}: {type(exc).__name__}: {exc} (is it a valid {fmt} file? re-export it)"
         ) from None
 
-    parts: list[tuple[Any, np.ndarray]] = []
-    skipped: list[str] = []
-    vertices_seen = 0
-    for node in scene.graph.nodes_geometry:
-        transform, geom_name = scene.graph[node]
-        geom = scene.geometry[geom_name]
-        vertices_seen += len(getattr(geom, "vertices", ()))
-        if isinstance(geom, trimesh.Trimesh) and len(geom.faces):
-            parts.append((geom, np.asarray(transform, dtype=np.float64)))
-        else:
-            skipped.append(type(geom).__name__)
+    parts, skipped, vertices_seen = _scene_parts(scene, trimesh)
     if not parts:
         raise AssetError(_no_triangles(path, fmt, vertices_seen, skipped))
     if skipped:
@@ -151,7 +142,9 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
         _check_obj_zero_index(path, text)
         libraries = _mtllib_files(path, text)
         del text
-    mesh, has_uv = _concatenate(path, parts)
+    # glTF's tangents, which trimesh drops (see _gltf): per part, or None.
+    tangents = gltf_tangents(path, [geom for geom, _ in parts]) if fmt.startswith("glTF") else None
+    mesh, has_uv = _concatenate(f"model {path}", parts, tangents)
     material, textures = _material(path, fmt, parts, libraries)
     if fmt.startswith("glTF"):  # trimesh drops an image it cannot find (or decode the name of) without a word
         have = {t.sampler for t in textures}
@@ -160,17 +153,61 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
                      textures=textures, parts=len(parts))
 
 
-def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshData, bool]:
+def mesh_from_trimesh(obj: Any) -> MeshData:
+    """A trimesh.Trimesh, or the triangle meshes of a trimesh.Scene each with its node's transform
+    applied, as one MeshData: the very arrays :func:`load_model` makes of a file trimesh reads as
+    that scene (normals, texcoords, mirrored parts, checks). Raises AssetError naming what is wrong."""
+    import trimesh
+
+    name = f"trimesh.{type(obj).__name__}"
+    if isinstance(obj, trimesh.Trimesh):
+        parts: list[tuple[Any, np.ndarray]] = [(obj, _IDENTITY)] if len(obj.faces) else []
+        if not parts:
+            raise AssetError(f"{name} has {len(obj.vertices)} vertices but no faces; a mesh needs triangles")
+    elif isinstance(obj, trimesh.Scene):
+        parts, skipped, vertices = _scene_parts(obj, trimesh)
+        if not parts:
+            held = f"only {', '.join(sorted(set(skipped)))}" if skipped else "no geometry"
+            raise AssetError(f"{name} has no triangle mesh ({vertices} vertices, {held}); a mesh needs triangles")
+        if skipped:
+            log.warning("%s: skipped %d part(s) without triangles (%s)", name, len(skipped), ", ".join(sorted(set(skipped))))
+    else:
+        raise AssetError(f"needs a trimesh.Trimesh or trimesh.Scene, got {type(obj).__name__}")
+    return _concatenate(name, parts, None)[0]
+
+
+def _scene_parts(scene: Any, trimesh: Any) -> tuple[list[tuple[Any, np.ndarray]], list[str], int]:
+    """A trimesh scene's triangle meshes with their world transforms, in the graph's order; the
+    kinds of geometry left out (points, lines, empty meshes); how many vertices all of it has."""
+    parts: list[tuple[Any, np.ndarray]] = []
+    skipped: list[str] = []
+    vertices_seen = 0
+    for node in scene.graph.nodes_geometry:
+        transform, geom_name = scene.graph[node]
+        geom = scene.geometry[geom_name]
+        vertices_seen += len(getattr(geom, "vertices", ()))
+        if isinstance(geom, trimesh.Trimesh) and len(geom.faces):
+            parts.append((geom, np.asarray(transform, dtype=np.float64)))
+        else:
+            skipped.append(type(geom).__name__)
+    return parts, skipped, vertices_seen
+
+
+def _concatenate(name: str, parts: list[tuple[Any, np.ndarray]],
+                 file_tangents: list[np.ndarray | None] | None) -> tuple[MeshData, bool]:
+    """``parts`` as one mesh; ``name`` starts each error (``model /path/x.glb``). ``file_tangents``:
+    per part, the file's (N, 4) tangents with handedness, or None."""
     positions, normals, texcoords, indices = [], [], [], []
     file_uv: list[np.ndarray] = []  # as the file gave them, for telling NaN from too large
+    frames: list[tuple[np.ndarray, np.ndarray] | None] = []  # per part, the file's tangents and binormals
     has_uv = True
     offset = 0
-    for geom, transform in parts:
+    for k, (geom, transform) in enumerate(parts):
         p = np.asarray(geom.vertices, dtype=np.float64)
         f = np.asarray(geom.faces, dtype=np.int64)
         if f.size and (int(f.min()) < 0 or int(f.max()) >= len(p)):
             bad = int(f.min()) if int(f.min()) < 0 else int(f.max())
-            raise AssetError(f"model {path}: a face refers to vertex {bad}, but its mesh has {len(p)} vertices "
+            raise AssetError(f"{name}: a face refers to vertex {bad}, but its mesh has {len(p)} vertices "
                              f"(numbered 0 to {len(p) - 1}); the file is broken: re-export it")
         n = _file_normals(geom)
         source = None
@@ -178,14 +215,21 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
             # No normals in the file: smooth where faces meet gently, split along sharp edges.
             n, f, source = crease_normals(p, f)
             p = p[source]
+        frame = None
+        given = file_tangents[k] if file_tangents is not None else None
+        if given is not None and source is None and len(given) == len(p):  # glTF: no NORMAL, no tangents
+            # glTF's bitangent: w * cross(normal, tangent), in the file's space.
+            frame = (given[:, :3], given[:, 3:] * np.cross(n, given[:, :3]))
         m3 = transform[:3, :3]
         if not np.array_equal(transform, _IDENTITY):  # most parts sit where the file put them: no copies
             p = p @ m3.T + transform[:3, 3]
+            if frame is not None:  # directions along the surface: through the matrix itself
+                frame = (frame[0] @ m3.T, frame[1] @ m3.T)
             # Normals go through the inverse transpose, as normal_model_to_world does on the GPU.
             try:
                 n = n @ np.linalg.inv(m3)
             except np.linalg.LinAlgError:
-                raise AssetError(f"model {path}: a part's transform squashes it flat (its matrix is singular)") from None
+                raise AssetError(f"{name}: a part's transform squashes it flat (its matrix is singular)") from None
             if np.linalg.det(m3) < 0.0:
                 f = f[:, ::-1]  # a mirroring transform turns counter-clockwise into clockwise
         # Texcoords (u, v, 0), as the course framework passes them, made float32 at once (the very
@@ -201,6 +245,7 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
             file_uv.append(uv)
         else:
             has_uv = False
+        frames.append(frame)
         positions.append(p)
         normals.append(n)
         texcoords.append(t)
@@ -213,11 +258,11 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
         pos32 = pos.astype(np.float32)  # beyond 3.4e38 becomes inf: one finiteness check finds both
     if not (np.isfinite(pos32).all() and np.isfinite(tex).all()):
         if not (np.isfinite(pos).all() and all(np.isfinite(uv).all() for uv in file_uv)):
-            raise AssetError(f"model {path}: vertex positions or texture coordinates hold NaN or infinite values")
-        raise AssetError(f"model {path}: vertex positions or texture coordinates beyond 3.4e38, which 32-bit floats "
+            raise AssetError(f"{name}: vertex positions or texture coordinates hold NaN or infinite values")
+        raise AssetError(f"{name}: vertex positions or texture coordinates beyond 3.4e38, which 32-bit floats "
                          f"cannot hold; scale the model down in a modeller and re-export it")
     if not _some_area(pos, idx):
-        raise AssetError(f"model {path}: all of its {len(idx)} triangle(s) have zero area (their corners lie on one "
+        raise AssetError(f"{name}: all of its {len(idx)} triangle(s) have zero area (their corners lie on one "
                          "line or point), so nothing of it would be drawn; re-export it with real faces")
     # Unit normals, divided in float64 and rounded once to float32, as a float64 copy cast later.
     length = _row_lengths(nrm)
@@ -226,15 +271,48 @@ def _concatenate(path: Path, parts: list[tuple[Any, np.ndarray]]) -> tuple[MeshD
     np.divide(nrm, length[:, None], out=nrm32, where=~bad[:, None])
     if bad.any():
         nrm32[bad] = _face_normal_fallback(pos, idx, bad)
-    # Tangents are left to MeshData, which generates them when something first reads them. Parts
-    # without texture coordinates have all-zero UVs: their triangles have no UV area, so they get
-    # an arbitrary orthonormal frame, which keeps normal mapping finite.
+    # Tangents the file has not are left to MeshData, which generates them when something first
+    # reads them. Parts without texture coordinates have all-zero UVs: their triangles have no UV
+    # area, so they get an arbitrary orthonormal frame, which keeps normal mapping finite.
+    idx32 = idx.astype(np.uint32)
+    tangents = _file_frame(positions, frames, pos32, nrm32, tex, idx32)
     try:
         # Every array was checked above (finite, in range, indices within the vertices): not again.
-        mesh = MeshData._checked_by_caller(positions=pos32, normals=nrm32, texcoords=tex, indices=idx.astype(np.uint32))
+        mesh = MeshData._checked_by_caller(positions=pos32, normals=nrm32, texcoords=tex, indices=idx32,
+                                           tangents=tangents[0] if tangents else None,
+                                           binormals=tangents[1] if tangents else None)
     except GeometryError as exc:
-        raise AssetError(f"model {path}: {exc}") from None
+        raise AssetError(f"{name}: {exc}") from None
     return mesh, has_uv
+
+
+def _file_frame(positions: list[np.ndarray], frames: list[tuple[np.ndarray, np.ndarray] | None], pos32: np.ndarray,
+                nrm32: np.ndarray, tex: np.ndarray, idx32: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """The file's tangents and binormals as unit float32 (N, 3), or None where no part has them.
+
+    Parts without them (and vertices whose frame a transform or a zero normal left without length)
+    get generated ones, as MeshData would generate them: the one case that costs a generation.
+    """
+    if all(frame is None for frame in frames):
+        return None
+    count = len(pos32)
+    t64, b64 = np.zeros((count, 3)), np.zeros((count, 3))
+    have = np.zeros(count, dtype=bool)
+    start = 0
+    for p, frame in zip(positions, frames, strict=True):
+        if frame is not None:
+            t64[start:start + len(p)], b64[start:start + len(p)] = frame
+            have[start:start + len(p)] = True
+        start += len(p)
+    t_len, b_len = _row_lengths(t64), _row_lengths(b64)
+    ok = have & np.isfinite(t_len) & np.isfinite(b_len) & (t_len > 1e-12) & (b_len > 1e-12)
+    t32, b32 = np.zeros((count, 3), dtype=np.float32), np.zeros((count, 3), dtype=np.float32)
+    np.divide(t64, t_len[:, None], out=t32, where=ok[:, None])
+    np.divide(b64, b_len[:, None], out=b32, where=ok[:, None])
+    if not ok.all():
+        made_t, made_b = generate_tangents(pos32, nrm32, tex, idx32)
+        t32[~ok], b32[~ok] = made_t[~ok], made_b[~ok]
+    return t32, b32
 
 
 def _row_lengths(a: np.ndarray) -> np.ndarray:
@@ -302,25 +380,10 @@ def _first_zero_index_line(data: bytes) -> int | None:
     return None
 
 
-def _gltf_json(path: Path) -> dict[str, Any] | None:
-    """The JSON part of a .gltf or .glb file; None when it cannot be read (trimesh has read it already)."""
-    try:
-        with path.open("rb") as fh:
-            data = fh.read(20)
-            if data[:4] == b"glTF":  # GLB: 12-byte header, then the JSON chunk (length, type, bytes)
-                data = fh.read(int.from_bytes(data[12:16], "little"))  # not the binary buffers after it
-            else:
-                data += fh.read()
-        found = json.loads(data)
-    except (OSError, ValueError):
-        return None
-    return found if isinstance(found, dict) else None
-
-
 def _gltf_missing_images(path: Path) -> list[ModelTexture]:
     """The material images of a glTF file that trimesh did not load (the caller keeps those it did):
     a texture with an error for a file that is not there, the file itself for one trimesh missed."""
-    doc = _gltf_json(path)
+    doc = gltf_json(path)
     if doc is None:
         return []
     out: list[ModelTexture] = []

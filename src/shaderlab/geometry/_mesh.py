@@ -54,11 +54,14 @@ class MeshData:
 
     @classmethod
     def _checked_by_caller(cls, *, positions: NDArray[np.float32], normals: NDArray[np.float32],
-                           texcoords: NDArray[np.float32], indices: NDArray[np.uint32]) -> MeshData:
+                           texcoords: NDArray[np.float32], indices: NDArray[np.uint32],
+                           tangents: NDArray[np.float32] | None = None,
+                           binormals: NDArray[np.float32] | None = None) -> MeshData:
         """For a loader (shaderlab's own) that has checked every value already: finite, indices
-        within the vertices. Shapes and dtypes are still checked; the values are not scanned again."""
+        within the vertices. Shapes and dtypes are still checked; the values are not scanned again
+        (given tangents and binormals are, as they are for the constructor)."""
         mesh = cls.__new__(cls)
-        mesh._init(positions, normals, texcoords, indices, None, None, scan=False)
+        mesh._init(positions, normals, texcoords, indices, tangents, binormals, scan=False)
         return mesh
 
     def _init(self, positions: NDArray[np.float32], normals: NDArray[np.float32], texcoords: NDArray[np.float32],

@@ -24,7 +24,7 @@ from numbers import Integral, Real
 from typing import Any
 
 from shaderlab import geometry
-from shaderlab.assets import load_model
+from shaderlab.assets import load_model, mesh_from_trimesh
 from shaderlab.errors import AssetError, GeometryError
 from shaderlab.geometry import MeshData
 from shaderlab.scene._values import number_problem, show
@@ -161,8 +161,6 @@ def mesh_data(data: object) -> MeshData:
         return data
     trimesh = sys.modules.get("trimesh")  # a trimesh object means trimesh is imported: never import it here
     if trimesh is not None and isinstance(data, trimesh.Trimesh | trimesh.Scene):
-        from shaderlab.assets import mesh_from_trimesh
-
         try:
             return mesh_from_trimesh(data)
         except AssetError as exc:
