@@ -141,8 +141,9 @@ def test_the_viewer_modules_import_one_way():
 def test_the_package_imports_one_way():
     """No module of shaderlab imports, at its top or for types, a module that imports it back: the
     error classes sit below the shader package (``_diagnostic.Diagnostic``), the scene checks see
-    the parser through a Protocol. (An import inside a function, made when called, is allowed to
-    reach up: ``ShapeSpec.sphere()`` runs the scene loader's check.)"""
+    the parser through a Protocol, ``ShapeSpec``'s constructors and the scene-file parser share the
+    shape table below both (``scene._shapes``). (An import inside a function, made when called, is
+    allowed to reach up.)"""
     import ast
     from pathlib import Path
 
