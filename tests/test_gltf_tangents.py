@@ -58,9 +58,10 @@ def no_generation(monkeypatch):
     monkeypatch.setattr(models_module, "generate_tangents", refuse)
 
 
-def test_the_files_tangents_are_used_and_none_are_generated(tmp_path: Path, no_generation):
+@pytest.mark.parametrize("ext", [".glb", ".gltf"])  # the buffer in the file, or in a .bin beside it
+def test_the_files_tangents_are_used_and_none_are_generated(tmp_path: Path, no_generation, ext: str):
     given = tangents_unlike_generated()
-    path = Glb(meshes=[[quad(given)]], nodes=[(0, None)]).write(tmp_path / "quad.glb")
+    path = Glb(meshes=[[quad(given)]], nodes=[(0, None)]).write(tmp_path / f"quad{ext}")
     mesh = load_model(path).mesh
     assert mesh.tangents_ready  # before anything read them: they came with the mesh
     assert np.array_equal(mesh.positions, QUAD)  # trimesh kept the primitive's vertices, in order and count

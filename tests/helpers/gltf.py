@@ -40,6 +40,7 @@ class Glb:
     accessors: dict[tuple[int, int, str], int] = field(default_factory=dict)
 
     def write(self, path: Path) -> Path:
+        """A ``.glb`` (one file), or a ``.gltf`` with its buffer beside it in ``<stem>.bin``."""
         blob = bytearray()
         doc: dict[str, Any] = {"asset": {"version": "2.0"}, "accessors": [], "bufferViews": [], "meshes": [],
                                "nodes": [], "scenes": [{"nodes": []}], "scene": 0}
@@ -81,8 +82,14 @@ class Glb:
         while len(blob) % 4:
             blob.append(0)
         doc["buffers"] = [{"byteLength": len(blob)}]
+        if path.suffix == ".gltf":
+            doc["buffers"][0]["uri"] = f"{path.stem}.bin"
+            path.with_suffix(".bin").write_bytes(bytes(blob))
         doc["materials"] = [{"name": "plain", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]}}]
         text = json.dumps(doc).encode()
+        if path.suffix == ".gltf":
+            path.write_bytes(text)
+            return path
         text += b" " * (-len(text) % 4)
         body = struct.pack("<I4s", len(text), b"JSON") + text + struct.pack("<I4s", len(blob), b"BIN\x00") + bytes(blob)
         path.write_bytes(struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body)

@@ -60,13 +60,10 @@ def gltf_json(path: Path) -> dict[str, Any] | None:
     return found if isinstance(found, dict) else None
 
 
-def gltf_tangents(path: Path, geometries: list[Any]) -> list[np.ndarray | None]:
-    """For each of trimesh's ``geometries`` (the parts of ``path``), the file's tangents as (N, 4)
-    float64 (xyz unit, w +1 or -1), or None where its primitive has none."""
+def gltf_tangents(path: Path, doc: dict[str, Any], geometries: list[Any]) -> list[np.ndarray | None]:
+    """For each of trimesh's ``geometries`` (the parts of ``path``, whose JSON is ``doc``), the file's
+    tangents as (N, 4) float64 (xyz unit, w +1 or -1), or None where its primitive has none."""
     found: list[np.ndarray | None] = [None] * len(geometries)
-    doc = gltf_json(path)
-    if doc is None:
-        return found
     reader = _Accessors(path, doc)  # reads a buffer only for a primitive with tangents
     taken: set[int] = set()
     for where, positions, faces, tangents in reader.tangent_primitives():

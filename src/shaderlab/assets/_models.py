@@ -143,12 +143,13 @@ def _load(path_text: str, mtime_ns: int, size: int) -> ModelData:
         libraries = _mtllib_files(path, text)
         del text
     # glTF's tangents, which trimesh drops (see _gltf): per part, or None.
-    tangents = gltf_tangents(path, [geom for geom, _ in parts]) if fmt.startswith("glTF") else None
+    doc = gltf_json(path) if fmt.startswith("glTF") else None  # read once, for tangents and images
+    tangents = gltf_tangents(path, doc, [geom for geom, _ in parts]) if doc is not None else None
     mesh, has_uv = _concatenate(f"model {path}", parts, tangents)
     material, textures = _material(path, fmt, parts, libraries)
-    if fmt.startswith("glTF"):  # trimesh drops an image it cannot find (or decode the name of) without a word
+    if doc is not None:  # trimesh drops an image it cannot find (or decode the name of) without a word
         have = {t.sampler for t in textures}
-        textures += tuple(t for t in _gltf_missing_images(path) if t.sampler not in have)
+        textures += tuple(t for t in _gltf_missing_images(path, doc) if t.sampler not in have)
     return ModelData(path=path, format=fmt, mesh=mesh, has_texcoords=has_uv, material=material,
                      textures=textures, parts=len(parts))
 
@@ -380,12 +381,9 @@ def _first_zero_index_line(data: bytes) -> int | None:
     return None
 
 
-def _gltf_missing_images(path: Path) -> list[ModelTexture]:
+def _gltf_missing_images(path: Path, doc: dict[str, Any]) -> list[ModelTexture]:
     """The material images of a glTF file that trimesh did not load (the caller keeps those it did):
     a texture with an error for a file that is not there, the file itself for one trimesh missed."""
-    doc = gltf_json(path)
-    if doc is None:
-        return []
     out: list[ModelTexture] = []
     try:
         for material in doc.get("materials", []):
