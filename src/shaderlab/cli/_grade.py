@@ -156,6 +156,8 @@ def _print_text(subs: list[SubmissionResult], args: argparse.Namespace) -> None:
     for sub in subs:
         if len(subs) > 1:
             print(sub.path)
+        if sub.found_in is not None:
+            print(f"  graded the submission found in {sub.found_in}")
         for r in sub.results:
             print(f"  {r.technique:<{width}}  {_line(r)}")
         if args.diff is not None and len(subs) == 1 and any(r.views for r in sub.results):

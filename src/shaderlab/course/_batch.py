@@ -30,8 +30,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from shaderlab._child import ChildPolicy, LineReader, exit_text, kill_tree, policy
+from shaderlab.course._handin import open_handin
 from shaderlab.course._results import SubmissionResult, TechniqueResult
 from shaderlab.course._views import DEFAULT_RULE, TECHNIQUES, PassRule
+from shaderlab.errors import ShaderlabError
 
 __all__ = ["STARTUP_SECONDS", "Limits", "default_jobs", "grade_batch", "grade_submission"]
 
@@ -212,15 +214,22 @@ def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), 
         _note_unlimited_memory(limits, policy(), logging.INFO)
     live = _live or _Live()
     result = SubmissionResult(str(folder))
-    if not folder.is_dir():
-        why = (f"{folder}: no such folder" if not folder.exists() else
-               f"{folder} is a file; a submission is a folder holding shaders/")
-        result.results = [TechniqueResult(t, "error", error=why) for t in techniques]
+    try:
+        with open_handin(folder, techniques) as handin:
+            if not handin.folder.is_dir():
+                why = (f"{folder}: no such folder" if not folder.exists() else
+                       f"{folder} is a file; a submission is a folder holding shaders/ (or a .zip or .tar.gz of one)")
+                result.results = [TechniqueResult(t, "error", error=why) for t in techniques]
+                return result
+            result.found_in = handin.found_in
+            done: dict[str, TechniqueResult] = {}
+            left = list(techniques)
+            while left and not live.cancelled:
+                left = _run_worker(handin.folder.resolve(), references.resolve(), left, limits, diff_dir, done, live,
+                                   rule)
+    except ShaderlabError as exc:  # an archive refused, two candidate folders
+        result.results = [TechniqueResult(t, "error", error=str(exc)) for t in techniques]
         return result
-    done: dict[str, TechniqueResult] = {}
-    left = list(techniques)
-    while left and not live.cancelled:
-        left = _run_worker(folder.resolve(), references.resolve(), left, limits, diff_dir, done, live, rule)
     result.results = [done.get(t) or TechniqueResult(t, "error", error="not graded: the batch was stopped")
                       for t in techniques]
     return result

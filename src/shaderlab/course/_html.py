@@ -70,7 +70,8 @@ def class_report(submissions: Sequence[SubmissionResult], *, title: str = "shade
         by = {r.technique: r for r in sub.results}
         score = sum(1 for r in sub.results if r.status == "pass")
         cells = [f'<td class="student" data-sort="{_e(sub.name.lower())}"><strong>{_e(sub.name)}</strong>'
-                 f'<br><span class="path">{_e(sub.path)}</span></td>',
+                 f'<br><span class="path">{_e(sub.path)}</span>'
+                 + (f'<br><span class="path">graded: {_e(sub.found_in)}</span>' if sub.found_in else "") + '</td>',
                  f'<td class="score" data-sort="{score}">{score}/{len(techniques)}</td>']
         cells += [_cell(by.get(t)) for t in techniques]
         rows.append(f'<tr class="student-row" data-path="{_e(sub.path)}">{"".join(cells)}</tr>')

@@ -91,6 +91,9 @@ class TechniqueResult:
 class SubmissionResult:
     path: str
     results: list[TechniqueResult] = field(default_factory=list)
+    #: Where in the hand-in the graded folder was (``assignment3``, ``work.zip/assignment3``), or
+    #: None when it was the folder handed in.
+    found_in: str | None = None
 
     @property
     def passed(self) -> bool:
@@ -101,7 +104,7 @@ class SubmissionResult:
         return Path(self.path).name or self.path
 
     def to_json(self) -> dict[str, Any]:
-        return {"path": self.path, "results": [r.to_json() for r in self.results]}
+        return {"path": self.path, "found_in": self.found_in, "results": [r.to_json() for r in self.results]}
 
 
 def results_json(submissions: Sequence[SubmissionResult], rule: PassRule | None = None) -> str:
@@ -166,7 +169,8 @@ def read_results(paths: Iterable[Path]) -> list[SubmissionResult]:
             if not isinstance(results, list):
                 raise ShaderlabError(f"{where}: needs a \"results\" list")
             out.append(SubmissionResult(sub["path"], [TechniqueResult.from_json(r, f"{where}.results[{j}]")
-                                                      for j, r in enumerate(results)]))
+                                                      for j, r in enumerate(results)],
+                                        _text(sub.get("found_in"))))
     return out
 
 
