@@ -323,3 +323,31 @@ def test_overlay_segments_light_marker_basis_edges_and_depth():
     assert np.allclose(colours[:n], (1.0, 0.2, 0.2)) and np.allclose(colours[2 * n:], (0.3, 0.5, 1.0))
     cam = Camera(near=0.5, far=100.0)
     assert linear_depth(0.0, cam) == pytest.approx(0.5) and linear_depth(1.0, cam) == pytest.approx(100.0)
+
+
+def test_watcher_holds_a_truncated_file_until_it_is_written(tmp_path):
+    from shaderlab.app._watcher import FileWatcher
+
+    a = tmp_path / "a.frag"
+    a.write_text("1")
+    # A settle time far longer than the test: the write below must come inside it on a busy machine.
+    watcher = FileWatcher(debounce=0.05, settle=600.0)
+    try:
+        watcher.watch([a])
+        a.write_text("")  # an editor's save, step one: truncate
+        deadline = time.monotonic() + 30.0
+        while a.resolve() not in watcher._held:
+            assert watcher.poll() == set(), "the truncated, still empty file was reported"
+            assert time.monotonic() < deadline, "the watcher never saw the truncated file"
+            time.sleep(0.02)
+        a.write_text("void main() {}\n")  # step two: the content
+        assert _wait(watcher) == {a.resolve()}
+        assert watcher._held == {}
+        # A file that really is left empty is reported, once it has stayed so for the settle time.
+        watcher.settle = 0.2
+        a.write_text("")
+        started = time.monotonic()
+        assert _wait(watcher) == {a.resolve()}
+        assert time.monotonic() - started >= 0.2
+    finally:
+        watcher.stop()

@@ -10,6 +10,11 @@ and written again by a tool. The operating system's watch follows the old folder
 it), so :meth:`FileWatcher.poll` looks at each folder's identity (device and inode) every
 :attr:`FileWatcher.recheck` seconds; a folder that is gone is unwatched, and a new one at the same
 path is watched, with its files reported as touched.
+
+A save can also arrive in two steps: truncated (or deleted) first, written a moment later. A file
+found empty or missing once its events are quiet is held, not reported, until it has stayed so
+(same size and mtime) for :attr:`FileWatcher.settle` seconds; if it is written meanwhile, only the
+written version is reported, so a half-done save never shows as an "empty file" error.
 """
 
 from __future__ import annotations
@@ -46,14 +51,17 @@ class FileWatcher:
     ``debounce`` seconds. ``poll()`` is called from the render loop; events arrive on
     watchdog's thread."""
 
-    def __init__(self, debounce: float = 0.05, recheck: float = 0.25) -> None:
+    def __init__(self, debounce: float = 0.05, recheck: float = 0.25, settle: float = 0.5) -> None:
         self.debounce = debounce
         self.recheck = recheck
+        self.settle = settle
         self._checked = time.monotonic()
         self._folders: set[Path] = set()
         self._identities: dict[Path, tuple[int, int] | None] = {}
         self._files: set[Path] = set()
         self._pending: dict[Path, float] = {}
+        # Files seen empty or missing: their (size, mtime) then, and since when it has not changed.
+        self._held: dict[Path, tuple[tuple[int, int] | None, float]] = {}
         self._lock = threading.Lock()
         self._observer = Observer()
         self._watches: dict[Path, object] = {}
@@ -126,18 +134,48 @@ class FileWatcher:
                 self._pending[path] = time.monotonic()
 
     def poll(self) -> set[Path]:
-        """Files whose last event is at least ``debounce`` seconds old; each reported once."""
+        """Files whose last event is at least ``debounce`` seconds old and that have content (or have
+        stayed empty or missing for ``settle`` seconds); each reported once."""
         self._check_folders()
         now = time.monotonic()
         with self._lock:
-            ready = {p for p, t in self._pending.items() if now - t >= self.debounce}
+            quiet = {p for p, t in self._pending.items() if now - t >= self.debounce}
+        ready = {p for p in quiet if self._settled(p, now)}
+        with self._lock:
             for p in ready:
-                del self._pending[p]
+                # An event that came in while this looked is newer than what was seen: keep it.
+                if now - self._pending.get(p, now) >= self.debounce:
+                    del self._pending[p]
         return ready
+
+    def _settled(self, path: Path, now: float) -> bool:
+        """Whether a quiet file is ready to report: it has content, or it has been empty (or gone)
+        unchanged for ``settle`` seconds (a truncate-then-write save is still being written)."""
+        seen = _signature(path)
+        if seen is not None and seen[0] > 0:
+            self._held.pop(path, None)
+            return True
+        held = self._held.get(path)
+        if held is None or held[0] != seen:
+            self._held[path] = (seen, now)
+            return False
+        if now - held[1] < self.settle:
+            return False
+        del self._held[path]
+        return True
 
     def stop(self) -> None:
         self._observer.stop()
         self._observer.join(timeout=2.0)
+
+
+def _signature(path: Path) -> tuple[int, int] | None:
+    """(size, mtime in ns) of ``path``, or None when no file is there."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return st.st_size, st.st_mtime_ns
 
 
 def _identity(folder: Path) -> tuple[int, int] | None:
