@@ -14,6 +14,7 @@ import numpy as np
 
 from shaderlab.app._camera import MoveInput
 from shaderlab.app._core import ViewerCore
+from shaderlab.app._state import PICK_RADIUS
 from shaderlab.clock import shadertoy_mouse
 
 __all__ = ["PointerInput"]
@@ -39,7 +40,7 @@ class PointerInput(ViewerCore):
 
     def _near_light(self, cursor: tuple[float, float]) -> bool:
         at = self.light_in_view()
-        return at is not None and (at[0] - cursor[0]) ** 2 + (at[1] - cursor[1]) ** 2 <= 12.0 ** 2
+        return at is not None and (at[0] - cursor[0]) ** 2 + (at[1] - cursor[1]) ** 2 <= PICK_RADIUS ** 2
 
     def _move_light(self, delta: tuple[float, float]) -> None:
         """Move the light in the plane facing the camera through it, following the cursor."""
@@ -61,11 +62,18 @@ class PointerInput(ViewerCore):
         if win.mouse_down(0):
             pos = win.cursor()
             if self._drag_from is None:
+                # Judged where the button went down, not where a quick drag has got to by now.
+                pressed = win.last_press or pos
                 # A drag that starts over a panel (or a splitter) belongs to ImGui for its whole length.
-                in_view = self.layout.in_view(*pos) and not io.want_capture_mouse
-                self._drag_from = pos if in_view else (float("nan"), 0.0)
+                in_view = self.layout.in_view(*pressed) and not io.want_capture_mouse
+                self._drag_from = pressed if in_view else (float("nan"), 0.0)
                 # A drag that starts on the light marker moves the light, not the camera.
-                self._dragging_light = in_view and self.state.light_marker and self._near_light(pos)
+                self._dragging_light = in_view and self.state.light_marker and self._near_light(pressed)
+                if self._dragging_light:
+                    self._move_light((pos[0] - pressed[0], pos[1] - pressed[1]))
+                else:
+                    look = (pos[0] - pressed[0], pos[1] - pressed[1]) if in_view else (0.0, 0.0)
+                self._drag_from = pos if in_view else self._drag_from
             elif self._drag_from[0] == self._drag_from[0]:  # not NaN
                 delta = (pos[0] - self._drag_from[0], pos[1] - self._drag_from[1])
                 if self._dragging_light:
@@ -75,6 +83,12 @@ class PointerInput(ViewerCore):
                 self._drag_from = pos
         else:
             self._drag_from = None
+            self._dragging_light = False
+        # The marker lights up while the pointer is on it (a press there grabs it) or drags it.
+        cursor = win.cursor()
+        on_marker = (self._dragging_light or (self._drag_from is None and self.state.light_marker
+                     and self.layout.in_view(*cursor) and not io.want_capture_mouse and self._near_light(cursor)))
+        self.state.light_hover = self.light_in_view() if on_marker else None
         wheel = scroll if self.layout.in_view(*win.cursor()) and not io.want_capture_mouse else 0.0
         move = MoveInput(look=look, wheel=wheel)
         if not io.want_capture_keyboard:

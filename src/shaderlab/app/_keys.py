@@ -61,6 +61,7 @@ def handle_keys(viewer: ViewerApi, keys: list[tuple[int, int]]) -> None:
             viewer.state.show_gui = not viewer.state.show_gui
         elif key == glfw.KEY_F3:
             viewer.state.show_log = not viewer.state.show_log
+            viewer.log.note("info", "Log shown (F3)" if viewer.state.show_log else "Log hidden: F3 shows it")
         elif key == glfw.KEY_F11:
             viewer.window.toggle_fullscreen()
         elif key == glfw.KEY_F12:

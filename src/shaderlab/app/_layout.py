@@ -1,10 +1,18 @@
-"""The viewer's docked layout: a side column (Scene, Uniforms, Time, Stats), the Log along the bottom,
-and the 3D view in what is left, so no panel ever covers it.
+"""The viewer's docked layout: a side column (Scene, Uniforms), the Log along the bottom with the
+Time and Stats panels at its right, and the 3D view in what is left, so no panel ever covers it.
 
 ImGui's docking splits the window; the splitters between the nodes resize them, and a panel's tab
 can be dragged elsewhere. The layout is kept per user in the platform's config folder
 (``platformdirs``: ``~/.config/shaderlab/layout.ini`` on Linux), never in the project folder.
 The 3D view is the dock space's central node; the viewer renders at exactly its size.
+
+Each frame the panels are fitted to what they hold (:meth:`Layout.frame`, before the dock space is
+laid out, from the sizes ImGui measured the frame before): the Scene panel gets the height its
+controls need and the Uniforms panel the rest of the column (:func:`share`), the Time panel its
+height over Stats, and the Time column a fixed width beside the Log. The side column's width and
+the Log's height are the user's (a splitter drag, the layout file), except that in a small window
+they shrink, down to :data:`MIN_SIDE` and :data:`MIN_BOTTOM`, before the view gets smaller than
+:data:`MIN_VIEW`. Panels the user docked elsewhere are left as they are.
 """
 
 from __future__ import annotations
@@ -16,7 +24,8 @@ from pathlib import Path
 import platformdirs
 from imgui_bundle import ImVec2, imgui
 
-__all__ = ["DOCKED_PANELS", "MIN_GUI_SIZE", "Layout", "ViewRect", "config_dir", "initial_window_size", "view_region"]
+__all__ = ["DOCKED_PANELS", "MIN_GUI_SIZE", "MIN_VIEW", "Layout", "ViewRect", "config_dir", "initial_window_size",
+           "share", "view_region"]
 
 log = logging.getLogger(__name__)
 
@@ -28,7 +37,19 @@ LOG_HEIGHT = 200.0
 # Below this window size (in ImGui's units) the panels are not drawn and the view takes the
 # window: dock nodes squeezed to a few pixels would lose their sizes for good.
 MIN_GUI_SIZE = (300.0, 200.0)
-_DOCKSPACE = "shaderlab-dockspace"
+# The 3D view keeps at least this size while the panels around it can still shrink (to MIN_SIDE
+# wide and MIN_BOTTOM high); the Time column beside the Log is TIME_WIDTH wide, less in a narrow
+# window, where the Log keeps at least LOG_MIN_WIDTH.
+MIN_VIEW = (320.0, 240.0)
+MIN_SIDE = 220.0
+MIN_BOTTOM = 120.0
+TIME_WIDTH = 300.0
+LOG_MIN_WIDTH = 260.0
+# The Uniforms panel keeps this much of a column too short for both panels (a title and ~3 rows).
+UNIFORMS_MIN = 110.0
+# Named for the layout it builds: a layout file with the older one (Time and Stats in the column)
+# is not reused, so the new layout shows once and is kept from then on.
+_DOCKSPACE = "shaderlab-dockspace-2"
 
 
 def config_dir() -> Path:
@@ -80,6 +101,10 @@ class Layout:
         io.set_ini_filename(str(self.ini_path) if self.ini_path is not None else None)
         self.dock_id = 0
         self.view = ImVec2(0, 0), ImVec2(0, 0)  # in ImGui units: position, size
+        # The side column's width and the Log's height as the user left them (by node id), and what
+        # this last set, so a splitter drag (a size this did not set) becomes the new wish.
+        self._wanted: dict[int, float] = {}
+        self._set: dict[int, float] = {}
 
     def gui_fits(self) -> bool:
         vp = imgui.get_main_viewport()
@@ -95,6 +120,7 @@ class Layout:
             node = imgui.internal.dock_builder_get_node(self.dock_id)
             if node is None or node.is_leaf_node():
                 self._build(vp)
+            self._fit(vp)
             flags = imgui.DockNodeFlags_.passthru_central_node | imgui.DockNodeFlags_.no_docking_over_central_node
             imgui.dock_space_over_viewport(self.dock_id, vp, flags)
             central = imgui.internal.dock_builder_get_central_node(self.dock_id)
@@ -132,13 +158,88 @@ class Layout:
         sep = imgui.get_style().docking_separator_size
         side, rest = split(self.dock_id, imgui.Dir.left, min(0.6, (SIDE_COLUMN - sep) / max(width - sep, 1.0)))
         bottom, _view = split(rest, imgui.Dir.down, min(0.5, (LOG_HEIGHT - sep) / max(height - sep, 1.0)))
-        lower, column = split(side, imgui.Dir.down, 0.3)
-        clock, stats = split(lower, imgui.Dir.up, 0.55)
-        scene, uniforms = split(column, imgui.Dir.up, 0.55)
+        bottom_width = max(width - SIDE_COLUMN - sep, 1.0)
+        clock_column, log_node = split(bottom, imgui.Dir.right, min(0.5, (TIME_WIDTH - sep) / bottom_width))
+        clock, stats = split(clock_column, imgui.Dir.up, 0.6)
+        scene, uniforms = split(side, imgui.Dir.up, 0.7)
         for name, where in (("Scene", scene), ("Uniforms", uniforms), ("Stats", stats), ("Time", clock),
-                            ("Log", bottom)):
+                            ("Log", log_node)):
             internal.dock_builder_dock_window(name, where)
         internal.dock_builder_finish(self.dock_id)
+
+
+    def _fit(self, vp: imgui.Viewport) -> None:
+        """Size the dock nodes for this frame (see the module docstring). Each step applies only
+        where the panels sit as :meth:`_build` put them."""
+        style = imgui.get_style()
+        sep = style.docking_separator_size
+        panels = {name: imgui.internal.find_window_by_name(name) for name in DOCKED_PANELS}
+        nodes = {name: w.dock_node for name, w in panels.items() if w is not None and w.dock_node is not None}
+        scene, uniforms, clock, stats, log_ = (nodes.get(n) for n in ("Scene", "Uniforms", "Time", "Stats", "Log"))
+        central = imgui.internal.dock_builder_get_central_node(self.dock_id)
+        rest = central.parent_node if central is not None else None
+        if scene is not None and uniforms is not None and _siblings(scene, uniforms, 1):
+            side = scene.parent_node
+            if rest is not None and side.parent_node is not None and side.parent_node.id_ == self.dock_id:
+                self._keep(side, 0, vp.work_size.x - sep - MIN_VIEW[0], MIN_SIDE)
+            heights = share(side.size.y - sep, _need(panels["Scene"], style), _need(panels["Uniforms"], style),
+                            UNIFORMS_MIN)
+            _set_size(scene, 1, heights[0])
+            _set_size(uniforms, 1, heights[1])
+        if clock is not None and stats is not None and _siblings(clock, stats, 1):
+            column = clock.parent_node
+            heights = share(column.size.y - sep, _need(panels["Time"], style), _need(panels["Stats"], style), 0.0)
+            _set_size(clock, 1, heights[0])
+            _set_size(stats, 1, heights[1])
+            if log_ is not None and _siblings(column, log_, 0):
+                bottom = column.parent_node
+                if rest is not None and bottom.parent_node is not None and bottom.parent_node.id_ == rest.id_:
+                    self._keep(bottom, 1, rest.size.y - sep - MIN_VIEW[1], MIN_BOTTOM)
+                across = bottom.size.x - sep
+                time_width = max(min(TIME_WIDTH, across - LOG_MIN_WIDTH), min(TIME_WIDTH, across * 0.5))
+                _set_size(column, 0, time_width)
+                _set_size(log_, 0, across - time_width)
+
+    def _keep(self, node: imgui.internal.DockNode, axis: int, room: float, floor: float) -> None:
+        """Give ``node`` the size the user wants along ``axis``, but no more than ``room`` (what
+        leaves the view its minimum) and no less than ``floor``."""
+        now = node.size_ref[axis]
+        if abs(now - self._set.get(node.id_, -1.0)) > 0.5:  # dragged, or read from the layout file
+            self._wanted[node.id_] = now
+        size = max(floor, min(self._wanted[node.id_], room))
+        _set_size(node, axis, size)
+        self._set[node.id_] = size
+
+
+def share(total: float, first: float, second: float, second_min: float) -> tuple[float, float]:
+    """Split ``total`` between two stacked panels that need ``first`` and ``second``: the first gets
+    what it needs and the second the rest; in too little room the second keeps ``second_min`` (or
+    what it needs, if less) and the first gets what is left. Both are at least 1."""
+    total = max(total, 2.0)
+    keep = min(second, second_min)
+    top = min(first, total - keep) if first + keep > total else first
+    top = max(1.0, min(top, total - 1.0))
+    return top, total - top
+
+
+def _need(window: imgui.internal.Window | None, style: imgui.Style) -> float:
+    """The height ``window`` needs to show everything it drew last frame without scrolling."""
+    if window is None:
+        return 0.0
+    top = window.inner_rect.min.y - window.pos.y  # the tab bar (or title bar)
+    return top + window.content_size_ideal.y + 2.0 * style.window_padding.y
+
+
+def _siblings(a: imgui.internal.DockNode, b: imgui.internal.DockNode, axis: int) -> bool:
+    """Whether ``a`` and ``b`` are the two halves of one node split along ``axis`` (0: x, 1: y)."""
+    pa, pb = a.parent_node, b.parent_node
+    return pa is not None and pb is not None and pa.id_ == pb.id_ and int(pa.split_axis) == axis
+
+
+def _set_size(node: imgui.internal.DockNode, axis: int, size: float) -> None:
+    # ImGui shares a split node's room between its two children by the ratio of their SizeRef.
+    ref = node.size_ref
+    node.size_ref = ImVec2(size, ref.y) if axis == 0 else ImVec2(ref.x, size)
 
 
 def view_region(pos: tuple[float, float], size: tuple[float, float], scale: tuple[float, float]) -> ViewRect:

@@ -14,12 +14,14 @@ from imgui_bundle import ImVec2, ImVec4, imgui
 
 from shaderlab.app._keys import HELP
 from shaderlab.app._log import VIEWER_GROUP, LogEntry, hint_location, line_location, message_severity, split_messages
-from shaderlab.app._state import POLYGON_MODES, ViewerApi
+from shaderlab.app._placing import button_width, checkbox_width, flow, mark
+from shaderlab.app._state import PICK_RADIUS, POLYGON_MODES, ViewerApi
 from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import (
     TEXTURE_FOR,
     default_value,
     describe_value,
+    drag_speed,
     material_controls,
     sampler_binding,
     slider_range,
@@ -28,7 +30,7 @@ from shaderlab.app._uniform_widgets import (
 from shaderlab.scene import Node
 from shaderlab.scene._save import camera_toml
 
-__all__ = ["HELP", "draw"]
+__all__ = ["HELP", "draw", "tooltip_place"]
 
 _COLOURS = {
     "error": ImVec4(1.0, 0.35, 0.3, 1.0),
@@ -37,6 +39,7 @@ _COLOURS = {
     None: ImVec4(0.7, 0.7, 0.7, 1.0),
 }
 _CULLS = ("back", "none", "front")
+_COMBO_WIDTH = 90.0  # a combo of short words (cull, polygons), leaving room beside it
 _FIRST = imgui.Cond_.first_use_ever
 _FLOATS = imgui.ColorEditFlags_.float  # colours as 0..1, as the scene file writes them
 
@@ -46,6 +49,7 @@ def draw(viewer: ViewerApi) -> None:
     _notice(viewer)
     _reference_line(viewer)
     _hint(viewer)
+    _light_highlight(viewer)
     _inspection(viewer)
     if viewer.state.show_help:
         _help(viewer)
@@ -60,10 +64,19 @@ def draw(viewer: ViewerApi) -> None:
 
 
 def _banner(viewer: ViewerApi) -> None:
-    """The red banner across the top of the 3D view; a long message wraps inside the view."""
+    """The red banner across the top of the 3D view; a long message wraps inside the view. A click
+    on it opens the error's file at its line in the editor, as a click on it in the Log does."""
     text = viewer.banner()
-    if text is not None:
-        _view_message(viewer, "##error banner", text, ImVec4(0.7, 0.05, 0.05, 0.92), top=True)
+    if text is None:
+        return
+    source = viewer.banner_source()
+    hovered = _view_message(viewer, "##error banner", text, ImVec4(0.7, 0.05, 0.05, 0.92), top=True,
+                            clickable=source is not None)
+    if source is not None and hovered:
+        imgui.set_mouse_cursor(imgui.MouseCursor_.hand)
+        imgui.set_tooltip(f"click: open {source[0]} at line {source[1]} in your editor")
+        if imgui.is_mouse_clicked(imgui.MouseButton_.left):
+            viewer.open_in_editor(*source)
 
 
 def _notice(viewer: ViewerApi) -> None:
@@ -81,9 +94,11 @@ def _reference_line(viewer: ViewerApi) -> None:
         _view_message(viewer, "##reference", text, colour, top=viewer.banner() is None and viewer.state.notice is None)
 
 
-def _view_message(viewer: ViewerApi, name: str, text: str, colour: ImVec4, *, top: bool) -> None:
+def _view_message(viewer: ViewerApi, name: str, text: str, colour: ImVec4, *, top: bool,
+                  clickable: bool = False) -> bool:
     """``text`` in a box of ``colour`` at the top or bottom of the 3D view, wrapped inside it, taking
-    no input (the view stays usable under it)."""
+    no input (the view stays usable under it) unless ``clickable``; returns whether the pointer is
+    on it (always False when not clickable)."""
     pos, size = viewer.layout.view
     width = max(80.0, size.x - 16.0)
     if top:
@@ -94,13 +109,17 @@ def _view_message(viewer: ViewerApi, name: str, text: str, colour: ImVec4, *, to
     imgui.push_style_color(imgui.Col_.window_bg, colour)
     flags = (imgui.WindowFlags_.no_decoration | imgui.WindowFlags_.always_auto_resize
              | imgui.WindowFlags_.no_focus_on_appearing | imgui.WindowFlags_.no_nav | imgui.WindowFlags_.no_move
-             | imgui.WindowFlags_.no_docking | imgui.WindowFlags_.no_inputs)
+             | imgui.WindowFlags_.no_docking | (0 if clickable else imgui.WindowFlags_.no_inputs))
     imgui.begin(name, None, flags)
     imgui.push_text_wrap_pos(imgui.get_cursor_pos_x() + width - 2 * imgui.get_style().window_padding.x)
     imgui.text_unformatted(text)
     imgui.pop_text_wrap_pos()
+    hovered = clickable and imgui.is_window_hovered()
+    if clickable:
+        _mark(viewer, name.strip("#"))
     imgui.end()
     imgui.pop_style_color()
+    return hovered
 
 
 def _inspection(viewer: ViewerApi) -> None:
@@ -109,28 +128,98 @@ def _inspection(viewer: ViewerApi) -> None:
     if found is None:
         return
     r, g, b, a = found.rgba
+    lines = [f"pixel ({found.x}, {found.y})",
+             f"colour {r / 255:.3f} {g / 255:.3f} {b / 255:.3f} {a / 255:.3f}  ({r}, {g}, {b}, {a})",
+             "depth 1.0: background" if found.distance is None
+             else f"depth {found.depth:.6f} ({found.distance:.3f} from the camera)",
+             f"node: {found.node}" if found.node else "node: none"]
+    style = imgui.get_style()
+    size = (max(imgui.calc_text_size(line).x for line in lines) + 2 * style.window_padding.x,
+            len(lines) * imgui.get_text_line_height_with_spacing() - style.item_spacing.y + 2 * style.window_padding.y)
+    pos, view = viewer.layout.view
+    cursor = imgui.get_mouse_pos()
+    avoid = [rect for rect in (_window_rect("Keys (F1)"), _window_rect("##error banner"), _window_rect("##notice"))
+             if rect is not None]
+    at = tooltip_place((cursor.x, cursor.y), size, (pos.x, pos.y, pos.x + view.x, pos.y + view.y), avoid)
+    if at is None:
+        return  # no room in the view beside the cursor that covers nothing: the cursor is too near the help
+    imgui.set_next_window_pos(ImVec2(*at))
     imgui.begin_tooltip()
-    imgui.text(f"pixel ({found.x}, {found.y})")
-    imgui.text(f"colour {r / 255:.3f} {g / 255:.3f} {b / 255:.3f} {a / 255:.3f}  ({r}, {g}, {b}, {a})")
-    if found.distance is None:
-        imgui.text("depth 1.0: background")
-    else:
-        imgui.text(f"depth {found.depth:.6f} ({found.distance:.3f} from the camera)")
-    imgui.text(f"node: {found.node}" if found.node else "node: none")
+    for line in lines:
+        imgui.text(line)
     imgui.end_tooltip()
+    viewer.state.widget_rects["inspector tooltip"] = (at[0], at[1], at[0] + size[0], at[1] + size[1])
+
+
+def _window_rect(name: str) -> tuple[float, float, float, float] | None:
+    """Where a window of ours was drawn last frame (x0, y0, x1, y1), None if it is not showing."""
+    window = imgui.internal.find_window_by_name(name)
+    if window is None or not window.was_active:
+        return None
+    return window.pos.x, window.pos.y, window.pos.x + window.size.x, window.pos.y + window.size.y
+
+
+def tooltip_place(cursor: tuple[float, float], size: tuple[float, float], view: tuple[float, float, float, float],
+                  avoid: list[tuple[float, float, float, float]]) -> tuple[float, float] | None:
+    """Where a tooltip of ``size`` goes beside the ``cursor``: below right of it, else below left,
+    above right or above left, the first that lies inside ``view`` (x0, y0, x1, y1) and covers none
+    of the rectangles in ``avoid``; pushed inside the view when none does; None when even that
+    would cover one of them."""
+    gap = 16.0
+    w, h = size
+    x, y = cursor
+    candidates = [(x + gap, y + gap), (x - gap - w, y + gap), (x + gap, y - gap - h), (x - gap - w, y - gap - h)]
+
+    def inside(p: tuple[float, float]) -> bool:
+        return view[0] <= p[0] and p[0] + w <= view[2] and view[1] <= p[1] and p[1] + h <= view[3]
+
+    def clear(p: tuple[float, float]) -> bool:
+        return not any(p[0] < r[2] and r[0] < p[0] + w and p[1] < r[3] and r[1] < p[1] + h for r in avoid)
+
+    for p in candidates:
+        if inside(p) and clear(p):
+            return p
+    pushed = (min(max(x + gap, view[0]), view[2] - w), min(max(y + gap, view[1]), view[3] - h))
+    return pushed if clear(pushed) else None
 
 
 def _hint(viewer: ViewerApi) -> None:
-    """``F1: keys`` in the 3D view's bottom right corner (drawn over the view, never saved by F12)."""
+    """``F1: keys`` in the 3D view's bottom right corner (drawn over the view, never saved by F12),
+    and to its left what brings a hidden panel back."""
     pos, size = viewer.layout.view
-    text = "F1: keys"
-    extent = imgui.calc_text_size(text)
-    at = ImVec2(pos.x + size.x - extent.x - 8, pos.y + size.y - extent.y - 6)
+    state = viewer.state
+    hints = ["F1: keys"]
+    if not state.show_gui:
+        hints.insert(0, "panels hidden: F2 shows them")
+    elif not state.show_log and viewer.layout.gui_fits():
+        hints.insert(0, "Log hidden: F3 shows it")
+    for key in [k for k in state.widget_rects if k.startswith("hint: ")]:
+        del state.widget_rects[key]
     draw_list = imgui.get_background_draw_list()
-    draw_list.add_rect_filled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + extent.x + 4, at.y + extent.y + 2),
-                              imgui.get_color_u32(ImVec4(0.0, 0.0, 0.0, 0.55)), 3.0)
-    draw_list.add_text(at, imgui.get_color_u32(ImVec4(0.9, 0.9, 0.9, 1.0)), text)
-    viewer.state.widget_rects["F1 hint"] = (at.x - 4, at.y - 2, at.x + extent.x + 4, at.y + extent.y + 2)
+    right = pos.x + size.x - 8
+    for text in reversed(hints):
+        extent = imgui.calc_text_size(text)
+        at = ImVec2(right - extent.x, pos.y + size.y - extent.y - 6)
+        draw_list.add_rect_filled(ImVec2(at.x - 4, at.y - 2), ImVec2(at.x + extent.x + 4, at.y + extent.y + 2),
+                                  imgui.get_color_u32(ImVec4(0.0, 0.0, 0.0, 0.55)), 3.0)
+        draw_list.add_text(at, imgui.get_color_u32(ImVec4(0.9, 0.9, 0.9, 1.0)), text)
+        rect = (at.x - 4, at.y - 2, at.x + extent.x + 4, at.y + extent.y + 2)
+        state.widget_rects["F1 hint" if text == hints[-1] else f"hint: {text}"] = rect
+        right = at.x - 16
+
+
+def _light_highlight(viewer: ViewerApi) -> None:
+    """A ring round the light marker while the pointer is on it: a press there drags the light."""
+    at = viewer.state.light_hover
+    if at is None:
+        return
+    vp = imgui.get_main_viewport()
+    centre = ImVec2(vp.pos.x + at[0], vp.pos.y + at[1])
+    draw_list = imgui.get_background_draw_list()
+    draw_list.add_circle(centre, PICK_RADIUS, imgui.get_color_u32(ImVec4(1.0, 0.95, 0.4, 0.95)), 0, 2.5)
+    imgui.set_mouse_cursor(imgui.MouseCursor_.hand)
+    viewer.state.widget_rects["light highlight"] = (centre.x - PICK_RADIUS, centre.y - PICK_RADIUS,
+                                                    centre.x + PICK_RADIUS, centre.y + PICK_RADIUS)
 
 
 def _help(viewer: ViewerApi) -> None:
@@ -149,6 +238,8 @@ def _help(viewer: ViewerApi) -> None:
 
 
 def _scene_panel(viewer: ViewerApi) -> None:
+    """The selected node, then the light, the overlays and the camera, packed a few to a line
+    where they fit (:func:`flow`), so the whole panel shows in the side column at 1366 x 768."""
     scene, state = viewer.scene, viewer.state
     if imgui.begin("Scene")[0]:
         _save_row(viewer)
@@ -157,37 +248,54 @@ def _scene_panel(viewer: ViewerApi) -> None:
         if names:
             current = names.index(state.selected) if state.selected in names else 0
             changed, current = imgui.combo("node", current, names, min(len(names), 30))
+            _mark(viewer, "node")
             state.selected = names[current]
             _node_controls(viewer, nodes[current])
         imgui.separator()
         changed, light = imgui.drag_float3("light", list(scene.light.position), 0.05)
+        _mark(viewer, "light")
         if changed:
             scene.light.position = (light[0], light[1], light[2])
         changed, bg = imgui.color_edit3("background", list(scene.render.background), _FLOATS)
+        _mark(viewer, "background")
         if changed:
             scene.render.background = (bg[0], bg[1], bg[2])
         mode = POLYGON_MODES.index(state.polygon_mode)
+        imgui.set_next_item_width(_COMBO_WIDTH)
         changed, mode = imgui.combo("polygons", mode, list(POLYGON_MODES))
+        _mark(viewer, "polygons")
         state.polygon_mode = POLYGON_MODES[mode]
-        _, state.wire_overlay = imgui.checkbox("wireframe overlay", state.wire_overlay)
-        imgui.same_line()
+        flow(checkbox_width("wireframe"))
+        _, state.wire_overlay = imgui.checkbox("wireframe", state.wire_overlay)
+        _mark(viewer, "wireframe")
         _, state.light_marker = imgui.checkbox("light marker", state.light_marker)
+        _mark(viewer, "light marker")
         node_name = state.selected or ""
-        changed, on = imgui.checkbox(f"basis axes of '{node_name}' (T red, B green, N blue)",
-                                     node_name in state.basis_nodes)
+        flow(checkbox_width("basis axes"))
+        changed, on = imgui.checkbox("basis axes", node_name in state.basis_nodes)
+        if imgui.is_item_hovered():
+            imgui.set_tooltip(f"the tangent (red), binormal (green) and normal (blue) at the vertices of "
+                              f"'{node_name}', the selected node")
         if changed:
             (state.basis_nodes.add if on else state.basis_nodes.discard)(node_name)
         _mark(viewer, "basis")
-        _, state.inspector = imgui.checkbox("pixel inspector (hover the view)", state.inspector)
+        flow(checkbox_width("inspector"))
+        _, state.inspector = imgui.checkbox("inspector", state.inspector)
+        if imgui.is_item_hovered():
+            imgui.set_tooltip("hover the 3D view: the pixel's colour, depth and node")
+        _mark(viewer, "inspector")
         _camera_readout(viewer)
-        orbit = viewer.camera.orbit
-        changed, orbit = imgui.checkbox("orbit camera (O)", orbit)
+        flow(checkbox_width("orbit (O)"))
+        changed, orbit = imgui.checkbox("orbit (O)", viewer.camera.orbit)
         viewer.camera.orbit = orbit
+        _mark(viewer, "orbit")
         if imgui.button("reset camera (Home)"):
             viewer.camera.reset()
-        imgui.same_line()
+        _mark(viewer, "reset camera")
+        flow(button_width("reload (R)"))
         if imgui.button("reload (R)"):
             viewer.reload()
+        _mark(viewer, "reload")
     imgui.end()
 
 
@@ -222,8 +330,12 @@ def _node_controls(viewer: ViewerApi, node: Node) -> None:
     if changed and programs[current] != node.program:
         viewer.switch_program(node, programs[current])
     _, node.visible = imgui.checkbox("visible", node.visible)
+    _mark(viewer, "visible")
+    flow(_COMBO_WIDTH + imgui.get_style().item_inner_spacing.x + imgui.calc_text_size("cull").x)
     cull = _CULLS.index(node.cull)
+    imgui.set_next_item_width(_COMBO_WIDTH)
     changed, cull = imgui.combo("cull", cull, list(_CULLS))
+    _mark(viewer, "cull")
     node.cull = _CULLS[cull]  # type: ignore[assignment]
     m = node.material
     current_prog = viewer.renderer.programs.get(node.program)
@@ -235,23 +347,31 @@ def _node_controls(viewer: ViewerApi, node: Node) -> None:
         imgui.text_colored(_COLOURS[None], f"'{node.program}' reads no material uniform")
     for field, texture in controls.items():
         if texture is not None:  # the bound texture replaces the colour
-            imgui.text_colored(_COLOURS[None], f"{field}: texture '{texture}' ({TEXTURE_FOR[field]})")
+            _wrapped(_COLOURS[None], f"{field}: texture '{texture}'")
+            if imgui.is_item_hovered():
+                imgui.set_tooltip(f"bound as {TEXTURE_FOR[field]}, which replaces the {field} colour")
         elif field == "shininess":
             changed, shininess = imgui.slider_float("shininess", float(m.shininess), 1.0, 1000.0, "%.1f",
                                                     imgui.SliderFlags_.logarithmic)
+            _mark(viewer, "material shininess")
             if changed:
                 m.shininess = max(1.0, shininess)
         else:
             changed, colour = imgui.color_edit3(field, list(getattr(m, field)), _FLOATS)
+            _mark(viewer, f"material {field}")
             if changed:
                 setattr(m, field, (colour[0], colour[1], colour[2]))
     if current_prog is not None and "use_normal_mapping" in current_prog.uniforms:
         on = bool(node.uniforms.get("use_normal_mapping", True))
         changed, on = imgui.checkbox("use_normal_mapping", on)
+        _mark(viewer, "use_normal_mapping")
         if changed:
             node.uniforms["use_normal_mapping"] = on
+    # The Uniforms panel lists each sampler the program reads with its texture; here only the rest.
+    read = current_prog.uniforms if current_prog is not None else {}
     for sampler, texture in sorted(node.textures.items()):
-        imgui.text_colored(_COLOURS[None], f"{sampler}: {texture}")
+        if sampler not in read:
+            _wrapped(_COLOURS[None], f"{sampler}: {texture} (not read by '{node.program}')")
 
 
 def _uniforms_panel(viewer: ViewerApi) -> None:
@@ -318,8 +438,9 @@ def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: A
             current = default_value(spec)
     changed, value = False, current
     if spec.kind == "slider_float":
-        lo, hi = slider_range(spec.kind, float(current))
-        changed, value = imgui.slider_float(name, float(current), lo, hi)
+        # A drag field, not a slider: no range to outgrow, and each pixel moves the value by a
+        # step that follows its size (0.005 from 0 to 1, 0.5 at 100).
+        changed, value = imgui.drag_float(name, float(current), drag_speed(float(current)), 0.0, 0.0, "%.4g")
     elif spec.kind == "slider_int":
         lo, hi = slider_range(spec.kind, float(current))
         changed, value = imgui.slider_int(name, int(current), int(lo), int(hi))
@@ -334,6 +455,7 @@ def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: A
     elif spec.kind == "drag_int":
         drag_i = {2: imgui.drag_int2, 3: imgui.drag_int3, 4: imgui.drag_int4}[spec.components]
         changed, value = drag_i(name, [int(v) for v in current])
+    _mark(viewer, f"uniform {name}")
     if changed:
         viewer.widgets.set(node, name, spec, value)
     elif stored is not None and widget_value(spec, stored) is None:
@@ -344,8 +466,7 @@ def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: A
 
 def _mark(viewer: ViewerApi, name: str) -> None:
     """Remember where the last widget was drawn (window coordinates), for tests that click it."""
-    lo, hi = imgui.get_item_rect_min(), imgui.get_item_rect_max()
-    viewer.state.widget_rects[name] = (lo.x, lo.y, hi.x, hi.y)
+    mark(viewer.state, name)
 
 
 def _wrapped(colour: ImVec4, text: str) -> None:
@@ -370,9 +491,9 @@ def _matrix_rows(value: Any, type_name: str) -> list[list[float]]:
 def _stats_panel(viewer: ViewerApi) -> None:
     if imgui.begin("Stats")[0]:
         ms = viewer.state.frame_ms
-        imgui.text(f"frame: {ms:.2f} ms ({1000.0 / ms if ms else 0.0:.0f} FPS)")
-        imgui.text(f"draw calls: {viewer.state.stats.draw_calls}, triangles: {viewer.state.stats.triangles}")
-        imgui.text(f"3D view: {viewer.view.width} x {viewer.view.height}")
+        imgui.text_wrapped(f"frame: {ms:.2f} ms ({1000.0 / ms if ms else 0.0:.0f} FPS)")
+        imgui.text_wrapped(f"draw calls: {viewer.state.stats.draw_calls}, triangles: {viewer.state.stats.triangles}")
+        imgui.text_wrapped(f"3D view: {viewer.view.width} x {viewer.view.height}")
     imgui.end()
 
 
@@ -381,21 +502,28 @@ def _log_panel(viewer: ViewerApi) -> None:
     opened, keep = imgui.begin("Log", True)
     if opened:
         # One row when the panel is wide enough; in a narrow one the filter gets a row of its own.
+        # The rest of the row follows it while it fits (flow), wrapping in a narrow Log.
         wide = imgui.get_content_region_avail().x >= 520
         imgui.set_next_item_width(180 if wide else -1)
         _, state.log_filter = imgui.input_text_with_hint("##filter", "filter", state.log_filter)
+        _mark(viewer, "log filter")
         for i, severity in enumerate(("error", "warning", "info")):
-            if wide or i:
+            if i:
+                flow(checkbox_width(severity))
+            elif wide:
                 imgui.same_line()
             _, state.log_severities[severity] = imgui.checkbox(severity, state.log_severities[severity])
+            _mark(viewer, f"log {severity}")
         entries = viewer.log.visible(state.log_filter, [s for s, on in state.log_severities.items() if on])
-        imgui.same_line()
+        flow(button_width("copy"))
         if imgui.button("copy"):
             imgui.set_clipboard_text(viewer.log.as_text(entries))
-        imgui.same_line()
+        _mark(viewer, "log copy")
+        flow(button_width("clear"))
         if imgui.button("clear"):
             viewer.log.clear()
             entries = []
+        _mark(viewer, "log clear")
         # No horizontal scrolling: messages wrap at the panel's edge (a source line under one may clip).
         imgui.begin_child("##log lines", ImVec2(0, 0), imgui.ChildFlags_.borders)
         _log_groups(viewer, entries)
@@ -403,6 +531,7 @@ def _log_panel(viewer: ViewerApi) -> None:
     imgui.end()
     if keep is False:
         state.show_log = False
+        viewer.log.note("info", "Log hidden: F3 shows it")
 
 
 def _log_groups(viewer: ViewerApi, entries: list[LogEntry]) -> None:

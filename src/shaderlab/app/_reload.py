@@ -18,8 +18,9 @@ from pathlib import Path
 
 from shaderlab.app._camera import CameraController
 from shaderlab.app._core import ViewerCore, program_files
+from shaderlab.app._log import line_location
 from shaderlab.app._uniform_widgets import UniformWidgets
-from shaderlab.errors import ShaderlabError
+from shaderlab.errors import ShaderError, ShaderlabError
 from shaderlab.gl import Program
 from shaderlab.scene import Node, apply_edits, kept_edits
 
@@ -199,8 +200,7 @@ class Reloading(ViewerCore):
         or None when everything compiles."""
         if self.state.scene_error is not None:
             return f"scene: {self.state.scene_error} (not loaded: the last good scene is still showing)"
-        # A program on screen first: its error explains the picture.
-        for name, err in sorted(self.state.errors.items(), key=lambda item: not self.drawn_now(item[0])):
+        for name, err in self._errors_first_shown():
             prog = self.renderer.programs.get(name)
             if not self.drawn_now(name):
                 meanwhile = "not drawn now"
@@ -217,6 +217,20 @@ class Reloading(ViewerCore):
             lines = [ln for ln in str(err).splitlines() if ln.strip() and not ln.rstrip().endswith(":")]
             return f"{name}: {lines[0] if lines else str(err).strip()} ({meanwhile})"
         return None
+
+    def banner_source(self) -> tuple[str, int] | None:
+        """The file and line of the banner's error (what a click on the banner opens in the
+        editor); None when there is no banner or its error names no file."""
+        if self.state.scene_error is not None:
+            return line_location(self.state.scene_error)
+        for _name, err in self._errors_first_shown():
+            first = next((d for d in err.diagnostics if d.severity == "error"), None)
+            return (first.file, first.line or 1) if first is not None and first.file else None
+        return None
+
+    def _errors_first_shown(self) -> list[tuple[str, ShaderError]]:
+        # A program on screen first: its error explains the picture.
+        return sorted(self.state.errors.items(), key=lambda item: not self.drawn_now(item[0]))
 
 
 _PICK = "pick it in the Scene panel's program combo to see it"

@@ -29,9 +29,11 @@ if TYPE_CHECKING:
     from shaderlab.scene import Node, Scene
     from shaderlab.scene._save import Key
 
-__all__ = ["POLYGON_MODES", "ViewerApi", "ViewerState"]
+__all__ = ["PICK_RADIUS", "POLYGON_MODES", "ViewerApi", "ViewerState"]
 
 POLYGON_MODES = ("fill", "line", "point")
+# How near the light marker (window pixels) a press grabs it: generous, as the marker is small.
+PICK_RADIUS = 20.0
 
 
 @dataclass
@@ -50,6 +52,7 @@ class ViewerState:
     inspector: bool = True  # hovering the view shows the pixel under the cursor
     inspection: Inspection | None = None
     light_marker: bool = True
+    light_hover: tuple[float, float] | None = None  # the marker under the pointer (window coordinates)
     wire_overlay: bool = False
     basis_nodes: set[str] = field(default_factory=set)  # nodes whose tangent, binormal, normal show
     frame_ms: float = 0.0
@@ -60,6 +63,9 @@ class ViewerState:
     log_seen_count: int = 0
     # Where named widgets were last drawn (x0, y0, x1, y1 in window coordinates), for tests.
     widget_rects: dict[str, tuple[float, float, float, float]] = field(default_factory=dict)
+    # The visible area of each one's window (x0, y0, x1, y1) and how far that window scrolls.
+    widget_areas: dict[str, tuple[float, float, float, float, float]] = field(default_factory=dict)
+    time_range: float = 60.0  # the Time panel's scrub slider ends here (grows in steps, never jumps back)
 
 
 class ViewerApi(Protocol):
@@ -78,6 +84,8 @@ class ViewerApi(Protocol):
     reference: ReferenceMode
 
     def banner(self) -> str | None: ...
+
+    def banner_source(self) -> tuple[str, int] | None: ...
 
     def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False,
                group: str | None = None) -> None: ...

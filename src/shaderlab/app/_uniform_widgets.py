@@ -24,6 +24,7 @@ __all__ = [
     "WidgetSpec",
     "default_value",
     "describe_value",
+    "drag_speed",
     "initial_value",
     "material_controls",
     "sampler_binding",
@@ -126,6 +127,14 @@ def material_controls(uniforms: Mapping[str, str], textures: Mapping[str, str]) 
                 override = bound[1]
         out[field] = override
     return out
+
+
+def drag_speed(value: float) -> float:
+    """How much a float uniform's drag field changes per pixel: 0.5 % of the value's size, and of 1
+    below that, so 0..1 takes 200 pixels, 100 moves by 0.5 and any value can be reached."""
+    if not math.isfinite(value):
+        return 0.005
+    return 0.005 * max(abs(value), 1.0)
 
 
 def slider_range(kind: str, value: float) -> tuple[float, float]:

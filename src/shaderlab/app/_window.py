@@ -113,12 +113,20 @@ class Window:
         self._windowed: tuple[int, int, int, int] | None = None
         glfw.set_key_callback(self.handle, self._on_key)
         glfw.set_scroll_callback(self.handle, self._on_scroll)
+        # Where the left button last went down, read when it did: a quick drag has moved on by the
+        # next frame, and what it grabbed (the light marker or the view) is decided by the press.
+        self.last_press: tuple[float, float] | None = None
+        glfw.set_mouse_button_callback(self.handle, self._on_mouse_button)
 
     # -- callbacks ----------------------------------------------------------------------------
 
     def _on_key(self, _win: object, key: int, _scancode: int, action: int, mods: int) -> None:
         if action == glfw.PRESS:
             self.events.keys_pressed.append((key, mods))
+
+    def _on_mouse_button(self, _win: object, button: int, action: int, _mods: int) -> None:
+        if button == glfw.MOUSE_BUTTON_LEFT and action == glfw.PRESS:
+            self.last_press = self.cursor()
 
     def _on_scroll(self, _win: object, _dx: float, dy: float) -> None:
         self.events.scroll += dy
