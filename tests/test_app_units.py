@@ -351,3 +351,51 @@ def test_watcher_holds_a_truncated_file_until_it_is_written(tmp_path):
         assert time.monotonic() - started >= 0.2
     finally:
         watcher.stop()
+
+
+# -- layout, tooltip, time range and drag fields (issue 19) ------------------------------------
+
+
+def test_share_gives_the_first_panel_what_it_needs_and_keeps_a_floor_for_the_second():
+    from shaderlab.app._layout import share
+
+    assert share(700.0, 420.0, 60.0, 110.0) == (420.0, 280.0)  # room for both: the rest below
+    assert share(500.0, 420.0, 300.0, 110.0) == (390.0, 110.0)  # too little: the second keeps its floor
+    assert share(500.0, 420.0, 60.0, 110.0) == (420.0, 80.0)  # a floor no more than it needs
+    assert share(100.0, 420.0, 0.0, 0.0) == (99.0, 1.0)  # both at least one pixel
+
+
+def test_a_tooltip_lies_inside_the_view_and_off_the_help():
+    from shaderlab.app._panels import tooltip_place
+
+    view = (100.0, 0.0, 900.0, 600.0)
+    assert tooltip_place((200.0, 100.0), (300.0, 80.0), view, []) == (216.0, 116.0)  # below right
+    assert tooltip_place((880.0, 590.0), (300.0, 80.0), view, []) == (564.0, 494.0)  # flipped into the view
+    help_rect = (150.0, 40.0, 850.0, 320.0)
+    at = tooltip_place((130.0, 140.0), (300.0, 80.0), view, [help_rect])
+    assert at is not None
+    x, y = at
+    assert view[0] <= x and x + 300 <= view[2] and view[1] <= y and y + 80 <= view[3]
+    assert y >= help_rect[3] or y + 80 <= help_rect[1] or x >= help_rect[2] or x + 300 <= help_rect[0]
+    # Nowhere to go in the view that covers nothing: no tooltip rather than one over the help.
+    assert tooltip_place((130.0, 140.0), (300.0, 80.0), (100.0, 0.0, 900.0, 360.0), [help_rect]) is None
+
+
+def test_the_scrub_range_grows_in_steps_and_never_shrinks_while_time_runs():
+    from shaderlab.app._time_panel import SCRUB_STEP, scrub_range
+
+    assert scrub_range(0.0) == SCRUB_STEP == 60.0
+    assert scrub_range(445.0, 60.0) == 480.0
+    end = 480.0
+    for t in (446.0, 470.0, 17.0, 479.9):  # running on, or scrubbed back: the end stays
+        end = scrub_range(t, end)
+        assert end == 480.0
+    assert scrub_range(480.5, end) == 540.0
+
+
+def test_a_float_drag_field_steps_by_the_value_size():
+    from shaderlab.app._uniform_widgets import drag_speed
+
+    assert drag_speed(0.0) == drag_speed(0.5) == 0.005  # 0..1 in 200 pixels
+    assert drag_speed(-100.0) == pytest.approx(0.5)
+    assert drag_speed(float("nan")) == 0.005

@@ -465,7 +465,7 @@ BROKEN_INCLUDE = "vec3 base_colour() { return vec3(0.1, 0.9, 0.1) }\n" + "".join
     f"float f{i}() {{ return undefined_{i}; }}\n" for i in range(40))
 
 LOG = r"""
-viewer = open_viewer("scene.toml")
+viewer = open_viewer("scene.toml", size=(1000, 640))  # room for the Log beside the Time panel
 frames(viewer, 3)
 Path("colour.glsl").write_text(sys.argv[1])
 until(viewer, lambda: "mine" in viewer.state.errors, "the failed compile")
@@ -481,13 +481,14 @@ banner_rect = [banner_window.pos.x, banner_window.pos.y, banner_window.pos.x + b
 viewer.capture_window = True
 frames(viewer, 1)
 Image.fromarray(viewer.window_image).save(sys.argv[2])
+groups = [g.title for g in viewer.log.groups]  # before the editor's note starts a "viewer" group
 # A click on the first error opens the file at its line in $VISUAL.
 click(viewer, rect[0] + 20, centre(rect)[1])
 until(viewer, lambda: Path("editor-args.txt").exists() and Path("editor-args.txt").read_text().endswith("\n"),
       "the editor to start")
 done(viewer, {"rect": rect, "visible": visible, "banner": banner, "banner_rect": banner_rect, "view": view_of(viewer),
               "args": Path("editor-args.txt").read_text().split("\n")[0],
-              "groups": [g.title for g in viewer.log.groups]})
+              "groups": groups})
 """
 
 

@@ -103,8 +103,9 @@ class Layout:
         self.view = ImVec2(0, 0), ImVec2(0, 0)  # in ImGui units: position, size
         # The side column's width and the Log's height as the user left them (by node id), and what
         # this last set, so a splitter drag (a size this did not set) becomes the new wish.
-        self._wanted: dict[int, float] = {}
+        self._wanted: dict[int, tuple[float, int]] = {}  # the size, and the room when it was chosen
         self._set: dict[int, float] = {}
+        self._built = False  # this session laid the panels out afresh (no layout file of ours)
 
     def gui_fits(self) -> bool:
         vp = imgui.get_main_viewport()
@@ -145,6 +146,7 @@ class Layout:
         """The first layout (no layout file yet, or one without ours): panels at fixed sizes, so
         the view starts at the scene's render size when the window was opened for it."""
         internal = imgui.internal
+        self._built = True
         internal.dock_builder_remove_node(self.dock_id)
         internal.dock_builder_add_node(self.dock_id, internal.DockNodeFlagsPrivate_.dock_space)
         internal.dock_builder_set_node_size(self.dock_id, vp.work_size)
@@ -201,12 +203,18 @@ class Layout:
                 _set_size(log_, 0, across - time_width)
 
     def _keep(self, node: imgui.internal.DockNode, axis: int, room: float, floor: float) -> None:
-        """Give ``node`` the size the user wants along ``axis``, but no more than ``room`` (what
-        leaves the view its minimum) and no less than ``floor``."""
+        """Give ``node`` the size the user wants along ``axis``; in a window of another size than
+        the one it was chosen in, no more than ``room`` (what leaves the view its minimum) and no
+        less than ``floor``. (A splitter dragged in this window is the user's choice: kept.)"""
         now = node.size_ref[axis]
-        if abs(now - self._set.get(node.id_, -1.0)) > 0.5:  # dragged, or read from the layout file
-            self._wanted[node.id_] = now
-        size = max(floor, min(self._wanted[node.id_], room))
+        window = round(room)
+        if node.id_ not in self._wanted:
+            # Read from the layout file: the user's, kept at this size; as first built: fitted.
+            self._wanted[node.id_] = (now, -1 if self._built else window)
+        elif abs(now - self._set[node.id_]) > 0.5:  # a splitter drag
+            self._wanted[node.id_] = (now, window)
+        wanted, chosen_in = self._wanted[node.id_]
+        size = wanted if window == chosen_in else max(floor, min(wanted, room))
         _set_size(node, axis, size)
         self._set[node.id_] = size
 

@@ -162,13 +162,16 @@ def _window_rect(name: str) -> tuple[float, float, float, float] | None:
 def tooltip_place(cursor: tuple[float, float], size: tuple[float, float], view: tuple[float, float, float, float],
                   avoid: list[tuple[float, float, float, float]]) -> tuple[float, float] | None:
     """Where a tooltip of ``size`` goes beside the ``cursor``: below right of it, else below left,
-    above right or above left, the first that lies inside ``view`` (x0, y0, x1, y1) and covers none
-    of the rectangles in ``avoid``; pushed inside the view when none does; None when even that
-    would cover one of them."""
+    above right or above left, else just below or above one of the rectangles in ``avoid``: the
+    first that lies inside ``view`` (x0, y0, x1, y1) and covers none of them; pushed inside the view
+    when none does; None when even that would cover one of them."""
     gap = 16.0
     w, h = size
     x, y = cursor
     candidates = [(x + gap, y + gap), (x - gap - w, y + gap), (x + gap, y - gap - h), (x - gap - w, y - gap - h)]
+    across = min(max(x + gap, view[0]), view[2] - w)
+    for rect in avoid:
+        candidates += [(across, rect[3] + 4.0), (across, rect[1] - 4.0 - h)]
 
     def inside(p: tuple[float, float]) -> bool:
         return view[0] <= p[0] and p[0] + w <= view[2] and view[1] <= p[1] and p[1] + h <= view[3]

@@ -115,7 +115,11 @@ class Window:
         glfw.set_scroll_callback(self.handle, self._on_scroll)
         # Where the left button last went down, read when it did: a quick drag has moved on by the
         # next frame, and what it grabbed (the light marker or the view) is decided by the press.
+        # The pointer as the events say, in order (querying the server would give where a quick
+        # drag already is, not where the button went down).
         self.last_press: tuple[float, float] | None = None
+        self._pointer: tuple[float, float] | None = None
+        glfw.set_cursor_pos_callback(self.handle, self._on_cursor)
         glfw.set_mouse_button_callback(self.handle, self._on_mouse_button)
 
     # -- callbacks ----------------------------------------------------------------------------
@@ -124,9 +128,12 @@ class Window:
         if action == glfw.PRESS:
             self.events.keys_pressed.append((key, mods))
 
+    def _on_cursor(self, _win: object, x: float, y: float) -> None:
+        self._pointer = (float(x), float(y))
+
     def _on_mouse_button(self, _win: object, button: int, action: int, _mods: int) -> None:
         if button == glfw.MOUSE_BUTTON_LEFT and action == glfw.PRESS:
-            self.last_press = self.cursor()
+            self.last_press = self._pointer if self._pointer is not None else self.cursor()
 
     def _on_scroll(self, _win: object, _dx: float, dy: float) -> None:
         self.events.scroll += dy
