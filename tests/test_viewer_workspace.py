@@ -481,14 +481,13 @@ banner_rect = [banner_window.pos.x, banner_window.pos.y, banner_window.pos.x + b
 viewer.capture_window = True
 frames(viewer, 1)
 Image.fromarray(viewer.window_image).save(sys.argv[2])
-groups = [g.title for g in viewer.log.groups]  # before the editor's note starts a "viewer" group
 # A click on the first error opens the file at its line in $VISUAL.
 click(viewer, rect[0] + 20, centre(rect)[1])
 until(viewer, lambda: Path("editor-args.txt").exists() and Path("editor-args.txt").read_text().endswith("\n"),
       "the editor to start")
 done(viewer, {"rect": rect, "visible": visible, "banner": banner, "banner_rect": banner_rect, "view": view_of(viewer),
               "args": Path("editor-args.txt").read_text().split("\n")[0],
-              "groups": groups})
+              "groups": [g.title for g in viewer.log.groups]})
 """
 
 
