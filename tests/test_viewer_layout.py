@@ -165,8 +165,8 @@ frames(viewer, 2)
 help_window = imgui.internal.find_window_by_name("Keys (F1)")
 keys = [help_window.pos.x, help_window.pos.y, help_window.pos.x + help_window.size.x,
         help_window.pos.y + help_window.size.y]
-# Left of the help, where a tooltip below right of the pointer would cover it; the view's corners.
-spots = [(keys[0] - 20, keys[1] + 100), (v.x + v.width - 10, v.y + v.height - 10), (v.x + 10, v.y + v.height - 10)]
+# Just above the help, where a tooltip below right of the pointer would cover it; the view's corners.
+spots = [(keys[0] + 100, keys[1] - 10), (v.x + v.width - 10, v.y + v.height - 10), (v.x + 10, v.y + v.height - 10)]
 tips = []
 for sx, sy in spots:
     if not (v.x < sx < v.x + v.width and v.y < sy < v.y + v.height):

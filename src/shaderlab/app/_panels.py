@@ -137,7 +137,8 @@ def _inspection(viewer: ViewerApi) -> None:
     size = (max(imgui.calc_text_size(line).x for line in lines) + 2 * style.window_padding.x,
             len(lines) * imgui.get_text_line_height_with_spacing() - style.item_spacing.y + 2 * style.window_padding.y)
     pos, view = viewer.layout.view
-    cursor = imgui.get_mouse_pos()
+    scale = imgui.get_io().display_framebuffer_scale  # the pixel inspected, in window units
+    cursor = ImVec2(pos.x + found.x / (scale.x or 1.0), pos.y + found.y / (scale.y or 1.0))
     avoid = [rect for rect in (_window_rect("Keys (F1)"), _window_rect("##error banner"), _window_rect("##notice"))
              if rect is not None]
     at = tooltip_place((cursor.x, cursor.y), size, (pos.x, pos.y, pos.x + view.x, pos.y + view.y), avoid)
