@@ -465,7 +465,7 @@ BROKEN_INCLUDE = "vec3 base_colour() { return vec3(0.1, 0.9, 0.1) }\n" + "".join
     f"float f{i}() {{ return undefined_{i}; }}\n" for i in range(40))
 
 LOG = r"""
-viewer = open_viewer("scene.toml")
+viewer = open_viewer("scene.toml", size=(1000, 640))  # room for the Log beside the Time panel
 frames(viewer, 3)
 Path("colour.glsl").write_text(sys.argv[1])
 until(viewer, lambda: "mine" in viewer.state.errors, "the failed compile")
