@@ -1,7 +1,9 @@
-"""The ImGui panels: Scene, Uniforms, Log, Stats, Time, the key help and the error banner.
+"""The ImGui panels: Uniforms, Log, Stats, the key help, the error banner and the view's messages.
 
-Each panel reads and edits the viewer's scene and state directly; the renderer notices edits by
-value on the next frame. Only this module calls ImGui widgets.
+:func:`draw` draws them all each frame, with the Scene panel (:mod:`shaderlab.app._scene_panel`)
+and the Time panel (:mod:`shaderlab.app._time_panel`). Each panel reads and edits the viewer's
+scene and state directly; the renderer notices edits by value on the next frame. Only the panel
+modules call ImGui widgets.
 """
 
 from __future__ import annotations
@@ -14,34 +16,23 @@ from imgui_bundle import ImVec2, ImVec4, imgui
 
 from shaderlab.app._keys import HELP
 from shaderlab.app._log import VIEWER_GROUP, LogEntry, hint_location, line_location, message_severity, split_messages
-from shaderlab.app._placing import button_width, checkbox_width, flow, mark
-from shaderlab.app._state import PICK_RADIUS, POLYGON_MODES, ViewerApi
+from shaderlab.app._placing import COLOURS, FLOATS, button_width, checkbox_width, flow, mark, wrapped
+from shaderlab.app._scene_panel import draw_scene_panel
+from shaderlab.app._state import PICK_RADIUS, ViewerApi
 from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import (
-    TEXTURE_FOR,
     default_value,
     describe_value,
     drag_speed,
-    material_controls,
     sampler_binding,
     slider_range,
     widget_value,
 )
 from shaderlab.scene import Node
-from shaderlab.scene._save import camera_toml
 
 __all__ = ["HELP", "draw", "tooltip_place"]
 
-_COLOURS = {
-    "error": ImVec4(1.0, 0.35, 0.3, 1.0),
-    "warning": ImVec4(1.0, 0.8, 0.3, 1.0),
-    "info": ImVec4(0.75, 0.85, 1.0, 1.0),
-    None: ImVec4(0.7, 0.7, 0.7, 1.0),
-}
-_CULLS = ("back", "none", "front")
-_COMBO_WIDTH = 90.0  # a combo of short words (cull, polygons), leaving room beside it
 _FIRST = imgui.Cond_.first_use_ever
-_FLOATS = imgui.ColorEditFlags_.float  # colours as 0..1, as the scene file writes them
 
 
 def draw(viewer: ViewerApi) -> None:
@@ -55,7 +46,7 @@ def draw(viewer: ViewerApi) -> None:
         _help(viewer)
     if not viewer.state.show_gui or not viewer.layout.gui_fits():
         return
-    _scene_panel(viewer)
+    draw_scene_panel(viewer)
     _uniforms_panel(viewer)
     _stats_panel(viewer)
     draw_time_panel(viewer)
@@ -233,149 +224,12 @@ def _help(viewer: ViewerApi) -> None:
     opened, keep = imgui.begin("Keys (F1)", True, flags)
     if opened:
         for key, what in HELP:
-            imgui.text_colored(_COLOURS["info"], f"{key:<22}")
+            imgui.text_colored(COLOURS["info"], f"{key:<22}")
             imgui.same_line()
             imgui.text(what)
     imgui.end()
     if keep is False:
         viewer.state.show_help = False
-
-
-def _scene_panel(viewer: ViewerApi) -> None:
-    """The selected node, then the light, the overlays and the camera, packed a few to a line
-    where they fit (:func:`flow`), so the whole panel shows in the side column at 1366 x 768."""
-    scene, state = viewer.scene, viewer.state
-    if imgui.begin("Scene")[0]:
-        _save_row(viewer)
-        nodes = scene.all_nodes()
-        names = [n.name for n in nodes]
-        if names:
-            current = names.index(state.selected) if state.selected in names else 0
-            changed, current = imgui.combo("node", current, names, min(len(names), 30))
-            _mark(viewer, "node")
-            state.selected = names[current]
-            _node_controls(viewer, nodes[current])
-        imgui.separator()
-        changed, light = imgui.drag_float3("light", list(scene.light.position), 0.05)
-        _mark(viewer, "light")
-        if changed:
-            scene.light.position = (light[0], light[1], light[2])
-        changed, bg = imgui.color_edit3("background", list(scene.render.background), _FLOATS)
-        _mark(viewer, "background")
-        if changed:
-            scene.render.background = (bg[0], bg[1], bg[2])
-        mode = POLYGON_MODES.index(state.polygon_mode)
-        imgui.set_next_item_width(_COMBO_WIDTH)
-        changed, mode = imgui.combo("polygons", mode, list(POLYGON_MODES))
-        _mark(viewer, "polygons")
-        state.polygon_mode = POLYGON_MODES[mode]
-        flow(checkbox_width("wireframe"))
-        _, state.wire_overlay = imgui.checkbox("wireframe", state.wire_overlay)
-        _mark(viewer, "wireframe")
-        _, state.light_marker = imgui.checkbox("light marker", state.light_marker)
-        _mark(viewer, "light marker")
-        node_name = state.selected or ""
-        flow(checkbox_width("basis axes"))
-        changed, on = imgui.checkbox("basis axes", node_name in state.basis_nodes)
-        if imgui.is_item_hovered():
-            imgui.set_tooltip(f"the tangent (red), binormal (green) and normal (blue) at the vertices of "
-                              f"'{node_name}', the selected node")
-        if changed:
-            (state.basis_nodes.add if on else state.basis_nodes.discard)(node_name)
-        _mark(viewer, "basis")
-        flow(checkbox_width("inspector"))
-        _, state.inspector = imgui.checkbox("inspector", state.inspector)
-        if imgui.is_item_hovered():
-            imgui.set_tooltip("hover the 3D view: the pixel's colour, depth and node")
-        _mark(viewer, "inspector")
-        _camera_readout(viewer)
-        flow(checkbox_width("orbit (O)"))
-        changed, orbit = imgui.checkbox("orbit (O)", viewer.camera.orbit)
-        viewer.camera.orbit = orbit
-        _mark(viewer, "orbit")
-        if imgui.button("reset camera (Home)"):
-            viewer.camera.reset()
-        _mark(viewer, "reset camera")
-        flow(button_width("reload (R)"))
-        if imgui.button("reload (R)"):
-            viewer.reload()
-        _mark(viewer, "reload")
-    imgui.end()
-
-
-def _camera_readout(viewer: ViewerApi) -> None:
-    cam = viewer.camera.camera()
-    for label, v in (("position", cam.position), ("target", cam.target)):
-        imgui.text_colored(_COLOURS[None], f"camera {label}: [{v[0]:.3f}, {v[1]:.3f}, {v[2]:.3f}]")
-    if imgui.button("copy camera as TOML"):
-        imgui.set_clipboard_text(camera_toml(cam))
-        viewer.log.note("info", "the [camera] table is on the clipboard")
-    _mark(viewer, "copy camera")
-
-
-def _save_row(viewer: ViewerApi) -> None:
-    edits = viewer.unsaved_edits()
-    if imgui.button("save (Ctrl+S)"):
-        viewer.save()
-    _mark(viewer, "save")
-    imgui.same_line()
-    if edits:
-        _wrapped(_COLOURS["warning"], f"{len(edits)} unsaved edit(s), to {viewer.save_target().name}")
-    else:
-        imgui.text_colored(_COLOURS[None], "no unsaved edits")
-    imgui.separator()
-
-
-def _node_controls(viewer: ViewerApi, node: Node) -> None:
-    programs = sorted(viewer.renderer.program_specs())
-    current = programs.index(node.program) if node.program in programs else 0
-    changed, current = imgui.combo("program", current, programs, len(programs))  # every one, no scrolling
-    _mark(viewer, "program")
-    if changed and programs[current] != node.program:
-        viewer.switch_program(node, programs[current])
-    _, node.visible = imgui.checkbox("visible", node.visible)
-    _mark(viewer, "visible")
-    flow(_COMBO_WIDTH + imgui.get_style().item_inner_spacing.x + imgui.calc_text_size("cull").x)
-    cull = _CULLS.index(node.cull)
-    imgui.set_next_item_width(_COMBO_WIDTH)
-    changed, cull = imgui.combo("cull", cull, list(_CULLS))
-    _mark(viewer, "cull")
-    node.cull = _CULLS[cull]  # type: ignore[assignment]
-    m = node.material
-    current_prog = viewer.renderer.programs.get(node.program)
-    # Only what the program reads: a colour it has no uniform for would change nothing.
-    types = {n: u.type_name for n, u in current_prog.uniforms.items()} if current_prog is not None else {}
-    controls = material_controls(types, node.textures)
-    viewer.state.material_controls = dict(controls)
-    if not controls:
-        imgui.text_colored(_COLOURS[None], f"'{node.program}' reads no material uniform")
-    for field, texture in controls.items():
-        if texture is not None:  # the bound texture replaces the colour
-            _wrapped(_COLOURS[None], f"{field}: texture '{texture}'")
-            if imgui.is_item_hovered():
-                imgui.set_tooltip(f"bound as {TEXTURE_FOR[field]}, which replaces the {field} colour")
-        elif field == "shininess":
-            changed, shininess = imgui.slider_float("shininess", float(m.shininess), 1.0, 1000.0, "%.1f",
-                                                    imgui.SliderFlags_.logarithmic)
-            _mark(viewer, "material shininess")
-            if changed:
-                m.shininess = max(1.0, shininess)
-        else:
-            changed, colour = imgui.color_edit3(field, list(getattr(m, field)), _FLOATS)
-            _mark(viewer, f"material {field}")
-            if changed:
-                setattr(m, field, (colour[0], colour[1], colour[2]))
-    if current_prog is not None and "use_normal_mapping" in current_prog.uniforms:
-        on = bool(node.uniforms.get("use_normal_mapping", True))
-        changed, on = imgui.checkbox("use_normal_mapping", on)
-        _mark(viewer, "use_normal_mapping")
-        if changed:
-            node.uniforms["use_normal_mapping"] = on
-    # The Uniforms panel lists each sampler the program reads with its texture; here only the rest.
-    read = current_prog.uniforms if current_prog is not None else {}
-    for sampler, texture in sorted(node.textures.items()):
-        if sampler not in read:
-            _wrapped(_COLOURS[None], f"{sampler}: {texture} (not read by '{node.program}')")
 
 
 def _uniforms_panel(viewer: ViewerApi) -> None:
@@ -385,7 +239,7 @@ def _uniforms_panel(viewer: ViewerApi) -> None:
         if node is None or prog is None:
             imgui.text("no node selected")
         else:
-            imgui.text_colored(_COLOURS["info"], f"{node.name}: program '{node.program}'")
+            imgui.text_colored(COLOURS["info"], f"{node.name}: program '{node.program}'")
             uniforms = {n: (u.type_name.split("[")[0], u.array_length) for n, u in prog.uniforms.items()}
             specs = viewer.widgets.specs(uniforms)
             if not specs:
@@ -415,23 +269,23 @@ def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: A
             # a sampler read unconditionally really gives black.
             flag = f"has_{name}"
             what = f"{flag} = 0, the program draws without it" if flag in prog.uniforms else "it samples black"
-            _wrapped(_COLOURS[None], f"{name} ({spec.type_name}): nothing bound ({what})")
+            wrapped(COLOURS[None], f"{name} ({spec.type_name}): nothing bound ({what})")
         elif binding is not None and binding[0] != name:
             imgui.text_wrapped(f"{name} ({spec.type_name}): {bound} (bound as {binding[0]})")
         elif texture is not None and cube != info.is_cube_sampler:
             what = "a cube map" if cube else "a 2D texture"
-            _wrapped(_COLOURS["warning"], f"{name} ({spec.type_name}): {bound} is {what}; left unbound")
+            wrapped(COLOURS["warning"], f"{name} ({spec.type_name}): {bound} is {what}; left unbound")
         else:
             imgui.text_wrapped(f"{name} ({spec.type_name}): {bound}")
         return
     if spec.kind in ("matrix", "readonly"):
         held = _driver_value(info)
         if spec.kind == "matrix" and held is not None:
-            imgui.text_colored(_COLOURS[None], f"{name} ({spec.type_name}), rows:")
+            imgui.text_colored(COLOURS[None], f"{name} ({spec.type_name}), rows:")
             for row in _matrix_rows(held, spec.type_name):
-                imgui.text_colored(_COLOURS[None], "  " + describe_value(row))
+                imgui.text_colored(COLOURS[None], "  " + describe_value(row))
         else:
-            _wrapped(_COLOURS[None], f"{name} ({info.type_name}) = {'?' if held is None else describe_value(held, 400)}")
+            wrapped(COLOURS[None], f"{name} ({info.type_name}) = {'?' if held is None else describe_value(held, 400)}")
         return
     stored: Any = node.uniforms.get(name)
     current = widget_value(spec, stored) if stored is not None else None
@@ -452,7 +306,7 @@ def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: A
         changed, value = imgui.checkbox(name, bool(current))
     elif spec.kind == "colour":
         edit = imgui.color_edit3 if spec.components == 3 else imgui.color_edit4
-        changed, value = edit(name, [float(v) for v in current], _FLOATS)
+        changed, value = edit(name, [float(v) for v in current], FLOATS)
     elif spec.kind == "drag_float":
         drag = {2: imgui.drag_float2, 3: imgui.drag_float3, 4: imgui.drag_float4}[spec.components]
         changed, value = drag(name, [float(v) for v in current], 0.01)
@@ -465,19 +319,12 @@ def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: A
     elif stored is not None and widget_value(spec, stored) is None:
         # From the scene file, --set or the shader's previous version: the renderer does not send
         # it (and says so in the Log); editing the widget replaces it.
-        _wrapped(_COLOURS["warning"], f"{describe_value(stored)} does not fit {spec.type_name}; edit to replace it")
+        wrapped(COLOURS["warning"], f"{describe_value(stored)} does not fit {spec.type_name}; edit to replace it")
 
 
 def _mark(viewer: ViewerApi, name: str) -> None:
     """Remember where the last widget was drawn (window coordinates), for tests that click it."""
     mark(viewer.state, name)
-
-
-def _wrapped(colour: ImVec4, text: str) -> None:
-    """Coloured text wrapped at the panel's edge, so nothing is cut off in a narrow panel."""
-    imgui.push_style_color(imgui.Col_.text, colour)
-    imgui.text_wrapped(text)
-    imgui.pop_style_color()
 
 
 def _matrix_rows(value: Any, type_name: str) -> list[list[float]]:
@@ -561,7 +408,7 @@ def _log_groups(viewer: ViewerApi, entries: list[LogEntry]) -> None:
         stamp = time.strftime("%H:%M:%S", time.localtime(group.time))
         if arrived:  # a new compile: it opens, the others close
             imgui.set_next_item_open(index == newest, imgui.Cond_.always)
-        colour = _COLOURS["error"] if errors else _COLOURS["warning"] if warnings else _COLOURS[None]
+        colour = COLOURS["error"] if errors else COLOURS["warning"] if warnings else COLOURS[None]
         imgui.push_style_color(imgui.Col_.text, colour)
         opened = imgui.collapsing_header(f"{stamp}  {group.title}{'  (' + counts + ')' if counts else ''}###group{index}")
         imgui.pop_style_color()
@@ -594,7 +441,7 @@ def _log_entry(viewer: ViewerApi, entry: LogEntry, *, first_error: bool) -> None
     for i, block in enumerate(shown):
         _log_block(viewer, block, entry.severity, mark=first_error and i == len(shown) - 1)
     if note is not None:
-        _wrapped(_COLOURS[None], note)
+        wrapped(COLOURS[None], note)
     if folded:
         label = f"{len(folded)} follow-on message{'s' if len(folded) != 1 else ''}"
         if imgui.tree_node(label):
@@ -607,8 +454,8 @@ def _log_block(viewer: ViewerApi, block: list[str], severity: str, *, mark: bool
     """A message: its first line wrapped and coloured (clickable when it names a file and line),
     the source line and caret under it as they are, its hint in the info colour (clickable too)."""
     head, rest = block[0], block[1:]
-    colour = _COLOURS.get(message_severity(head, severity), _COLOURS[None])
-    _wrapped(colour, head)
+    colour = COLOURS.get(message_severity(head, severity), COLOURS[None])
+    wrapped(colour, head)
     where = line_location(head)
     if where is not None:
         _clickable(viewer, where)
@@ -617,9 +464,9 @@ def _log_block(viewer: ViewerApi, block: list[str], severity: str, *, mark: bool
     for line in rest:
         hinted = hint_location(line)
         if hinted is None:
-            imgui.text_colored(_COLOURS[None], line)
+            imgui.text_colored(COLOURS[None], line)
         else:
-            _wrapped(_COLOURS["info"], line)
+            wrapped(COLOURS["info"], line)
             _clickable(viewer, hinted)
 
 

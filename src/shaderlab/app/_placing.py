@@ -4,15 +4,25 @@ drawn, in :class:`ViewerState`, for tests that click it and check that each is i
 
 Only ImGui's own bookkeeping is read: the last item's rectangle, and the visible part of the
 window it was drawn in (inside the title bar and any scroll bar) with how far that window scrolls.
+:data:`COLOURS` and :func:`wrapped` are the text every panel writes in.
 """
 
 from __future__ import annotations
 
-from imgui_bundle import imgui
+from imgui_bundle import ImVec4, imgui
 
 from shaderlab.app._state import ViewerState
 
-__all__ = ["button_width", "checkbox_width", "flow", "mark"]
+__all__ = ["COLOURS", "FLOATS", "button_width", "checkbox_width", "flow", "mark", "wrapped"]
+
+#: The panels' text colours, by a message's severity (None: plain, grey).
+COLOURS = {
+    "error": ImVec4(1.0, 0.35, 0.3, 1.0),
+    "warning": ImVec4(1.0, 0.8, 0.3, 1.0),
+    "info": ImVec4(0.75, 0.85, 1.0, 1.0),
+    None: ImVec4(0.7, 0.7, 0.7, 1.0),
+}
+FLOATS = imgui.ColorEditFlags_.float  # colours as 0..1, as the scene file writes them
 
 
 def mark(state: ViewerState, name: str) -> None:
@@ -42,3 +52,10 @@ def checkbox_width(label: str) -> float:
 
 def button_width(label: str) -> float:
     return imgui.calc_text_size(label.split("##")[0]).x + 2 * imgui.get_style().frame_padding.x
+
+
+def wrapped(colour: ImVec4, text: str) -> None:
+    """Coloured text wrapped at the panel's edge, so nothing is cut off in a narrow panel."""
+    imgui.push_style_color(imgui.Col_.text, colour)
+    imgui.text_wrapped(text)
+    imgui.pop_style_color()
