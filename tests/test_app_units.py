@@ -336,13 +336,13 @@ def test_watcher_holds_a_truncated_file_until_it_is_written(tmp_path):
         watcher.watch([a])
         a.write_text("")  # an editor's save, step one: truncate
         deadline = time.monotonic() + 30.0
-        while a.resolve() not in watcher._held:
+        while a.resolve() not in watcher.held():
             assert watcher.poll() == set(), "the truncated, still empty file was reported"
             assert time.monotonic() < deadline, "the watcher never saw the truncated file"
             time.sleep(0.02)
         a.write_text("void main() {}\n")  # step two: the content
         assert _wait(watcher) == {a.resolve()}
-        assert watcher._held == {}
+        assert watcher.held() == set()
         # A file that really is left empty is reported, once it has stayed so for the settle time.
         watcher.settle = 0.2
         a.write_text("")

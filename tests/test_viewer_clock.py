@@ -52,7 +52,7 @@ def frame():
 
 def shot():
     frame()
-    return viewer._target.read()
+    return viewer.view_target.target.read()
 
 
 def wait_wall(seconds):
@@ -165,7 +165,7 @@ def wait_for(what, probe, timeout=120.0):
     start = time.monotonic()
     while not probe():
         if time.monotonic() - start > timeout:
-            raise SystemExit(f"timed out waiting for {what}; iMouse {viewer.mouse}")
+            raise SystemExit(f"timed out waiting for {what}; iMouse {viewer.input.mouse}")
         frame()
 
 
@@ -181,17 +181,17 @@ result = {"view": [view.x, view.y, view.width, view.height]}
 xdotool("mousemove", "--window", wid, view.x + 60, view.y + 30)
 wait_for("the pointer over the view", lambda: viewer.window.cursor() == (view.x + 60.0, view.y + 30.0))
 xdotool("mousedown", "1")
-wait_for("the press", lambda: viewer.mouse[2] > 0)
+wait_for("the press", lambda: viewer.input.mouse[2] > 0)
 frame()
-result["held"] = list(viewer.mouse)
-pixels = viewer._target.read()
+result["held"] = list(viewer.input.mouse)
+pixels = viewer.view_target.target.read()
 result["pixel"] = pixels[30, 60].tolist()  # under the pointer (top row first)
 xdotool("mousemove", "--window", wid, view.x + 100, view.y + 50)
-wait_for("the drag", lambda: viewer.mouse[0] == 100.0)
-result["dragged"] = list(viewer.mouse)
+wait_for("the drag", lambda: viewer.input.mouse[0] == 100.0)
+result["dragged"] = list(viewer.input.mouse)
 xdotool("mouseup", "1")
-wait_for("the release", lambda: viewer.mouse[2] < 0)
-result["released"] = list(viewer.mouse)
+wait_for("the release", lambda: viewer.input.mouse[2] < 0)
+result["released"] = list(viewer.input.mouse)
 viewer.window.close()
 viewer.close()
 print("RESULT " + json.dumps(result))

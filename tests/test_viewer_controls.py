@@ -200,7 +200,7 @@ for scene_name in sys.argv[1:]:
         flags.append((viewer.state.show_help, viewer.state.show_gui, viewer.state.show_log))
     press(viewer, glfw.KEY_F12)  # GUI hidden now
     shots = sorted(Path("shaderlab-out").glob(f"{scene_name}-*.png"))
-    with_gui = viewer.save_screenshot()
+    with_gui = viewer.view_target.save_screenshot()
     press(viewer, glfw.KEY_F1, glfw.KEY_F2, glfw.KEY_F3)
     flags.append((viewer.state.show_help, viewer.state.show_gui, viewer.state.show_log))
     # Camera: O toggles orbit, Home goes back to the scene's camera after moving.
@@ -262,7 +262,7 @@ weights = list(other.uniforms["weights"].member.value)
 viewer.switch_program(ball, "probe")
 viewer.scene.find_node("odd").visible = False
 frames(viewer, 3)
-centre = [int(v) for v in viewer._target.read()[120, 160]]
+centre = [int(v) for v in viewer.view_target.target.read()[120, 160]]
 done(viewer, {"kinds": kinds, "sent": sent, "weights": weights, "centre": centre,
               "errors": log_of(viewer, "error"), "warnings": log_of(viewer, "warning")})
 """
@@ -325,12 +325,12 @@ restored = {"banner": viewer.banner(), "generation": prog.generation}
 scene = Path("scene.toml")
 text = scene.read_text()
 scene.write_text(text.replace('program = "every"', 'program = "every"\ncull = "sideways"'))
-bad_ok = viewer.reload_scene()
+bad_ok = viewer.reloader.reload_scene()
 frames(viewer, 3)
 bad = {"ok": bad_ok, "banner": viewer.banner(), "log": log_of(viewer, "error")[-1:],
        "still": viewer.scene.find_node("ball") is not None}
 scene.write_text(text.replace("radius = 1.5", "radius = 1.0"))
-good_ok = viewer.reload_scene()
+good_ok = viewer.reloader.reload_scene()
 frames(viewer, 3)
 fixed = {"ok": good_ok, "banner": viewer.banner()}
 done(viewer, {"retyped": retyped, "deleted": deleted, "restored": restored, "bad": bad, "fixed": fixed,
@@ -374,7 +374,7 @@ def resize(w, h):
         viewer.window.poll()
         time.sleep(0.01)
     frames(viewer, 3)
-    return [list(viewer._target.size), [viewer.view.width, viewer.view.height]]
+    return [list(viewer.view_target.target.size), [viewer.view.width, viewer.view.height]]
 
 before = positions()
 sizes = [resize(1, 1), resize(640, 400)]

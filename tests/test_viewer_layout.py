@@ -141,7 +141,7 @@ result = {}
 v = viewer.view
 
 # The light marker lights up under the pointer, 15 px off its centre (inside the pick radius).
-at = viewer.light_in_view()
+at = viewer.input.light_in_view()
 move(viewer, round(at[0]) + 15, round(at[1]))
 until(viewer, lambda: viewer.state.light_hover is not None, "the marker's highlight")
 result["highlight"] = viewer.state.widget_rects["light highlight"]
@@ -156,7 +156,7 @@ xdo(viewer, "mouseup", 1)
 until(viewer, lambda: not viewer.window.mouse_down(0), "the button up")
 frames(viewer, 1)
 result["drag"] = {"yaw": [yaw, viewer.camera.yaw], "light": [light, list(viewer.scene.light.position)],
-                  "now": list(viewer.light_in_view())}
+                  "now": list(viewer.input.light_in_view())}
 
 # The pixel inspector's tooltip beside the F1 help: inside the view, over none of it.
 xdo(viewer, "key", "--window", "WIN", "F1")
@@ -223,7 +223,7 @@ prog = viewer.renderer.programs["mine"]
 generation, mark = prog.generation, len(viewer.log.entries)
 with open("mine.frag", "w"):
     pass
-until(viewer, lambda: Path("mine.frag").resolve() in viewer.watcher._held, "the watcher to hold the empty file")
+until(viewer, lambda: Path("mine.frag").resolve() in viewer.watcher.held(), "the watcher to hold the empty file")
 Path("mine.frag").write_text(sys.argv[3])
 until(viewer, lambda: prog.generation != generation and "mine" not in viewer.state.errors, "the reload")
 result["after_truncate"] = [e.text for e in viewer.log.entries[mark:]]

@@ -366,7 +366,7 @@ out = {}
 for name, keys in {"shift": {glfw.KEY_W, glfw.KEY_LEFT_SHIFT}, "ctrl": {glfw.KEY_W, glfw.KEY_LEFT_CONTROL},
                    "both": {glfw.KEY_W, glfw.KEY_LEFT_SHIFT, glfw.KEY_LEFT_CONTROL}, "plain": {glfw.KEY_W}}.items():
     held.clear(); held.update(keys)
-    move = viewer.move_input(0.0)
+    move = viewer.input.move_input(0.0)
     before = viewer.camera.position.copy()
     viewer.camera.update(0.1, move)
     out[name] = {"fast": move.fast, "slow": move.slow, "step": float(((viewer.camera.position - before) ** 2).sum() ** 0.5)}
@@ -376,9 +376,9 @@ out["moving"] = viewer.moving()
 held.clear(); held.update({glfw.KEY_LEFT_CONTROL, glfw.KEY_S})
 out["still"] = viewer.moving()
 viewer.claim_save_key()
-out["after_save_forward"] = viewer.move_input(0.0).forward
-held.discard(glfw.KEY_S); viewer.move_input(0.0); held.add(glfw.KEY_S)
-out["pressed_again_forward"] = viewer.move_input(0.0).forward
+out["after_save_forward"] = viewer.input.move_input(0.0).forward
+held.discard(glfw.KEY_S); viewer.input.move_input(0.0); held.add(glfw.KEY_S)
+out["pressed_again_forward"] = viewer.input.move_input(0.0).forward
 print("RESULT " + json.dumps(out))
 viewer.close()
 """

@@ -187,19 +187,19 @@ LAYOUT = r"""
 viewer = open_viewer("scene.toml")
 frames(viewer, 3)
 result = {"window": list(viewer.window.framebuffer_size), "view": view_of(viewer), "panels": panel_rects(),
-          "target": list(viewer._target.size)}
+          "target": list(viewer.view_target.target.size)}
 viewer.capture_window = True
 frames(viewer, 1)
 Image.fromarray(viewer.window_image).save("window.png")
-shot = viewer.save_screenshot()
+shot = viewer.view_target.save_screenshot()
 result["shot"] = str(shot)
 result["hint"] = viewer.state.widget_rects["F1 hint"]
-Image.fromarray(viewer._target.read()).save("target.png")
+Image.fromarray(viewer.view_target.target.read()).save("target.png")
 # F2: the whole window for the view; F2 again: the panels back where they were.
 press(viewer, glfw.KEY_F2)
 frames(viewer, 2)
 result["f2_view"] = view_of(viewer)
-result["f2_shot"] = str(viewer.save_screenshot())
+result["f2_shot"] = str(viewer.view_target.save_screenshot())
 press(viewer, glfw.KEY_F2)
 frames(viewer, 2)
 result["back_view"] = view_of(viewer)
@@ -207,8 +207,8 @@ result["back_view"] = view_of(viewer)
 glfw.set_window_size(viewer.window.handle, 900, 600)
 until(viewer, lambda: viewer.window.framebuffer_size == (900, 600), "the resize")
 frames(viewer, 3)
-result["resized"] = {"view": view_of(viewer), "panels": panel_rects(), "target": list(viewer._target.size)}
-result["resized_shot"] = str(viewer.save_screenshot())
+result["resized"] = {"view": view_of(viewer), "panels": panel_rects(), "target": list(viewer.view_target.target.size)}
+result["resized_shot"] = str(viewer.view_target.save_screenshot())
 # The program combo opens on a real click and lists every program without scrolling.
 rect = reveal(viewer, "program", "Scene")
 click(viewer, rect[0] + 20, centre(rect)[1])  # the frame; the label on its right is no button
@@ -350,7 +350,7 @@ xdo(viewer, "key", "--window", "WIN", "ctrl+s")  # a real key press
 until(viewer, lambda: Path("scene.toml").read_text() != original, "the save")
 saved = Path("scene.toml").read_text()
 # The watcher sees the file replaced; wait for it to be reported, then a few frames more.
-until(viewer, lambda: not viewer.watcher._pending, "the watcher to settle")
+until(viewer, lambda: not viewer.watcher.pending(), "the watcher to settle")
 frames(viewer, 5)
 after_save = {"log": [e.text for e in viewer.log.entries if "scene reloaded" in e.text],
               "generation": viewer.renderer.programs["phong"].generation, "unsaved": len(viewer.unsaved_edits())}
@@ -537,9 +537,9 @@ until(viewer, lambda: viewer.window.key_down(glfw.KEY_W), "W down")
 frames(viewer, 1)  # W was held through the whole of this frame's step: measure from here
 start = viewer.camera.position.copy()
 from shaderlab.app._camera import MAX_STEP
-stamps = [viewer._last_frame]
-while viewer._last_frame - stamps[0] < 1.0:
-    viewer.window.poll(); viewer.frame(); stamps.append(viewer._last_frame)
+stamps = [viewer.last_frame]
+while viewer.last_frame - stamps[0] < 1.0:
+    viewer.window.poll(); viewer.frame(); stamps.append(viewer.last_frame)
 # The time each frame stepped: its true length (a frame longer than MAX_STEP steps MAX_STEP).
 stepped = sum(min(b - a, MAX_STEP) for a, b in zip(stamps, stamps[1:]))
 n0 = len(stamps) - 1
@@ -568,7 +568,7 @@ v = viewer.view
 move(viewer, v.x + v.width // 2, v.y + v.height // 2)
 until(viewer, lambda: viewer.state.inspection is not None, "the inspector")
 centre_pixel = viewer.state.inspection
-target = viewer._target.read()
+target = viewer.view_target.target.read()
 move(viewer, v.x + 5, v.y + 5)
 until(viewer, lambda: viewer.state.inspection is not None and viewer.state.inspection.x == 5, "the corner")
 corner = viewer.state.inspection
@@ -650,11 +650,11 @@ viewer = open_viewer("scene.toml")
 viewer.scene.light.position = (0.8, 1.2, 2.0)
 frames(viewer, 3)
 yaw = viewer.camera.yaw
-at = viewer.light_in_view()
+at = viewer.input.light_in_view()
 before = list(viewer.scene.light.position)
 drag(viewer, (round(at[0]), round(at[1])), (round(at[0]) + 40, round(at[1])), steps=4)
 after = list(viewer.scene.light.position)
-now = viewer.light_in_view()
+now = viewer.input.light_in_view()
 done(viewer, {"before": before, "after": after, "yaw": [yaw, viewer.camera.yaw], "at": at, "now": now})
 """
 

@@ -3,6 +3,9 @@
 A drag that starts over a panel (or a splitter), or a wheel turn over one, is ImGui's, never the
 camera's or the shader's; held keys move the camera only while ImGui does not claim the keyboard
 (a widget being edited). Pressed keys (F1, R, Ctrl+S...) are :mod:`shaderlab.app._keys`.
+:class:`PointerInput` owns what it remembers between frames (where a drag is, whether it holds
+the light, the held button, the S a Ctrl+S claimed, ``iMouse``); it moves the viewer core's light
+and reads its window, layout and camera.
 """
 
 from __future__ import annotations
@@ -23,14 +26,28 @@ __all__ = ["PointerInput"]
 _MOVEMENT_KEYS = (glfw.KEY_W, glfw.KEY_A, glfw.KEY_D, glfw.KEY_Q, glfw.KEY_E)
 
 
-class PointerInput(ViewerCore):
+class PointerInput:
     """Reads the mouse and the held keys each frame, for the camera, the light and the shader."""
+
+    def __init__(self, core: ViewerCore) -> None:
+        self._core = core
+        self._mouse: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+        self._mouse_held = False
+        self._drag_from: tuple[float, float] | None = None
+        self._dragging_light = False
+        self._save_key_held = False  # the S of a Ctrl+S that saved, until it is released
+
+    @property
+    def mouse(self) -> tuple[float, float, float, float]:
+        """Shadertoy's ``iMouse`` as of this frame (:meth:`track_mouse`), in the 3D view's pixels."""
+        return self._mouse
 
     def light_in_view(self) -> tuple[float, float] | None:
         """Where the light is drawn, in window coordinates; None when it is behind the camera."""
-        cam = self.camera.camera()
-        pos, size = self.layout.view
-        clip = cam.world_to_clip(size.x / max(size.y, 1.0)) @ np.array([*self.scene.light.position, 1.0])
+        core = self._core
+        cam = core.camera.camera()
+        pos, size = core.layout.view
+        clip = cam.world_to_clip(size.x / max(size.y, 1.0)) @ np.array([*core.scene.light.position, 1.0])
         if clip[3] <= 1e-9:
             return None
         ndc = clip[:3] / clip[3]
@@ -44,20 +61,22 @@ class PointerInput(ViewerCore):
 
     def _move_light(self, delta: tuple[float, float]) -> None:
         """Move the light in the plane facing the camera through it, following the cursor."""
-        cam = self.camera
-        light = np.asarray(self.scene.light.position, dtype=np.float64)
+        core = self._core
+        cam = core.camera
+        light = np.asarray(core.scene.light.position, dtype=np.float64)
         depth = float(np.dot(light - cam.position, cam.forward))
         if depth <= 1e-6:
             return
-        height = max(self.layout.view[1].y, 1.0)
+        height = max(core.layout.view[1].y, 1.0)
         per_pixel = 2.0 * depth * float(np.tan(np.radians(cam.home.fov_y) / 2.0)) / height
         moved = light + (delta[0] * cam.right - delta[1] * cam.view_up) * per_pixel
-        self.scene.light.position = (float(moved[0]), float(moved[1]), float(moved[2]))
+        core.scene.light.position = (float(moved[0]), float(moved[1]), float(moved[2]))
 
     def move_input(self, scroll: float) -> MoveInput:
         """This frame's camera input from the mouse, the wheel (``scroll``) and the held keys."""
+        core = self._core
         io = imgui.get_io()
-        win = self.window
+        win = core.window
         look = (0.0, 0.0)
         if win.mouse_down(0):
             pos = win.cursor()
@@ -65,10 +84,10 @@ class PointerInput(ViewerCore):
                 # Judged where the button went down, not where a quick drag has got to by now.
                 pressed = win.last_press or pos
                 # A drag that starts over a panel (or a splitter) belongs to ImGui for its whole length.
-                in_view = self.layout.in_view(*pressed) and not io.want_capture_mouse
+                in_view = core.layout.in_view(*pressed) and not io.want_capture_mouse
                 self._drag_from = pressed if in_view else (float("nan"), 0.0)
                 # A drag that starts on the light marker moves the light, not the camera.
-                self._dragging_light = in_view and self.state.light_marker and self._near_light(pressed)
+                self._dragging_light = in_view and core.state.light_marker and self._near_light(pressed)
                 if self._dragging_light:
                     self._move_light((pos[0] - pressed[0], pos[1] - pressed[1]))
                 else:
@@ -86,10 +105,10 @@ class PointerInput(ViewerCore):
             self._dragging_light = False
         # The marker lights up while the pointer is on it (a press there grabs it) or drags it.
         cursor = win.cursor()
-        on_marker = (self._dragging_light or (self._drag_from is None and self.state.light_marker
-                     and self.layout.in_view(*cursor) and not io.want_capture_mouse and self._near_light(cursor)))
-        self.state.light_hover = self.light_in_view() if on_marker else None
-        wheel = scroll if self.layout.in_view(*win.cursor()) and not io.want_capture_mouse else 0.0
+        on_marker = (self._dragging_light or (self._drag_from is None and core.state.light_marker
+                     and core.layout.in_view(*cursor) and not io.want_capture_mouse and self._near_light(cursor)))
+        core.state.light_hover = self.light_in_view() if on_marker else None
+        wheel = scroll if core.layout.in_view(*win.cursor()) and not io.want_capture_mouse else 0.0
         move = MoveInput(look=look, wheel=wheel)
         if not io.want_capture_keyboard:
             def axis(plus: int, minus: int) -> float:
@@ -110,27 +129,28 @@ class PointerInput(ViewerCore):
     def moving(self) -> bool:
         """Whether a movement key other than S is held: the camera is flying, so Ctrl+S is Ctrl
         (slow) with S (back), not a save."""
-        win = self.window
+        win = self._core.window
         return any(win.key_down(k) for k in _MOVEMENT_KEYS)
 
     def claim_save_key(self) -> None:
         """The S being pressed is the save chord's: it does not step the camera back until released."""
         self._save_key_held = True
 
-    def _track_mouse(self) -> None:
+    def track_mouse(self) -> None:
         """``iMouse`` / ``u_mouse``: the left button's pointer in the 3D view's pixels, origin at
         its bottom left, by Shadertoy's rule (:func:`shaderlab.clock.shadertoy_mouse`). A press
         that starts over a panel is not the shader's."""
-        win = self.window
+        core = self._core
+        win = core.window
         io = imgui.get_io()
         cx, cy = win.cursor()
         down = win.mouse_down(0)
-        if down and not self._mouse_held and (not self.layout.in_view(cx, cy) or io.want_capture_mouse):
+        if down and not self._mouse_held and (not core.layout.in_view(cx, cy) or io.want_capture_mouse):
             return  # a click on a panel; not tracked until released
-        view = self.view
+        view = core.view
         px, py = view.pixel((cx, cy), (io.display_framebuffer_scale.x, io.display_framebuffer_scale.y))
         py = view.height - py  # Shadertoy's origin is the bottom left
         inside = 0.0 <= px <= view.width and 0.0 <= py <= view.height
-        self.mouse = shadertoy_mouse((px, py) if inside or self._mouse_held else None, down, self._mouse_held,
-                                     self.mouse)
+        self._mouse = shadertoy_mouse((px, py) if inside or self._mouse_held else None, down, self._mouse_held,
+                                      self._mouse)
         self._mouse_held = down

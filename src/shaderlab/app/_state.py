@@ -2,7 +2,8 @@
 
 The ground floor of the viewer's modules: ``_panels``, ``_time_panel`` and ``_keys`` are written
 against :class:`ViewerApi`, not against ``Viewer``, so they need not import ``_viewer`` (which
-imports them); ``Viewer`` meets the Protocol, and mypy checks that where it hands itself over.
+imports them); ``Viewer`` meets the Protocol (reading its core's state, handing each call to the part
+that owns it), and mypy checks that where it hands itself over.
 """
 
 from __future__ import annotations
@@ -71,17 +72,38 @@ class ViewerState:
 class ViewerApi(Protocol):
     """The part of ``Viewer`` the panels and the key bindings use (documented there)."""
 
-    state: ViewerState
-    scene: Scene
-    renderer: Renderer
-    camera: CameraController
-    clock: Clock
-    log: LogBuffer
-    widgets: UniformWidgets
-    window: Window
-    layout: Layout
-    view: ViewRect
-    reference: ReferenceMode
+    @property
+    def state(self) -> ViewerState: ...
+
+    @property
+    def scene(self) -> Scene: ...
+
+    @property
+    def renderer(self) -> Renderer: ...
+
+    @property
+    def camera(self) -> CameraController: ...
+
+    @property
+    def clock(self) -> Clock: ...
+
+    @property
+    def log(self) -> LogBuffer: ...
+
+    @property
+    def widgets(self) -> UniformWidgets: ...
+
+    @property
+    def window(self) -> Window: ...
+
+    @property
+    def layout(self) -> Layout: ...
+
+    @property
+    def view(self) -> ViewRect: ...
+
+    @property
+    def reference(self) -> ReferenceMode: ...
 
     def banner(self) -> str | None: ...
 

@@ -5,10 +5,14 @@ then presents that to the window, so an F12 screenshot equals a headless render 
 User mistakes never end it: a failed compile keeps the last good program drawing, puts every
 diagnostic in the Log (and on stderr) and shows a red banner until the next good save.
 
-``Viewer`` is assembled here from one module per concern, over the state in ``_core``: live
-reload (``_reload``), Ctrl+S and the Esc guard (``_save``), the mouse and held keys (``_input``),
-the 3D view's frame (``_frames``); pressed keys are ``_keys`` and the panels ``_panels``, both
-written against ``_state.ViewerApi``. This module keeps ImGui's set-up, the frame loop and shut-down.
+``Viewer`` composes parts, each with its own state, over one shared :class:`ViewerCore` (the
+scene, renderer, camera, window...): ``view_target`` draws, inspects and saves the 3D view
+(``_view_target``), ``reloader`` recompiles programs and the scene file (``_reload``), ``saver``
+is Ctrl+S and the Esc guard (``_save``), ``input`` reads the mouse and the held keys
+(``_input``), and ``reference`` is the grader's picture (``_reference``). Pressed keys are
+``_keys`` and the panels ``_panels``, both written against ``_state.ViewerApi``, which ``Viewer``
+meets by handing each call to the part that owns it. This module keeps ImGui's set-up, the frame
+loop and shut-down; :meth:`Viewer.frame` reads as the order of a frame.
 """
 
 from __future__ import annotations
@@ -16,37 +20,60 @@ from __future__ import annotations
 import os
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from pathlib import Path
 from typing import TextIO
 
+import numpy as np
 from imgui_bundle import imgui
 
 import glfw  # isort: skip  (after imgui_bundle, see _window)
 
 from shaderlab.app import _editor, _panels
-from shaderlab.app._frames import SCREENSHOT_DIR, Frames
+from shaderlab.app._camera import CameraController
+from shaderlab.app._core import ViewerCore
 from shaderlab.app._input import PointerInput
 from shaderlab.app._keys import handle_keys
-from shaderlab.app._layout import Layout, config_dir
-from shaderlab.app._reload import Reloading
-from shaderlab.app._save import Saving
+from shaderlab.app._layout import Layout, ViewRect, config_dir
+from shaderlab.app._log import LogBuffer
+from shaderlab.app._reference import ReferenceMode
+from shaderlab.app._reload import Reloader
+from shaderlab.app._save import Saver
 from shaderlab.app._state import ViewerState
-from shaderlab.render import Offscreen
-from shaderlab.scene import Scene
+from shaderlab.app._uniform_widgets import UniformWidgets
+from shaderlab.app._view_target import SCREENSHOT_DIR, ViewTarget
+from shaderlab.app._watcher import FileWatcher
+from shaderlab.app._window import Window
+from shaderlab.clock import Clock
+from shaderlab.gl import PixelImage, Presenter
+from shaderlab.render import Offscreen, Renderer
+from shaderlab.scene import Node, Scene
+from shaderlab.scene._save import Key
 
 __all__ = ["SCREENSHOT_DIR", "Viewer", "ViewerState"]
 
 
-class Viewer(Reloading, Saving, PointerInput, Frames):
+class Viewer:
     """``Viewer(scene).run()`` opens the window and returns the exit status when it closes."""
 
     def __init__(self, scene: Scene, *, stream: TextIO | None = None, size: tuple[int, int] | None = None,
                  load_scene: Callable[[], Scene] | None = None) -> None:
         """``load_scene`` reads the scene file again (with the command line's overrides): given it,
         saving the scene file reloads the scene too."""
-        super().__init__(scene, stream=stream, size=size, load_scene=load_scene)
+        self.core = core = ViewerCore(scene, stream=stream, size=size, load_scene=load_scene)
+        self.presenter = Presenter(core.ctx)
+        self.reference_image = PixelImage(core.ctx)
+        self.view_target = ViewTarget(core)
+        self.saver = Saver(core)
+        self.reloader = Reloader(core, saver=self.saver, view_target=self.view_target)
+        self.input = PointerInput(core)
+        self.capture_window = False  # set: the next frame keeps the whole window in window_image
+        self.window_image: np.ndarray | None = None
+        self._last_frame: float | None = None
+        self._imgui_ready = False
+        self._panel_error: str | None = None  # the last failure of a panel, logged once
         self._setup_imgui()
-        self.compile_declared()
+        self.reloader.compile_declared()
         # A save between the first compile and the watch starting would go unseen: look once more
         # now that the watch is on (only compiles when the text differs).
         self.reload([n for n, p in self.renderer.programs.items() if p.error is None], only_if_changed=True)
@@ -54,7 +81,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
     def _setup_imgui(self) -> None:
         imgui.create_context()
         io = imgui.get_io()
-        self.layout = Layout()  # docking, and the layout file in the user's config folder (never here)
+        self.core.layout = Layout()  # docking, and the layout file in the user's config folder (never here)
         io.config_error_recovery_enable_tooltip = False  # a panel's failure goes to the Log instead
         # No keyboard navigation: with it, a focused panel captures every key and R would stop
         # reloading; without it ImGui claims the keyboard only while a widget is being edited.
@@ -69,7 +96,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         imgui.backends.opengl3_new_frame()
         imgui.backends.glfw_new_frame()
         imgui.new_frame()
-        self.view = self.layout.frame(self.state.show_gui)
+        self.core.view = self.layout.frame(self.state.show_gui)
         self._draw_panels()
         imgui.end_frame()
 
@@ -100,7 +127,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         """One frame; False when the window is minimized (nothing drawn)."""
         start = time.perf_counter()
         events = self.window.take_events()
-        self._reload_changed_files()
+        self.reloader.reload_changed_files()
         size = self.window.framebuffer_size
         if size[0] == 0 or size[1] == 0:
             return False
@@ -112,18 +139,13 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         # caps one step at MAX_STEP, so a stall of seconds does not fling the camera.
         dt = start - self._last_frame if self._last_frame is not None else 1.0 / 60.0
         self._last_frame = start
-        self.view = self.layout.frame(self.state.show_gui)
-        self.camera.update(dt, self.move_input(events.scroll))
+        self.core.view = self.layout.frame(self.state.show_gui)
+        self.camera.update(dt, self.input.move_input(events.scroll))
         self.clock.tick(time.monotonic())
-        self._track_mouse()
-        target = self.draw_scene(self.view.size)
-        if self._screenshot_requested:
-            self._screenshot_requested = False
-            self.save_screenshot()
-        if self.reference.active:  # the picture shown is the grader's: no inspector or overlays over it
-            self.state.inspection = None
-        else:
-            self._inspect_and_overlay(target)  # after the screenshot: F12 stays a headless render
+        self.input.track_mouse()
+        target = self.view_target.draw_scene(self.view.size, self.input.mouse)
+        self.view_target.take_screenshot()  # before the inspector and overlays: F12 stays a headless render
+        self.view_target.inspect_and_overlay(target, self.input.mouse)
         self._draw_panels()
         imgui.render()
         self._present(target, size)
@@ -135,6 +157,18 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         elapsed = (time.perf_counter() - start) * 1000.0
         self.state.frame_ms = elapsed if not self.state.frame_ms else 0.9 * self.state.frame_ms + 0.1 * elapsed
         return True
+
+    @property
+    def last_frame(self) -> float | None:
+        """When the last frame began (``time.perf_counter()``), None before the first."""
+        return self._last_frame
+
+    def _read_window(self, size: tuple[int, int]) -> np.ndarray:
+        """The whole window as drawn this frame (panels too), (height, width, 3) uint8, top row first."""
+        ctx = self.core.ctx
+        data = ctx.screen.read(viewport=(0, 0, size[0], size[1]), components=3, alignment=1)
+        _ = ctx.error  # screen.read leaves a GL error pending on some drivers (see DESIGN.md)
+        return np.frombuffer(data, dtype=np.uint8).reshape(size[1], size[0], 3)[::-1].copy()
 
     def _present(self, target: Offscreen, size: tuple[int, int]) -> None:
         """The 3D view into the window; in reference mode the grader's picture instead, centred
@@ -154,7 +188,7 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         """The main loop until Esc or the window closes; returns the exit status (0)."""
         frames = 0
         try:
-            while not self.window.should_close() or not self._confirm_close():
+            while not self.window.should_close() or not self.saver.confirm_close():
                 self.window.poll()
                 if not self.frame():
                     self.window.poll(0.05)  # minimized: idle, but keep watching files
@@ -175,13 +209,10 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
             imgui.backends.glfw_shutdown()
             imgui.destroy_context()
             self._imgui_ready = False
-        if self._target is not None:
-            self._target.release()
-            self._target = None
+        self.view_target.release()
         self.renderer.release()
         self.reference_image.release()
         self.presenter.release()
-        self.overlays.lines.release()
         self.window.destroy()
 
     def toggle_clock(self) -> None:
@@ -206,3 +237,104 @@ class Viewer(Reloading, Saving, PointerInput, Frames):
         else:
             self.log.note("info", f"opened {file}:{line} in {command[0]}")
 
+    # -- the core's state, as the panels and the keys read it (ViewerApi) --
+
+    @property
+    def state(self) -> ViewerState:
+        return self.core.state
+
+    @property
+    def scene(self) -> Scene:
+        return self.core.scene
+
+    @property
+    def renderer(self) -> Renderer:
+        return self.core.renderer
+
+    @property
+    def camera(self) -> CameraController:
+        return self.core.camera
+
+    @property
+    def clock(self) -> Clock:
+        return self.core.clock
+
+    @property
+    def log(self) -> LogBuffer:
+        return self.core.log
+
+    @property
+    def widgets(self) -> UniformWidgets:
+        return self.core.widgets
+
+    @property
+    def window(self) -> Window:
+        return self.core.window
+
+    @property
+    def layout(self) -> Layout:
+        return self.core.layout
+
+    @property
+    def view(self) -> ViewRect:
+        """Where the 3D view is this frame (framebuffer pixels)."""
+        return self.core.view
+
+    @property
+    def reference(self) -> ReferenceMode:
+        return self.core.reference
+
+    @property
+    def watcher(self) -> FileWatcher:
+        return self.core.watcher
+
+    # -- what the panels and the keys ask for, handed to the part that owns it (ViewerApi) --
+
+    def banner(self) -> str | None:
+        return self.reloader.banner()
+
+    def banner_source(self) -> tuple[str, int] | None:
+        return self.reloader.banner_source()
+
+    def reload(self, names: Sequence[str] | None = None, *, only_if_changed: bool = False,
+               group: str | None = None) -> None:
+        self.reloader.reload(names, only_if_changed=only_if_changed, group=group)
+
+    def switch_program(self, node: Node, name: str) -> bool:
+        return self.reloader.switch_program(node, name)
+
+    def reference_key(self) -> None:
+        self.reloader.reference_key()
+
+    def reference_next_view(self) -> None:
+        self.reloader.reference_next_view()
+
+    def leave_reference(self) -> None:
+        self.reloader.leave_reference()
+
+    def refresh_reference(self) -> None:
+        self.reloader.refresh_reference()
+
+    def unsaved_edits(self) -> dict[Key, object]:
+        return self.core.unsaved_edits()
+
+    def unsaved_changes(self) -> dict[Key, object]:
+        return self.saver.unsaved_changes()
+
+    def save_target(self) -> Path:
+        return self.saver.save_target()
+
+    def save(self) -> Path | None:
+        return self.saver.save()
+
+    def request_quit(self) -> None:
+        self.saver.request_quit()
+
+    def moving(self) -> bool:
+        return self.input.moving()
+
+    def claim_save_key(self) -> None:
+        self.input.claim_save_key()
+
+    def request_screenshot(self) -> None:
+        self.view_target.request_screenshot()

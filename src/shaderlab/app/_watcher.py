@@ -124,6 +124,15 @@ class FileWatcher:
         with self._lock:
             return set(self._files)
 
+    def pending(self) -> set[Path]:
+        """Files with an event not yet reported (still within ``debounce``, or held as empty)."""
+        with self._lock:
+            return set(self._pending)
+
+    def held(self) -> set[Path]:
+        """Files last seen empty or missing, waiting for content (or for ``settle`` seconds)."""
+        return set(self._held)
+
     def _touch(self, path: Path) -> None:
         try:
             path = path.resolve()
