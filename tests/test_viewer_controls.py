@@ -159,9 +159,13 @@ def folder(tmp_path: Path) -> Path:
 
 
 BUILTIN_CONTROLS = r"""
+from shaderlab.app._layout import initial_window_size
+
 result = {}
 for scene_name in sys.argv[1:]:
-    viewer = open_viewer(builtin_scene_path(scene_name))
+    # The controls are the point, not the scenes' 1280 x 720: a 320 x 240 view beside the panels
+    # makes each of the ~270 frames below several times cheaper on llvmpipe (and for Xvfb).
+    viewer = open_viewer(builtin_scene_path(scene_name), size=initial_window_size((320, 240)))
     nodes = viewer.scene.all_nodes()
     programs = sorted(viewer.renderer.program_specs())
     draws, hidden = set(), []
