@@ -1,6 +1,6 @@
 """Benchmarks: shaderlab's renderer against a plain moderngl loop drawing the same thing.
 
-    make bench                # or: .venv/bin/python bench/run.py [--frames N] [--out FILE]
+    make bench                # or: .venv/bin/python bench/run.py [--frames N] [--quick] [--out FILE]
 
 Cases, measured in one run on the same headless context:
 - the default scene at 1280 x 720 (fill-bound: the GPU's share dominates);
@@ -14,7 +14,8 @@ per frame sets the same uniforms by name (``prog[name].write(bytes)``, values pa
 each ``vao.render()``: what a careful hand-written moderngl program does. Both loops end each
 frame with ``ctx.finish()`` and read nothing back. Rounds alternate between the two so drift on a
 shared machine hits both alike (20 rounds each way by default). Prints a table and writes JSON
-(default bench/results/bench.json).
+(default bench/results/bench.json). ``--quick`` (the test suite's) draws every case as usual but
+times only 2 rounds of one frame each way: it shows the benchmark runs, not how fast.
 """
 
 from __future__ import annotations
@@ -152,7 +153,7 @@ def time_frames(draw, ctx: moderngl.Context, frames: int) -> list[float]:
     return times
 
 
-def compare(ctx: moderngl.Context, scene: Scene, frames: int, rounds: int = 20) -> dict:
+def compare(ctx: moderngl.Context, scene: Scene, frames: int, rounds: int = 20, warmup: int | None = None) -> dict:
     renderer = Renderer(ctx, scene)
     plain = PlainLoop(ctx, scene, renderer)
     target = Offscreen(ctx, scene.render.size)
@@ -166,7 +167,7 @@ def compare(ctx: moderngl.Context, scene: Scene, frames: int, rounds: int = 20) 
     b = target.read()
     same = int(np.abs(a.astype(int) - b.astype(int)).max())
     for draw in (ours_draw, plain_draw):
-        time_frames(draw, ctx, max(3, frames // 10))
+        time_frames(draw, ctx, max(3, frames // 10) if warmup is None else warmup)
     ours, base = [], []
     per_round = max(1, frames // rounds)
     for _ in range(rounds):
@@ -204,21 +205,25 @@ def sphere_generation(repeats: int = 5) -> dict:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--frames", type=int, default=200, help="timed frames per loop and case")
+    parser.add_argument("--quick", action="store_true", help="2 timed rounds of one frame per case (for the test suite)")
     parser.add_argument("--out", type=Path, default=RESULTS)
     args = parser.parse_args(argv)
     ctx = create_headless_context()
     results = {"device": describe_context(ctx), "cases": {}}
-    results["cases"]["default_1280x720"] = compare(ctx, load_scene("default"), max(20, args.frames // 4))
-    results["cases"]["grid1000_64x64"] = compare(ctx, grid_scene(1000), args.frames)
+    # Quick: every case drawn and compared as usual, timed over 2 rounds of one frame each way.
+    timing = {"frames": 2, "rounds": 2, "warmup": 1} if args.quick else {"frames": args.frames}
+    default_timing = timing if args.quick else {"frames": max(20, args.frames // 4)}
+    results["cases"]["default_1280x720"] = compare(ctx, load_scene("default"), **default_timing)
+    results["cases"]["grid1000_64x64"] = compare(ctx, grid_scene(1000), **timing)
     # Batching saves per-draw cost, not vertex work: llvmpipe's vertex and raster work for 1000
     # spheres (156 triangles each) is the same in one call or a thousand, so the case where draws
     # dominate is a grid of tiles (2 triangles each); the spheres are shown too.
     tile = ShapeSpec("quad", (("width", 0.4), ("height", 0.4)))
     results["cases"]["diffuse_tiles1000_64x64"] = compare(
-        ctx, grid_scene(1000, "diffuse", shared_material=True, shape=tile), args.frames)
+        ctx, grid_scene(1000, "diffuse", shared_material=True, shape=tile), **timing)
     results["cases"]["diffuse_grid1000_64x64"] = compare(ctx, grid_scene(1000, "diffuse", shared_material=True),
-                                                         args.frames)
-    results["sphere_1000x1000"] = sphere_generation()
+                                                         **timing)
+    results["sphere_1000x1000"] = sphere_generation(1 if args.quick else 5)
     targets = {"default_1280x720": 1.05, "grid1000_64x64": 1.3, "diffuse_tiles1000_64x64": 0.8,
                "diffuse_grid1000_64x64": 1.0}
 

@@ -15,7 +15,7 @@ BENCH = Path(__file__).resolve().parent.parent / "bench"
 @pytest.mark.gpu
 def test_renderer_benchmark_runs_and_draws_what_the_baseline_draws(tmp_path):
     out = tmp_path / "bench.json"
-    run = subprocess.run([sys.executable, str(BENCH / "run.py"), "--frames", "4", "--out", str(out)],
+    run = subprocess.run([sys.executable, str(BENCH / "run.py"), "--quick", "--out", str(out)],
                          capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr
     result = json.loads(out.read_text())
