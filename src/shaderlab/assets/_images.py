@@ -16,12 +16,15 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
 
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
+from shaderlab.assets._kept import KeptFiles
+from shaderlab.assets._mipmaps import mip_chain
 from shaderlab.errors import AssetError
 
 __all__ = [
@@ -117,6 +120,18 @@ class ImageData:
         """(width, height) in pixels, the order ``moderngl.Context.texture`` takes."""
         return (self.width, self.height)
 
+    @cached_property
+    def mip_levels(self) -> tuple[np.ndarray, ...] | None:
+        """Mipmap levels 1..n below ``pixels`` (:func:`~shaderlab.assets._mipmaps.mip_chain`), each
+        read-only; None when the sides do not halve exactly. Made on first use and kept with the
+        image, so every texture made from one loaded image shares them."""
+        levels = mip_chain(self.pixels)
+        if levels is None:
+            return None
+        for level in levels:
+            level.setflags(write=False)
+        return tuple(levels)
+
 
 @dataclass(frozen=True, eq=False)
 class CubeFaces:
@@ -161,6 +176,9 @@ def load_image(path: PathLike, flip: bool = True) -> ImageData:
     texcoord (0, 0) then samples the bottom-left of the picture. ``path`` may be a
     ``builtin:textures/...`` reference. Raises :class:`AssetError` naming the file when it is
     missing, unreadable or empty.
+
+    A file loaded again with the same bytes gives the same :class:`ImageData` (its pixels are
+    read-only), decoded once: see :mod:`shaderlab.assets._kept`.
     """
     abs_path = _absolute(path)
     if not os.path.exists(abs_path):
@@ -170,6 +188,19 @@ def load_image(path: PathLike, flip: bool = True) -> ImageData:
         )
     if os.path.isdir(abs_path):
         raise AssetError(f"texture path is a folder, not an image file: {abs_path}")
+    return _KEPT.load((abs_path, flip), abs_path, lambda: _decode_image(abs_path, flip), _held_bytes)
+
+
+# Decoded images by (path, flip). 64 MiB holds the built-in textures and cube map (9 MiB with their
+# mipmaps) many times over; a file over 16 MiB (a 4096x4096 PNG, say) is decoded on every load.
+_KEPT: KeptFiles[ImageData] = KeptFiles(max_bytes=64 << 20, max_file_bytes=16 << 20)
+
+
+def _held_bytes(image: ImageData) -> int:
+    return image.pixels.nbytes * 4 // 3  # the pixels and, once made, their mipmap levels
+
+
+def _decode_image(abs_path: str, flip: bool) -> ImageData:
     pixels = decode_pixels(abs_path)
     if pixels.shape[0] == 0 or pixels.shape[1] == 0:
         raise AssetError(f"image {abs_path} is empty ({pixels.shape[1]}x{pixels.shape[0]} pixels)")

@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import moderngl
-import numpy as np
 
 from shaderlab.assets import CubeFaces, ImageData
-from shaderlab.assets._mipmaps import mip_chain
 from shaderlab.errors import AssetError
 from shaderlab.gl._levels import upload_levels
 
@@ -26,7 +24,7 @@ def texture_2d(
     if image.components in _SWIZZLE:
         tex.swizzle = _SWIZZLE[image.components]
     if mipmaps:
-        _build_mipmaps(ctx, tex, [image.pixels])
+        _build_mipmaps(ctx, tex, [image])
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
         tex.anisotropy = min(float(anisotropy), float(ctx.max_anisotropy))
     else:
@@ -45,7 +43,7 @@ def cube_map(ctx: moderngl.Context, faces: CubeFaces, *, mipmaps: bool = True) -
     if faces.components in _SWIZZLE:
         tex.swizzle = _SWIZZLE[faces.components]
     if mipmaps:
-        _build_mipmaps(ctx, tex, [face.pixels for face in faces.faces])
+        _build_mipmaps(ctx, tex, list(faces.faces))
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
     else:
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
@@ -53,10 +51,12 @@ def cube_map(ctx: moderngl.Context, faces: CubeFaces, *, mipmaps: bool = True) -
 
 
 def _build_mipmaps(ctx: moderngl.Context, tex: moderngl.Texture | moderngl.TextureCube,
-                   faces: list[np.ndarray]) -> None:
+                   faces: list[ImageData]) -> None:
     """Levels 1..n of ``tex`` from its level-0 ``faces``: built on the CPU where the sides halve
-    exactly (:mod:`shaderlab.assets._mipmaps` says why), else, or if the upload fails, by the driver."""
-    chains = [mip_chain(face) for face in faces]
+    exactly (:mod:`shaderlab.assets._mipmaps` says why), else, or if the upload fails, by the driver.
+    The CPU's levels are kept with each image (``ImageData.mip_levels``): a texture made again from
+    the same loaded image (see ``assets.load_image``) reuses them."""
+    chains = [face.mip_levels for face in faces]
     if any(chain is None for chain in chains) or not upload_levels(ctx, tex, [c for c in chains if c is not None]):
         tex.build_mipmaps()
 
