@@ -2,13 +2,33 @@
 
 from __future__ import annotations
 
-from shaderlab.gl._context import create_headless_context, describe_context
-from shaderlab.gl._mesh import GpuMesh, upload
-from shaderlab.gl._overlay import LineOverlay
-from shaderlab.gl._present import PixelImage, Presenter
-from shaderlab.gl._program import ATTRIBUTE_SLOTS, Program
-from shaderlab.gl._texture import cube_map, texture_2d
-from shaderlab.gl._uniforms import UniformInfo, glsl_type_name, pack_uniform
+from typing import TYPE_CHECKING
+
+from shaderlab._lazy import lazy_attributes
+
+if TYPE_CHECKING:
+    from shaderlab.gl._context import create_headless_context, describe_context
+    from shaderlab.gl._mesh import GpuMesh, upload
+    from shaderlab.gl._overlay import LineOverlay
+    from shaderlab.gl._present import PixelImage, Presenter
+    from shaderlab.gl._program import ATTRIBUTE_SLOTS, Program
+    from shaderlab.gl._texture import cube_map, texture_2d
+    from shaderlab.gl._uniforms import UniformInfo, glsl_type_name, pack_uniform
+
+# Imported on first use: the shader compile worker (``python -m shaderlab.gl._compile_worker``,
+# started by every process that compiles) needs moderngl and a context, not numpy and the
+# geometry behind meshes and programs, which would double its start-up.
+_LAZY = {
+    **dict.fromkeys(("create_headless_context", "describe_context"), "_context"),
+    **dict.fromkeys(("GpuMesh", "upload"), "_mesh"),
+    "LineOverlay": "_overlay",
+    **dict.fromkeys(("PixelImage", "Presenter"), "_present"),
+    **dict.fromkeys(("ATTRIBUTE_SLOTS", "Program"), "_program"),
+    **dict.fromkeys(("cube_map", "texture_2d"), "_texture"),
+    **dict.fromkeys(("UniformInfo", "glsl_type_name", "pack_uniform"), "_uniforms"),
+}
+
+__getattr__ = lazy_attributes(__name__, _LAZY)
 
 __all__ = [
     "ATTRIBUTE_SLOTS",
