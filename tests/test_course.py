@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_report import browser  # noqa: F401 - the headless Chromium fixture
 
 from shaderlab.cli import main
 from shaderlab.compare import load_rgb

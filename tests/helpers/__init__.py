@@ -5,4 +5,5 @@
 - ``helpers.scenes``: small scenes built in code and analytic ray casts to compare renders with.
 - ``helpers.xvfb``: a private Xvfb and xdotool, with waits on real conditions.
 - ``helpers.gpu``: whether a headless OpenGL context can be made here, and why not.
+- ``helpers.browser``: headless Chromium (the ``browser`` fixture, one for the session).
 """

@@ -1,5 +1,5 @@
-"""shaderlab's pytest plugin: the ``ctx`` and ``display`` fixtures, the ``gpu`` marker applied to
-every test that needs an OpenGL context, and ``--update-references``.
+"""shaderlab's pytest plugin: the ``ctx``, ``display`` and ``browser`` fixtures, the ``gpu`` marker
+applied to every test that needs an OpenGL context, and ``--update-references``.
 
 A test needs a GL context when it uses ``ctx`` or ``display`` (marked here automatically) or when
 it renders in some other way (the CLI, a subprocess): those carry ``@pytest.mark.gpu`` themselves.
@@ -14,6 +14,7 @@ from typing import Any
 
 import pytest
 
+from helpers.browser import browser  # noqa: F401  (the `browser` fixture: headless Chromium)
 from helpers.gpu import release_session_context, require_gpu, session_context
 from helpers.xvfb import display  # noqa: F401  (the `display` fixture: a private Xvfb)
 
