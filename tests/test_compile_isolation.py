@@ -58,6 +58,27 @@ def test_a_worker_over_its_time_limit_is_killed_and_replaced() -> None:
     assert isolated_build_logs(stages) is not None  # started again on demand
 
 
+def test_a_text_the_worker_compiled_is_not_sent_again_and_a_failure_always_is(monkeypatch) -> None:
+    import shaderlab.gl._compile_worker as worker
+    from shaderlab.gl._infolog import BuildLogs
+
+    stages = [("vertex", VERT), ("fragment", FRAG.replace("vec4(u)", "vec4(u * 3.0)"))]
+    first = worker.checked_build_logs(stages)
+    assert isinstance(first, BuildLogs) and first.ok
+    shutdown_worker()
+    assert worker.checked_build_logs(stages) is first and worker._worker is None  # no worker was asked
+    asked: list[object] = []
+
+    def crashes(stages, timeout=None):
+        asked.append(stages)
+        return WorkerFailure(crashed=True, signal=11)
+
+    monkeypatch.setattr(worker, "isolated_build_logs", crashes)
+    crashing = [("vertex", VERT), ("fragment", FRAG.replace("vec4(u)", "vec4(u * 4.0)"))]
+    assert worker.checked_build_logs(crashing) == worker.checked_build_logs(crashing) == WorkerFailure(True, 11)
+    assert len(asked) == 2  # a crash is asked about again, every time
+
+
 def _live_objects(ctx, names: int = 2000) -> tuple[int, int]:
     """(programs, shaders) alive on ``ctx``: glIsProgram / glIsShader over the first ``names`` names."""
     import ctypes

@@ -12,6 +12,12 @@ It runs alike on Linux, macOS and Windows: its answers are read by a thread with
 (:class:`shaderlab._child.LineReader`, as ``select`` on a pipe is POSIX only), and a hung worker
 is killed alone, since it starts no process of its own.
 
+A text the worker has already compiled gives the same logs again (the same driver, the same
+bytes), and the caller's context went on to compile it without harm: :func:`checked_build_logs`
+keeps the worker's answers by text and asks only for new ones. A scene drawn again (every view
+``grade`` draws, every Renderer a test makes) then costs no worker round trip per program.
+Failures are never kept: a crash or a time-out is asked again each time.
+
 Protocol: one JSON object per line each way. Request ``{"stages": [[stage, text], ...]}``; answer
 ``{"ok": bool, "stages": {stage: log}, "link": log}``, or ``{"unknown": true}`` when the worker's
 context cannot give logs. The environment variable ``SHADERLAB_COMPILE_WORKER=0`` turns the
@@ -29,13 +35,14 @@ import subprocess
 import sys
 import threading
 import time
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 from shaderlab._child import LineReader, no_window_flag
 from shaderlab.gl._infolog import BuildLogs
 
-__all__ = ["COMPILE_TIMEOUT_S", "WorkerFailure", "isolated_build_logs", "shutdown_worker"]
+__all__ = ["COMPILE_TIMEOUT_S", "WorkerFailure", "checked_build_logs", "isolated_build_logs", "shutdown_worker"]
 
 log = logging.getLogger(__name__)
 
@@ -161,6 +168,32 @@ def isolated_build_logs(stages: Sequence[tuple[str, str]],
         return None
     return BuildLogs({str(k): str(v) for k, v in stage_logs.items()}, str(answer.get("link", "")),
                      bool(answer.get("ok")))
+
+
+# The worker's logs by the exact stage texts, newest last; texts past _KEEP_CHARS are asked every time.
+_answers: OrderedDict[tuple[tuple[str, str], ...], BuildLogs] = OrderedDict()
+_KEEP_ANSWERS = 256
+_KEEP_CHARS = 256 * 1024
+
+
+def checked_build_logs(stages: Sequence[tuple[str, str]]) -> BuildLogs | WorkerFailure | None:
+    """:func:`isolated_build_logs`, answered from memory for stage texts the worker already
+    compiled in this process (its logs, kept; a failure or no answer is never kept)."""
+    key = tuple((str(stage), str(text)) for stage, text in stages)
+    keep = sum(len(text) for _, text in key) <= _KEEP_CHARS
+    if keep:
+        with _lock:
+            known = _answers.get(key)
+            if known is not None:
+                _answers.move_to_end(key)
+                return known
+    answer = isolated_build_logs(stages)
+    if keep and isinstance(answer, BuildLogs):
+        with _lock:
+            _answers[key] = answer
+            while len(_answers) > _KEEP_ANSWERS:
+                _answers.popitem(last=False)
+    return answer
 
 
 def shutdown_worker() -> None:

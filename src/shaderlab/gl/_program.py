@@ -14,7 +14,7 @@ import moderngl
 
 from shaderlab.conventions import ATTRIBUTE_LOCATIONS, attribute_array
 from shaderlab.errors import ShaderError
-from shaderlab.gl._compile_worker import WorkerFailure, isolated_build_logs
+from shaderlab.gl._compile_worker import WorkerFailure, checked_build_logs
 from shaderlab.gl._infolog import BuildLogs, build_logs
 from shaderlab.gl._lifetime import Releasable, require_current
 from shaderlab.gl._uniforms import UniformInfo
@@ -246,7 +246,7 @@ class Program(Releasable):
                               [mismatch])
         stages = [("vertex", _for_driver(vs.text)), ("fragment", _for_driver(fs.text))]
         # A driver crash or hang ends the worker, not us.
-        outcome = None if self.trusted else isolated_build_logs(stages)
+        outcome = None if self.trusted else checked_build_logs(stages)
         if isinstance(outcome, WorkerFailure):
             files = f"{vs.files[0]} and {fs.files[0]}"
             kept = "; the last good program stays" if self._gl is not None else ""
