@@ -173,7 +173,7 @@ def isolated_build_logs(stages: Sequence[tuple[str, str]],
 # The worker's logs by the exact stage texts, newest last; texts past _KEEP_CHARS are asked every time.
 _answers: OrderedDict[tuple[tuple[str, str], ...], BuildLogs] = OrderedDict()
 _KEEP_ANSWERS = 256
-_KEEP_CHARS = 256 * 1024
+_KEEP_CHARS = 64 * 1024  # at most 16 MiB of texts kept
 
 
 def checked_build_logs(stages: Sequence[tuple[str, str]]) -> BuildLogs | WorkerFailure | None:
