@@ -48,6 +48,15 @@ _PHONG_CALL = "phong(emissive_colour, ambient_colour, kd, ks, shininess_value, n
 _NM_NORMAL = "vec3 n = normalize((normal_model_to_world * vec4(model_n, 0.0)).xyz);"
 _NM_MAP = "model_n = tbn * decode_normal(texture(normals_texture, fs_in.texcoord).rgb);"
 _SKY_LOOKUP = "texture(cube_map, normalize(direction))"
+_VS_NORMAL = "(normal_model_to_world * vec4(normal, 0.0)).xyz"
+_REFLECT = "pow(max(dot(reflect(-L, n), V), 0.0), shininess_value)"
+
+
+def _specular(term: str) -> Edit:
+    """The phong call written out in phong.frag with ``term`` (in terms of n, L, V) as its specular
+    factor: the way a student writes the model, and an edit of the technique's own file (the
+    included lighting.glsl is shared with normal mapping)."""
+    return Edit("phong.frag", _PHONG_CALL, f"emissive_colour + ambient_colour + kd * lambert(n, L) + ks * {term}")
 
 
 def _both(file: str, pairs: tuple[tuple[str, str], ...]) -> tuple[Edit, ...]:
@@ -69,6 +78,39 @@ MISTAKES: tuple[Mistake, ...] = (
             (Edit("phong.frag", _PHONG_CALL, _PHONG_CALL.replace("kd, ks,", "vec3(0.0), ks,")),)),
     Mistake("phong", "missing_ambient", "the ambient term is missing: the unlit side is black",
             (Edit("phong.frag", _PHONG_CALL, _PHONG_CALL.replace("ambient_colour,", "vec3(0.0),")),)),
+    Mistake("phong", "model_space_normal",
+            "no normal matrix: the normal is left in model space; take it to world space with "
+            "normal_model_to_world (the model matrix's inverse transpose), w = 0",
+            (Edit("phong.vert", _VS_NORMAL, "normal"),)),
+    Mistake("phong", "model_matrix_normal",
+            "the normal goes through the model matrix, not its inverse transpose: a non-uniform scale "
+            "tilts it off the surface (use normal_model_to_world)",
+            (Edit("phong.vert", _VS_NORMAL, "(vertex_model_to_world * vec4(normal, 0.0)).xyz"),)),
+    Mistake("phong", "normal_as_point",
+            "the normal is transformed as a point (w = 1) by the model matrix: it picks up the translation; "
+            "a direction has w = 0, and a normal takes the inverse transpose (normal_model_to_world)",
+            (Edit("phong.vert", _VS_NORMAL, "(vertex_model_to_world * vec4(normal, 1.0)).xyz"),)),
+    Mistake("phong", "not_normalized",
+            "the interpolated normal is not normalized in the fragment shader: between vertices it is "
+            "shorter than 1 (and the normal matrix changes its length)",
+            (Edit("phong.frag", "vec3 n = normalize(fs_in.world_normal);", "vec3 n = fs_in.world_normal;"),)),
+    Mistake("phong", "reversed_reflection",
+            "the highlight is on the wrong side: r = reflect(-L, n) (reflect takes the direction from the light) "
+            "and V = normalize(camera_position - position); one of the two is reversed",
+            (_specular(_REFLECT.replace("reflect(-L, n)", "reflect(L, n)")),)),
+    Mistake("phong", "specular_no_max",
+            "the specular cosine is not clamped: pow(max(dot(r, V), 0.0), shininess), or pow of a negative "
+            "number is undefined",
+            (_specular(_REFLECT.replace("max(dot(reflect(-L, n), V), 0.0)", "dot(reflect(-L, n), V)")),)),
+    Mistake("phong", "shininess_multiplied",
+            "the shininess multiplies the specular cosine; it is the exponent: pow(max(dot(r, V), 0.0), shininess)",
+            (_specular("max(dot(reflect(-L, n), V), 0.0) * shininess_value"),)),
+    Mistake("phong", "blinn_phong",
+            "Blinn-Phong (the half vector, dot(n, normalize(L + V))) instead of Phong's dot(reflect(-L, n), V)",
+            (_specular("pow(max(dot(n, normalize(L + V)), 0.0), shininess_value)"),)),
+    Mistake("phong", "gamma_on_output",
+            "a gamma curve is applied to the output colour: write the lit colour as it is",
+            (Edit("phong.frag", "frag_color = vec4(colour, 1.0);", "frag_color = vec4(pow(colour, vec3(1.0 / 2.2)), 1.0);"),)),
     Mistake("skybox", "starter", "the TODOs are not done yet: this is the starter's placeholder", starter=True),
     Mistake("skybox", "mirrored_x", "the sky is mirrored left to right: the direction's x is negated",
             (Edit("skybox.frag", _SKY_LOOKUP, "texture(cube_map, normalize(direction * vec3(-1.0, 1.0, 1.0)))"),)),
@@ -83,6 +125,10 @@ MISTAKES: tuple[Mistake, ...] = (
                                 "void main()"),
                 (_SKY_LOOKUP, "texture(cube_map, flip_top(normalize(direction)))"),
             ))),
+    Mistake("skybox", "negated_direction",
+            "the sky is seen through its centre: the lookup direction is negated (use the direction from the "
+            "centre, the model-space position)",
+            (Edit("skybox.frag", _SKY_LOOKUP, "texture(cube_map, normalize(-direction))"),)),
     Mistake("normal_mapping", "starter", "the TODOs are not done yet: this is the starter's placeholder", starter=True),
     Mistake("normal_mapping", "inverted_normal", "the normal points inwards (n negated)",
             (Edit("normal_mapping.frag", _NM_NORMAL, _NM_NORMAL.replace("vec3 n = normalize", "vec3 n = -normalize")),)),
@@ -97,6 +143,17 @@ MISTAKES: tuple[Mistake, ...] = (
     Mistake("normal_mapping", "no_tbn",
             "the map's tangent-space normal is used without the TBN matrix: take it through mat3(T, B, N)",
             (Edit("normal_mapping.frag", _NM_MAP, "model_n = decode_normal(texture(normals_texture, fs_in.texcoord).rgb);"),)),
+    Mistake("normal_mapping", "tbn_swapped",
+            "the TBN columns are swapped: mat3(T, B, N), tangent first (the map's red axis), binormal second",
+            (Edit("normal_mapping.frag", "tbn_basis(fs_in.model_tangent, fs_in.model_binormal, model_n)",
+                  "tbn_basis(fs_in.model_binormal, fs_in.model_tangent, model_n)"),)),
+    Mistake("normal_mapping", "tbn_transposed",
+            "the TBN matrix is transposed: tbn * n takes the map's normal to model space, transpose(tbn) the other way",
+            (Edit("normal_mapping.frag", _NM_MAP, _NM_MAP.replace("tbn *", "transpose(tbn) *")),)),
+    Mistake("normal_mapping", "model_space_normal",
+            "no normal matrix: the mapped normal is left in model space; take it to world space with "
+            "normal_model_to_world, w = 0",
+            (Edit("normal_mapping.frag", _NM_NORMAL, "vec3 n = normalize(model_n);"),)),
     Mistake("normal_mapping", "ignores_toggle", "use_normal_mapping is ignored: the map is applied when it is off too",
             (Edit("normal_mapping.frag", "if (use_normal_mapping != 0 && has_normals_texture != 0)",
                   "if (has_normals_texture != 0)"),)),

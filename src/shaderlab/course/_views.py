@@ -16,14 +16,15 @@ opposite corners of the cube map (between them every face shows), and ``normal_m
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from shaderlab.errors import SceneError
-from shaderlab.scene import Camera, Scene, UniformValue, parse_scene
+from shaderlab.scene import Camera, Scene, ShapeSpec, UniformValue, parse_scene
+Vec3 = tuple[float, float, float]
 
 __all__ = ["DEFAULT_RULE", "DEMO", "MAX_OFF_SHARE", "OFF_LEVELS", "SKYBOX", "PassRule", "TECHNIQUES", "VIEWS", "View", "exercise_scene_text",
            "view_scene", "views_of"]
@@ -71,7 +72,13 @@ DEMO = "demo"
 @dataclass(frozen=True)
 class View:
     """One graded picture: ``technique`` drawn on ``node`` (every other node hidden), from
-    ``camera``, with the node's textures kept or dropped and ``uniforms`` set on it."""
+    ``camera``, with the node's textures kept or dropped and ``uniforms`` set on it.
+
+    ``shape``, ``translate``, ``rotate``, ``scale`` and ``light`` (the light's position), where
+    given, replace the scene's for this picture only: the student's scene stays the smooth sphere
+    at the origin, while a graded view can move, turn and squash a coarse one so that a normal
+    taken through the wrong matrix, or not normalized after interpolation, shows.
+    """
 
     name: str
     technique: str
@@ -79,6 +86,11 @@ class View:
     camera: Camera
     textures: bool = True
     uniforms: dict[str, UniformValue] = field(default_factory=dict)
+    shape: ShapeSpec | None = None
+    translate: Vec3 | None = None
+    rotate: Vec3 | None = None
+    scale: Vec3 | None = None
+    light: Vec3 | None = None
 
     @property
     def file(self) -> str:
@@ -88,12 +100,20 @@ class View:
 
 _FRONT = Camera(position=(0.0, 0.0, 6.0), target=(0.0, 0.0, 0.0), fov_y=35.0)
 
+# Phong's views draw a coarse sphere (16 x 8: the interpolated normal is far from unit length mid-
+# triangle), moved, turned and squashed (a normal through the model matrix, or as a point, tilts),
+# once lit from above left and once from beside the camera (a highlight reflected the wrong way
+# shows only there, on the rim).
+_COARSE = ShapeSpec.sphere(radius=1.5, longitude_splits=16, latitude_splits=8)
+_SQUASHED = {"shape": _COARSE, "translate": (0.3, -0.1, -0.5), "rotate": (20.0, 30.0, 0.0), "scale": (1.2, 0.7, 1.0)}
+_TURNED = {"rotate": (25.0, 50.0, 0.0), "light": (4.0, -1.0, 5.0)}
+
 VIEWS: tuple[View, ...] = (
-    View("phong", "phong", DEMO, _FRONT, textures=False),
+    View("phong", "phong", DEMO, _FRONT, textures=False, **_SQUASHED),  # type: ignore[arg-type]
     View("skybox_positive", "skybox", SKYBOX, Camera(position=(0.0, 0.0, 0.0), target=(1.0, 1.0, 1.0), fov_y=100.0)),
     View("skybox_negative", "skybox", SKYBOX, Camera(position=(0.0, 0.0, 0.0), target=(-1.0, -1.0, -1.0), fov_y=100.0)),
-    View("normal_mapping_on", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": True}),
-    View("normal_mapping_off", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": False}),
+    View("normal_mapping_on", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": True}, **_TURNED),  # type: ignore[arg-type]
+    View("normal_mapping_off", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": False}, **_TURNED),  # type: ignore[arg-type]
 )
 
 
@@ -181,6 +201,12 @@ def view_scene(folder: Path, view: View, size: tuple[int, int]) -> Scene:
             if not view.textures:
                 node.textures.clear()
             node.uniforms.update(view.uniforms)
+            node.shape = view.shape or node.shape
+            node.translate = view.translate or node.translate
+            node.rotate = view.rotate or node.rotate
+            node.scale = view.scale or node.scale
+    if view.light is not None:
+        scene.light = replace(scene.light, position=view.light)
     scene.camera = view.camera
     scene.render.size = size
     return scene
