@@ -531,3 +531,32 @@ def _worker_techniques(folder: Path) -> list[str]:
         if "shaderlab.course._worker" in args and str(folder) in args and state != "Z":
             found += [args[i + 1] for i, a in enumerate(args[:-1]) if a == "--technique"]
     return found
+
+
+# The same mistake written another way must be named the same, and a harmless rewrite must pass.
+_LOOKALIKES = (
+    # reflect(L, n).V == reflect(-L, n).(-V): a reversed view vector is the same picture.
+    ("reversed_view", "phong.frag", "normalize(camera_position - fs_in.world_position)",
+     "normalize(fs_in.world_position - camera_position)", "reversed_reflection"),
+    # The inverse transpose of a model matrix puts its translation in the bottom row: w = 1 changes
+    # only the w the shader drops, so it is no mistake (the model matrix with w = 1 is one).
+    ("normal_matrix_w1", "phong.vert", "normal_model_to_world * vec4(normal, 0.0)",
+     "normal_model_to_world * vec4(normal, 1.0)", None),
+)
+
+
+@pytest.mark.gpu
+@pytest.mark.parametrize(("name", "file", "old", "new", "key"), _LOOKALIKES, ids=[x[0] for x in _LOOKALIKES])
+def test_a_mistake_written_another_way_is_named_the_same(graded, ctx, tmp_path: Path, name, file, old, new, key):
+    from shaderlab.course._grade import grade_technique
+
+    _, _, _, teacher, _ = graded
+    shaders = _solution()
+    assert old in shaders[file]
+    shaders[file] = shaders[file].replace(old, new)
+    result = grade_technique(ctx, _submission(tmp_path, name, shaders), teacher / "references", "phong")
+    if key is None:
+        assert result.status == "pass", result
+    else:
+        mistake = next(m for m in mistakes_of("phong") if m.key == key)
+        assert result.status == "fail" and result.cause == mistake.cause, result

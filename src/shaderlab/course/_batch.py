@@ -108,8 +108,7 @@ def _worker_command(folder: Path, references: Path, techniques: list[str], limit
         cmd += ["--diff", str(diff_dir)]
     if limits.memory_mb and rules.memory_limit:
         cmd += ["--memory-mb", str(limits.memory_mb)]
-    return cmd + ["--parent", str(os.getpid()), "--off-levels", str(rule.off_levels),
-                  "--max-off-share", repr(rule.max_off_share)]
+    return cmd + ["--parent", str(os.getpid()), "--rule", json.dumps(rule.to_json())]
 
 
 def _run_worker(folder: Path, references: Path, techniques: list[str], limits: Limits, diff_dir: Path | None,

@@ -111,7 +111,7 @@ def results_json(submissions: Sequence[SubmissionResult], rule: PassRule | None 
     """The JSON report; with ``rule``, a ``"rule"`` object says what passing meant."""
     data: dict[str, Any] = {"submissions": [s.to_json() for s in submissions]}
     if rule is not None:
-        data["rule"] = {"off_levels": rule.off_levels, "max_off_share": rule.max_off_share}
+        data["rule"] = rule.to_json()
     return json.dumps(data, indent=1, allow_nan=False) + "\n"
 
 
@@ -123,11 +123,12 @@ def read_rules(paths: Iterable[Path]) -> list[PassRule]:
             data = json.loads(Path(path).read_text(encoding="utf-8"))
         except (OSError, ValueError):
             continue
-        raw = data.get("rule") if isinstance(data, dict) else None
-        if isinstance(raw, dict) and isinstance(raw.get("off_levels"), int) and isinstance(raw.get("max_off_share"), int | float):
-            rule = PassRule(raw["off_levels"], float(raw["max_off_share"]))
-            if rule not in rules:
-                rules.append(rule)
+        try:
+            rule = PassRule.from_json(data.get("rule") if isinstance(data, dict) else None)
+        except ValueError:
+            continue  # a report without a rule (or an older one) says nothing about it
+        if rule not in rules:
+            rules.append(rule)
     return rules
 
 

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from shaderlab.errors import SceneError
 from shaderlab.scene import Camera, Scene, ShapeSpec, UniformValue, parse_scene
+
 Vec3 = tuple[float, float, float]
 
 __all__ = ["DEFAULT_RULE", "DEMO", "MAX_OFF_SHARE", "OFF_LEVELS", "SKYBOX", "PassRule", "TECHNIQUES", "VIEWS", "View", "exercise_scene_text",
@@ -55,6 +56,22 @@ class PassRule:
     def passes(self, off_share: float) -> bool:
         """Whether a view with ``off_share`` of its pixels off passes."""
         return off_share <= self.max_off_share
+
+    def to_json(self) -> dict[str, int | float]:
+        """The rule as the JSON report's ``"rule"`` object, and as it crosses to the worker."""
+        return {"off_levels": self.off_levels, "max_off_share": self.max_off_share}
+
+    @classmethod
+    def from_json(cls, raw: object) -> PassRule:
+        """The rule of a :meth:`to_json` object; ValueError saying what is wrong with anything else."""
+        if not isinstance(raw, dict) or set(raw) != {"off_levels", "max_off_share"}:
+            raise ValueError(f"a pass rule is an object with off_levels and max_off_share, got {raw!r}")
+        levels, share = raw["off_levels"], raw["max_off_share"]
+        if isinstance(levels, bool) or not isinstance(levels, int) or not 0 <= levels <= 255:
+            raise ValueError(f"off_levels must be a whole number 0..255, got {levels!r}")
+        if isinstance(share, bool) or not isinstance(share, int | float) or not 0.0 <= share <= 1.0:
+            raise ValueError(f"max_off_share must be a number 0..1, got {share!r}")
+        return cls(levels, float(share))
 
     def describe(self) -> str:
         return (f"a view passes when at most {self.max_off_share * 100:g}% of its pixels differ from the reference "

@@ -1,7 +1,7 @@
 """The worker process of ``shaderlab grade``: grades one submission, one JSON line per event.
 
 ``python -m shaderlab.course._worker FOLDER --references REF [--technique T]... [--diff DIR]
-[--memory-mb N]`` writes to its standard output, one JSON object a line: ``{"event": "ready"}``
+[--memory-mb N] [--rule JSON]`` writes to its standard output, one JSON object a line: ``{"event": "ready"}``
 once its GL context is up (``{"event": "fatal", "error": ...}`` if it cannot make one),
 ``{"event": "start", "technique": T}`` before each technique and
 ``{"event": "result", "result": {...}}`` after it. The parent (:mod:`shaderlab.course._batch`)
@@ -15,7 +15,6 @@ import argparse
 import json
 import os
 import sys
-from dataclasses import replace
 from pathlib import Path
 from typing import IO, Any
 
@@ -30,8 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--diff", type=Path)
     parser.add_argument("--memory-mb", type=int)
     parser.add_argument("--parent", type=int, help="the grading process's id: die with it")
-    parser.add_argument("--off-levels", type=int)
-    parser.add_argument("--max-off-share", type=float)
+    parser.add_argument("--rule", help="the pass rule, PassRule.to_json() as JSON (the default rule without it)")
     args = parser.parse_args(argv)
     if args.parent:
         die_with_parent(args.parent)
@@ -60,11 +58,11 @@ def main(argv: list[str] | None = None) -> int:
     except ShaderlabError as exc:  # no EGL, say: no submission could be graded here
         emit({"event": "fatal", "error": f"cannot render here: {exc}"})
         return 1
-    rule = PassRule()
-    if args.off_levels is not None:
-        rule = replace(rule, off_levels=args.off_levels)
-    if args.max_off_share is not None:
-        rule = replace(rule, max_off_share=args.max_off_share)
+    try:
+        rule = PassRule.from_json(json.loads(args.rule)) if args.rule is not None else PassRule()
+    except ValueError as exc:  # the parent always sends a good one: this is a caller's mistake
+        emit({"event": "fatal", "error": f"--rule {args.rule!r}: {exc}"})
+        return 2
     emit({"event": "ready"})
     for technique in args.technique or TECHNIQUES:
         emit({"event": "start", "technique": technique})
