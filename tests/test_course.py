@@ -6,6 +6,7 @@ mistake, a compile error, an endless loop, a path that leaves its folder and a m
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import os
 import shutil
@@ -31,6 +32,7 @@ from shaderlab.course import (
 )
 from shaderlab.course._html import class_report
 from shaderlab.course._results import SubmissionResult, TechniqueResult, read_results, results_csv, results_json
+from shaderlab.course._views import DEFAULT_RULE
 from shaderlab.errors import ShaderlabError
 from shaderlab.starter import starter_files
 
@@ -560,3 +562,18 @@ def test_a_mistake_written_another_way_is_named_the_same(graded, ctx, tmp_path: 
     else:
         mistake = next(m for m in mistakes_of("phong") if m.key == key)
         assert result.status == "fail" and result.cause == mistake.cause, result
+
+
+@pytest.mark.gpu
+def test_no_two_known_mistakes_look_alike(graded):
+    # A FAIL names the mistake whose pictures it matches under the pass rule: two mistakes that match
+    # each other in every view could not be told apart, so some view must tell each pair apart.
+    _, _, _, teacher, per = graded
+    refs = teacher / "references"
+    for technique in TECHNIQUES:
+        views = views_of(technique)
+        pictures = {m.key: [load_rgb(refs / "mistakes" / m.file(v.name))[..., :3] for v in views] for m in per[technique]}
+        pictures["solution"] = [load_rgb(refs / v.file)[..., :3] for v in views]
+        for a, b in itertools.combinations(pictures, 2):
+            worst = max(DEFAULT_RULE.off_share(x, y) for x, y in zip(pictures[a], pictures[b]))
+            assert not DEFAULT_RULE.passes(worst), (technique, a, b, worst)

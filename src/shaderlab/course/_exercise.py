@@ -83,8 +83,11 @@ placeholder (a flat sphere, a flat sky), so you can start from a picture.
 |---|---|
 {views}
 
-The grader draws each technique alone, with the scene as given here: the same light, camera
-and materials. What it reads must be inside this folder (an `#include` of a file elsewhere is an
+The grader draws each technique alone, with the scene's materials but not always its sphere:
+Phong is graded on a coarse sphere moved, turned and squashed, normal mapping on the sphere turned
+and lit from beside the camera, so that a normal taken through the wrong matrix or not normalized
+shows. The pictures in `{references}/` show each view; in the viewer, G draws your technique the
+grader's way and V steps through its views. What it reads must be inside this folder (an `#include` of a file elsewhere is an
 error); shaderlab's own library (`#include "shaderlab/lighting.glsl"`) is allowed. `{references}/mistakes/`
 holds pictures of known mistakes, which the grader compares a failing picture with.
 

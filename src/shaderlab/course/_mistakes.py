@@ -99,8 +99,8 @@ MISTAKES: tuple[Mistake, ...] = (
             "and V = normalize(camera_position - position); one of the two is reversed",
             (_specular(_REFLECT.replace("reflect(-L, n)", "reflect(L, n)")),)),
     Mistake("phong", "specular_no_max",
-            "the specular cosine is not clamped: pow(max(dot(r, V), 0.0), shininess), or pow of a negative "
-            "number is undefined",
+            "the specular cosine is not clamped: pow of a negative dot(r, V) is undefined (black here); "
+            "write pow(max(dot(r, V), 0.0), shininess)",
             (_specular(_REFLECT.replace("max(dot(reflect(-L, n), V), 0.0)", "dot(reflect(-L, n), V)")),)),
     Mistake("phong", "shininess_multiplied",
             "the shininess multiplies the specular cosine; it is the exponent: pow(max(dot(r, V), 0.0), shininess)",

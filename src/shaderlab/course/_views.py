@@ -7,10 +7,13 @@ registered from ``shaders/NAME.vert`` and ``.frag``; every other built-in progra
 ``diffuse``, ``normal``, ``texcoord``, ``tangent``, ``binormal``) stays in the viewer's program
 switcher.
 
-A *view* draws one technique alone, so that each is graded on its own: ``phong`` on the demo sphere
-with the material's colours (no textures), ``skybox`` from the sphere's centre looking at two
-opposite corners of the cube map (between them every face shows), and ``normal_mapping`` with
-``use_normal_mapping`` on and off. A technique passes when each of its views does.
+A *view* draws one technique alone, so that each is graded on its own: ``phong`` with the
+material's colours (no textures) on a coarse sphere moved, turned and squashed, ``skybox`` from the
+sphere's centre looking at two opposite corners of the cube map (between them every face shows),
+and ``normal_mapping`` on the turned brick sphere with ``use_normal_mapping`` on and off. A view
+may replace the node's shape and transform and the light's position for its picture only; the
+student's scene keeps the smooth sphere at the origin. A technique passes when each of its views
+does.
 """
 
 from __future__ import annotations
@@ -117,20 +120,25 @@ class View:
 
 _FRONT = Camera(position=(0.0, 0.0, 6.0), target=(0.0, 0.0, 0.0), fov_y=35.0)
 
-# Phong's views draw a coarse sphere (16 x 8: the interpolated normal is far from unit length mid-
-# triangle), moved, turned and squashed (a normal through the model matrix, or as a point, tilts),
-# once lit from above left and once from beside the camera (a highlight reflected the wrong way
-# shows only there, on the rim).
+# Phong's view draws a coarse sphere (16 x 8: mid-triangle, the interpolated normal is well short of
+# unit length), moved, turned and squashed (a normal through the model matrix, or as a point,
+# tilts), lit from above left: a highlight reflected the wrong way shows on the lower rim. Normal
+# mapping's turn the sphere (a normal left in model space, or a TBN the wrong way round, points
+# elsewhere) and light it from beside the camera, where a map used without TBN would light the
+# sphere evenly rather than show its bumps.
 _COARSE = ShapeSpec.sphere(radius=1.5, longitude_splits=16, latitude_splits=8)
-_SQUASHED = {"shape": _COARSE, "translate": (0.3, -0.1, -0.5), "rotate": (20.0, 30.0, 0.0), "scale": (1.2, 0.7, 1.0)}
-_TURNED = {"rotate": (25.0, 50.0, 0.0), "light": (4.0, -1.0, 5.0)}
+_TURN = (25.0, 50.0, 0.0)
+_BESIDE_CAMERA = (4.0, -1.0, 5.0)
 
 VIEWS: tuple[View, ...] = (
-    View("phong", "phong", DEMO, _FRONT, textures=False, **_SQUASHED),  # type: ignore[arg-type]
+    View("phong", "phong", DEMO, _FRONT, textures=False, shape=_COARSE, translate=(0.3, -0.1, -0.5),
+         rotate=(20.0, 30.0, 0.0), scale=(1.2, 0.7, 1.0)),
     View("skybox_positive", "skybox", SKYBOX, Camera(position=(0.0, 0.0, 0.0), target=(1.0, 1.0, 1.0), fov_y=100.0)),
     View("skybox_negative", "skybox", SKYBOX, Camera(position=(0.0, 0.0, 0.0), target=(-1.0, -1.0, -1.0), fov_y=100.0)),
-    View("normal_mapping_on", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": True}, **_TURNED),  # type: ignore[arg-type]
-    View("normal_mapping_off", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": False}, **_TURNED),  # type: ignore[arg-type]
+    View("normal_mapping_on", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": True}, rotate=_TURN,
+         light=_BESIDE_CAMERA),
+    View("normal_mapping_off", "normal_mapping", DEMO, _FRONT, uniforms={"use_normal_mapping": False}, rotate=_TURN,
+         light=_BESIDE_CAMERA),
 )
 
 
