@@ -9,6 +9,7 @@ import csv
 import itertools
 import json
 import os
+import re
 import shutil
 from pathlib import Path
 
@@ -32,7 +33,7 @@ from shaderlab.course import (
 )
 from shaderlab.course._html import class_report
 from shaderlab.course._results import SubmissionResult, TechniqueResult, read_results, results_csv, results_json
-from shaderlab.course._views import DEFAULT_RULE
+from shaderlab.course._views import DEFAULT_RULE, PassRule
 from shaderlab.errors import ShaderlabError
 from shaderlab.starter import starter_files
 
@@ -108,6 +109,19 @@ def _some_results() -> list[SubmissionResult]:
                                          TechniqueResult("skybox", "fail", 18.25, 0.5, cause="upside <down>")]),
         SubmissionResult("class/bob", [TechniqueResult("phong", "timed out", error="timed out: after 8 s")]),
     ]
+
+
+def test_the_pass_rule_crosses_as_one_json_value():
+    rule = PassRule(3, 0.25)
+    assert PassRule.from_json(json.loads(json.dumps(rule.to_json()))) == rule
+    assert PassRule.from_json({"off_levels": 10, "max_off_share": 0}) == PassRule(10, 0.0)
+    for raw, message in [(None, "an object with off_levels and max_off_share, got None"),
+                         ({"off_levels": 10}, "an object with off_levels and max_off_share"),
+                         ({"off_levels": 256, "max_off_share": 0.01}, "off_levels must be a whole number 0..255, got 256"),
+                         ({"off_levels": True, "max_off_share": 0.01}, "off_levels must be a whole number 0..255, got True"),
+                         ({"off_levels": 10, "max_off_share": 1.5}, "max_off_share must be a number 0..1, got 1.5")]:
+        with pytest.raises(ValueError, match=re.escape(message)):
+            PassRule.from_json(raw)
 
 
 def test_json_has_the_documented_shape_and_round_trips(tmp_path: Path):
