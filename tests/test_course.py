@@ -107,7 +107,8 @@ def _some_results() -> list[SubmissionResult]:
     return [
         SubmissionResult("class/alice", [TechniqueResult("phong", "pass", None, 0.0, identical=True),
                                          TechniqueResult("skybox", "fail", 18.25, 0.5, cause="upside <down>")]),
-        SubmissionResult("class/bob", [TechniqueResult("phong", "timed out", error="timed out: after 8 s")]),
+        SubmissionResult("class/bob", [TechniqueResult("phong", "timed out", error="timed out: after 8 s")],
+                         found_in="work.zip/lab3"),
     ]
 
 
@@ -140,9 +141,9 @@ def test_json_has_the_documented_shape_and_round_trips(tmp_path: Path):
 
 def test_csv_has_a_row_per_submission_and_technique():
     lines = results_csv(_some_results()).splitlines()
-    assert lines[0] == "path,technique,status,passed,psnr,off_share,cause,error"
-    assert lines[1:] == ["class/alice,phong,pass,true,inf,0.00000,,", "class/alice,skybox,fail,false,18.25,0.50000,upside <down>,",
-                         "class/bob,phong,timed out,,,,,timed out: after 8 s"]
+    assert lines[0] == "path,technique,status,passed,psnr,off_share,cause,error,found_in"
+    assert lines[1:] == ["class/alice,phong,pass,true,inf,0.00000,,,", "class/alice,skybox,fail,false,18.25,0.50000,upside <down>,,",
+                         "class/bob,phong,timed out,,,,,timed out: after 8 s,work.zip/lab3"]
 
 
 def test_merge_inputs_that_are_not_reports_name_the_file(tmp_path: Path):

@@ -4,6 +4,9 @@
 --references REF`` grades a class. Each submission runs in worker processes with a time limit per
 technique and a memory limit (:mod:`shaderlab.course._batch`). ``--shard K/N`` grades every Nth
 submission from the Kth; ``--merge part.json...`` joins the JSON of several runs into one report.
+``--technique NAME`` grades only the techniques named (GitHub Classroom runs one command per test);
+``--format gradescope`` is Gradescope's ``results.json`` and ``--format points`` a CSV of points per
+student (``--roster`` adds their ids): either goes to standard output, or to ``-o FILE`` of its kind.
 Exit status (:class:`~shaderlab.cli._common.ExitStatus`): 0 when every technique of every submission
 passes; 1 otherwise, or when what is named cannot be graded (no reference pictures, unreadable parts
 to merge, a report that cannot be written); 2 on a wrong command line (nothing to grade, options that
@@ -24,6 +27,8 @@ from shaderlab.cli._common import ExitStatus, UsageError, add_common_flags, leve
 from shaderlab.errors import ShaderlabError
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
     from shaderlab.course._results import SubmissionResult, TechniqueResult
     from shaderlab.course._views import PassRule
 
@@ -46,8 +51,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
                         help="the folder of reference pictures (default for one DIR: DIR/references)")
     parser.add_argument("-o", "--output", action="append", default=[], type=Path, metavar="FILE",
                         help="write a report: .html (the class page), .json or .csv (repeatable)")
-    parser.add_argument("--format", choices=("text", "json", "csv"), default="text",
-                        help="what to print on standard output (default: text)")
+    parser.add_argument("--format", choices=("text", "json", "csv", "gradescope", "points"), default="text",
+                        help="what to print on standard output (default: text); gradescope (results.json) and "
+                             "points (a CSV of points per student) go to -o FILE.json / FILE.csv instead where given")
+    parser.add_argument("--technique", action="append", default=[], metavar="NAME",
+                        help="grade only this technique (repeatable); the exit status is its verdict alone")
+    parser.add_argument("--roster", type=Path, metavar="FILE.csv",
+                        help="with --format points: a CSV with columns folder,student_id to fill in the ids")
     parser.add_argument("--jobs", type=positive_int, metavar="N", help="submissions graded at once (default: one per core)")
     parser.add_argument("--timeout", type=_seconds, default=60.0, metavar="S",
                         help="wall-clock seconds each technique may take before it is killed (default: 60)")
@@ -73,6 +83,11 @@ def cmd_grade(args: argparse.Namespace) -> int:
             raise ShaderlabError(f"-o {out}: give a name ending in .html, .json or .csv")
         if os.path.isdir(out):
             raise ShaderlabError(f"-o {out} is a folder; give a file name ending in .html, .json or .csv")
+    _check_choices(args)
+    if args.roster is not None:  # a bad roster is known before the class is graded, not after
+        from shaderlab.course._outputs import read_roster
+
+        args.roster_ids = read_roster(args.roster)
     if args.merge:
         if args.submissions or args.references or args.diff or args.shard or args.off_levels is not None \
                 or args.max_off is not None:
@@ -81,6 +96,9 @@ def cmd_grade(args: argparse.Namespace) -> int:
         from shaderlab.course._results import read_results, read_rules
 
         subs = read_results(args.merge)
+        if args.technique:
+            for sub in subs:
+                sub.results = [r for r in sub.results if r.technique in args.technique]
         rules = read_rules(args.merge)
         if len(rules) > 1:
             raise ShaderlabError("the parts were graded by different rules ("
@@ -109,13 +127,15 @@ def cmd_grade(args: argparse.Namespace) -> int:
         k, n = args.shard
         subs_in = subs_in[k - 1::n]
     from shaderlab.course._batch import Limits, grade_batch, grade_submission
-    from shaderlab.course._views import MAX_OFF_SHARE, OFF_LEVELS, PassRule
+    from shaderlab.course._views import MAX_OFF_SHARE, OFF_LEVELS, TECHNIQUES, PassRule
 
+    techniques = args.technique or list(TECHNIQUES)
     limits = Limits(timeout=args.timeout, memory_mb=args.memory)
     rule = PassRule(OFF_LEVELS if args.off_levels is None else args.off_levels,
                     MAX_OFF_SHARE if args.max_off is None else args.max_off / 100.0)
     if len(args.submissions) == 1 and not args.shard:
-        results = [grade_submission(subs_in[0], references, limits, diff_dir=args.diff, rule=rule)]
+        results = [grade_submission(subs_in[0], references, limits, techniques=techniques, diff_dir=args.diff,
+                                    rule=rule)]
         results[0].path = str(subs_in[0])
     else:
         count = [0]
@@ -128,24 +148,62 @@ def cmd_grade(args: argparse.Namespace) -> int:
             print(f"graded {count[0]}/{len(subs_in)}: {sub.path}: {passed} of {len(sub.results)} pass", file=sys.stderr)
 
         results = grade_batch(subs_in, references, jobs=args.jobs, limits=limits, diff_dir=args.diff, on_done=progress,
-                              rule=rule)
+                              rule=rule, techniques=techniques)
     return _finish(results, args, rule)
+
+
+def _check_choices(args: argparse.Namespace) -> None:
+    """The options that only make sense together, before anything is graded."""
+    from shaderlab.cli._suggest import closest
+    from shaderlab.course._views import TECHNIQUES
+
+    for name in args.technique:
+        if name not in TECHNIQUES:
+            near = closest(name, TECHNIQUES)
+            hint = f"did you mean '{near}'? " if near else ""
+            raise UsageError(f"--technique {name}: no such technique; {hint}the techniques: {', '.join(TECHNIQUES)}")
+    if args.roster is not None and args.format != "points":
+        raise UsageError("--roster fills in the student ids of the points CSV: give it with --format points")
+    if args.format == "gradescope" and len(args.submissions) > 1:
+        raise UsageError("--format gradescope is one submission's results.json (Gradescope grades each on its own): "
+                         "give one submission folder")
 
 
 def _finish(subs: list[SubmissionResult], args: argparse.Namespace, rule: PassRule | None) -> int:
     from shaderlab.course._html import class_report
+    from shaderlab.course._outputs import gradescope_json, points_csv
     from shaderlab.course._results import results_csv, results_json
 
-    writers = {"html": lambda: class_report(subs, title=args.title, rule=rule), "json": lambda: results_json(subs, rule),
+    def gradescope() -> str:
+        if len(subs) != 1:
+            raise ShaderlabError(f"--format gradescope is one submission's results.json; these are {len(subs)}: "
+                                 "merge one submission's parts at a time")
+        return gradescope_json(subs[0], _line)
+
+    def points() -> str:
+        return points_csv(subs, roster=getattr(args, "roster_ids", None))
+
+    special: dict[str, Callable[[], str]] = {"gradescope": gradescope, "points": points}
+    writers: dict[str, Callable[[], str]] = {"html": lambda: class_report(subs, title=args.title, rule=rule), "json": lambda: results_json(subs, rule),
                "csv": lambda: results_csv(subs)}
+    # -o FILE.json with --format gradescope is the results.json (FILE.csv with points, the points
+    # CSV): the format is the teacher's choice, the name the platform's.
+    kind_of = {"gradescope": "json", "points": "csv"}
+    taken = False
     for out in args.output:
-        text = writers[_OUTPUTS[out.suffix.lower()]]()
+        kind = _OUTPUTS[out.suffix.lower()]
+        if kind_of.get(args.format) == kind:
+            text, taken = special[args.format](), True
+        else:
+            text = writers[kind]()
         with atomic_file(out, "w", encoding="utf-8", newline="\n") as fh:  # whole, or the earlier file stays
             fh.write(text)
     if args.format == "json":
         sys.stdout.write(results_json(subs, rule))
     elif args.format == "csv":
         sys.stdout.write(results_csv(subs))
+    elif args.format in special and not taken:
+        sys.stdout.write(special[args.format]())
     else:
         _print_text(subs, args)
     return ExitStatus.OK if subs and all(s.passed for s in subs) else ExitStatus.FAILED

@@ -236,8 +236,8 @@ def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), 
 
 def grade_batch(submissions: Sequence[Path], references: Path, *, jobs: int | None = None, limits: Limits = Limits(),
                 diff_dir: Path | None = None, on_done: Callable[[SubmissionResult], None] | None = None,
-                rule: PassRule = DEFAULT_RULE) -> list[SubmissionResult]:
-    """Grade every submission, ``jobs`` at a time (default: one per core); results in input order.
+                rule: PassRule = DEFAULT_RULE, techniques: Sequence[str] = TECHNIQUES) -> list[SubmissionResult]:
+    """Grade ``techniques`` of every submission, ``jobs`` at a time (default: one per core); results in input order.
 
     ``on_done`` is called with each submission's result as it finishes, one call at a time. With
     ``diff_dir``, each submission's heat maps go to ``diff_dir/<its folder name>/`` (its
@@ -252,7 +252,8 @@ def grade_batch(submissions: Sequence[Path], references: Path, *, jobs: int | No
     done_lock = threading.Lock()
 
     def one(i: int) -> SubmissionResult:
-        sub = grade_submission(submissions[i], references, limits, diff_dir=dirs[i], rule=rule, _live=live)
+        sub = grade_submission(submissions[i], references, limits, techniques=techniques, diff_dir=dirs[i], rule=rule,
+                               _live=live)
         sub.path = str(submissions[i])
         if on_done is not None and not live.cancelled:
             with done_lock:  # one call at a time, whichever thread finished

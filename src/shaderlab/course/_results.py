@@ -13,7 +13,9 @@ JSON (``shaderlab grade --format json``, and the parts ``--merge`` joins)::
 where every view is identical to its reference (``identical`` is then true); ``off_share`` is the
 largest share (0..1) of pixels off in any view; ``cause`` the likely cause of a FAIL, where a known
 mistake matches. A top-level ``"rule"`` (``{"off_levels": 10, "max_off_share": 0.01}``) says what
-passing meant. CSV has one row per submission and technique with the same fields, no pictures.
+passing meant. CSV has one row per submission and technique with the same fields and
+``found_in``, no pictures; a cell that a spreadsheet would read as a formula (one starting with
+``=``, ``+``, ``-``, ``@``, a tab or a carriage return) is written after a single quote.
 """
 
 from __future__ import annotations
@@ -31,11 +33,14 @@ from shaderlab.course._views import PassRule
 from shaderlab.errors import ShaderlabError
 
 __all__ = ["CSV_FIELDS", "Status", "SubmissionResult", "TechniqueResult", "ViewResult", "read_results", "read_rules",
-           "results_csv", "results_json"]
+           "results_csv", "results_json", "safe_cell"]
 
 Status = Literal["pass", "fail", "error", "timed out"]
 _STATUSES: tuple[Status, ...] = ("pass", "fail", "error", "timed out")
-CSV_FIELDS = ("path", "technique", "status", "passed", "psnr", "off_share", "cause", "error")
+CSV_FIELDS = ("path", "technique", "status", "passed", "psnr", "off_share", "cause", "error", "found_in")
+# What a spreadsheet takes for the start of a formula: a student's folder name or error message
+# must not run as one in the teacher's Excel, LibreOffice or Sheets.
+_FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
 
 
 @dataclass
@@ -141,8 +146,19 @@ def results_csv(submissions: Sequence[SubmissionResult]) -> str:
             passed = "" if r.passed is None else str(r.passed).lower()
             psnr = "inf" if r.identical else "" if r.psnr is None else f"{r.psnr:.2f}"
             share = "" if r.off_share is None else f"{r.off_share:.5f}"
-            writer.writerow([sub.path, r.technique, r.status, passed, psnr, share, r.cause or "", r.error or ""])
+            writer.writerow([safe_cell(c) for c in (sub.path, r.technique, r.status, passed, psnr, share, r.cause or "",
+                                                    r.error or "", sub.found_in or "")])
     return buf.getvalue()
+
+
+def safe_cell(text: str) -> str:
+    """``text`` as a CSV cell no spreadsheet runs as a formula: a quote before a formula's first character.
+
+    A carriage return inside becomes a line feed: the writer (lines end in ``\n``) quotes a cell
+    holding a line feed but not one holding only a CR, which readers would take for a row's end.
+    """
+    text = "'" + text if text.startswith(_FORMULA_STARTS) else text
+    return text.replace("\r\n", "\n").replace("\r", "\n")
 
 
 def read_results(paths: Iterable[Path]) -> list[SubmissionResult]:
