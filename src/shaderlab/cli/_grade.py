@@ -168,8 +168,19 @@ def _print_text(subs: list[SubmissionResult], args: argparse.Namespace) -> None:
     if len(subs) > 1:
         summary += f"; {sum(1 for s in subs if s.passed)} of {len(subs)} submissions pass every technique"
     print(summary)
+    _print_similarity(subs)
     for out in args.output:
         print(f"wrote {out}")
+
+
+def _print_similarity(subs: list[SubmissionResult]) -> None:
+    """The identical shaders, by technique: for the teacher to look at; no grade depends on it."""
+    from shaderlab.course._similarity import find_similar, similarity_lines
+
+    lines = similarity_lines(find_similar(subs))
+    if lines:
+        print("similarity: identical after comments and whitespace (a report, not a verdict):")
+        print("\n".join(lines))
 
 
 def _line(r: TechniqueResult) -> str:

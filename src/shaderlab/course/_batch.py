@@ -32,6 +32,7 @@ from pathlib import Path
 from shaderlab._child import ChildPolicy, LineReader, exit_text, kill_tree, policy
 from shaderlab.course._handin import open_handin
 from shaderlab.course._results import SubmissionResult, TechniqueResult
+from shaderlab.course._similarity import fingerprint_folder
 from shaderlab.course._views import DEFAULT_RULE, TECHNIQUES, PassRule
 from shaderlab.errors import ShaderlabError
 
@@ -221,6 +222,7 @@ def grade_submission(folder: Path, references: Path, limits: Limits = Limits(), 
                 result.results = [TechniqueResult(t, "error", error=why) for t in techniques]
                 return result
             result.found_in = handin.found_in
+            result.fingerprints = fingerprint_folder(handin.folder, techniques)  # while an archive is unpacked
             done: dict[str, TechniqueResult] = {}
             left = list(techniques)
             while left and not live.cancelled:

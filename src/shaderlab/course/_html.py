@@ -12,6 +12,7 @@ import html
 from collections.abc import Sequence
 
 from shaderlab.course._results import SubmissionResult, TechniqueResult
+from shaderlab.course._similarity import find_similar
 from shaderlab.course._views import TECHNIQUES, PassRule
 
 __all__ = ["class_report"]
@@ -56,6 +57,20 @@ def _cell(r: TechniqueResult | None) -> str:
             f'data-status="{_e(r.status)}" data-sort="{key:.3f}">{"".join(parts)}</td>')
 
 
+def _similarity_section(submissions: Sequence[SubmissionResult]) -> str:
+    """The identical shaders, by technique (:mod:`shaderlab.course._similarity`): a report to read,
+    not a verdict, so it sits below the table and touches no grade."""
+    findings = find_similar(submissions)
+    head = ('<section id="similarity"><h2>Similarity</h2><p class="legend">Techniques handed in identical, after '
+            "comments and whitespace, to the reference solution or to another submission: a report to look into, "
+            "not a verdict.</p>")
+    if not findings:
+        return head + "<p>None found.</p></section>"
+    items = "".join(f'<li data-technique="{_e(f.technique)}" data-kind="{f.kind}"><strong>{_e(f.technique)}</strong>: '
+                    f"{_e(f.describe())}</li>" for f in findings)
+    return head + f"<ul>{items}</ul></section>"
+
+
 def class_report(submissions: Sequence[SubmissionResult], *, title: str = "shaderlab class report",
                  rule: PassRule | None = None) -> str:
     """The page as HTML text; ``rule``, where known, is stated under the title."""
@@ -86,6 +101,7 @@ def class_report(submissions: Sequence[SubmissionResult], *, title: str = "shade
         '<table id="class"><thead><tr>' + "".join(head) + "</tr></thead><tbody>",
         *rows,
         "</tbody></table>",
+        _similarity_section(submissions),
         '<p class="legend">Each view shows the render, then its heat map: equal pixels show the render darkened; '
         "differing ones run from blue (1 level) through red (15) and yellow (63) to white (255).</p>",
         f"<script>{_SCRIPT}</script>",
@@ -116,7 +132,7 @@ document.querySelectorAll('#class thead th').forEach(function (th, column) {
 
 _CSS = """
 body { font: 14px/1.4 system-ui, sans-serif; margin: 1.5em; color: #222; background: #fafafa; }
-h1 { font-size: 1.4em; margin: 0 0 .5em; }
+h1 { font-size: 1.4em; margin: 0 0 .5em; } h2 { font-size: 1.15em; margin: 1.5em 0 .3em; }
 #summary, .legend { color: #444; max-width: 60em; }
 table#class { border-collapse: collapse; margin-top: 1em; }
 #class th { text-align: left; padding: .4em .6em; border-bottom: 2px solid #bbb; cursor: pointer; user-select: none;

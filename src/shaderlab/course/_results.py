@@ -13,7 +13,10 @@ JSON (``shaderlab grade --format json``, and the parts ``--merge`` joins)::
 where every view is identical to its reference (``identical`` is then true); ``off_share`` is the
 largest share (0..1) of pixels off in any view; ``cause`` the likely cause of a FAIL, where a known
 mistake matches. A top-level ``"rule"`` (``{"off_levels": 10, "max_off_share": 0.01}``) says what
-passing meant. CSV has one row per submission and technique with the same fields, no pictures.
+passing meant. Each submission's ``"fingerprints"`` (technique -> hex digest of its shaders) and the
+top-level ``"similarity"`` list (``{"technique": "phong", "kind": "submissions", "paths": ["class/alice",
+"class/bob"]}``, or ``"kind": "reference"`` with one path) report identical shaders
+(:mod:`shaderlab.course._similarity`): a report, not a verdict. CSV has one row per submission and technique with the same fields, no pictures.
 """
 
 from __future__ import annotations
@@ -94,6 +97,8 @@ class SubmissionResult:
     #: Where in the hand-in the graded folder was (``assignment3``, ``work.zip/assignment3``), or
     #: None when it was the folder handed in.
     found_in: str | None = None
+    #: Technique -> fingerprint of its shaders as handed in (:mod:`shaderlab.course._similarity`).
+    fingerprints: dict[str, str] = field(default_factory=dict)
 
     @property
     def passed(self) -> bool:
@@ -104,12 +109,16 @@ class SubmissionResult:
         return Path(self.path).name or self.path
 
     def to_json(self) -> dict[str, Any]:
-        return {"path": self.path, "found_in": self.found_in, "results": [r.to_json() for r in self.results]}
+        return {"path": self.path, "found_in": self.found_in, "results": [r.to_json() for r in self.results],
+                "fingerprints": dict(self.fingerprints)}
 
 
 def results_json(submissions: Sequence[SubmissionResult], rule: PassRule | None = None) -> str:
     """The JSON report; with ``rule``, a ``"rule"`` object says what passing meant."""
-    data: dict[str, Any] = {"submissions": [s.to_json() for s in submissions]}
+    from shaderlab.course._similarity import find_similar  # it imports this module's types
+
+    data: dict[str, Any] = {"submissions": [s.to_json() for s in submissions],
+                            "similarity": [f.to_json() for f in find_similar(submissions)]}
     if rule is not None:
         data["rule"] = rule.to_json()
     return json.dumps(data, indent=1, allow_nan=False) + "\n"
@@ -171,8 +180,15 @@ def read_results(paths: Iterable[Path]) -> list[SubmissionResult]:
                 raise ShaderlabError(f"{where}: needs a \"results\" list")
             out.append(SubmissionResult(sub["path"], [TechniqueResult.from_json(r, f"{where}.results[{j}]")
                                                       for j, r in enumerate(results)],
-                                        _text(sub.get("found_in"))))
+                                        _text(sub.get("found_in")), _fingerprints(sub.get("fingerprints"))))
     return out
+
+
+def _fingerprints(value: Any) -> dict[str, str]:
+    """A part's fingerprints; none from a report written before they were (or from elsewhere)."""
+    if not isinstance(value, dict):
+        return {}
+    return {k: v for k, v in value.items() if isinstance(k, str) and isinstance(v, str)}
 
 
 def _number(value: Any) -> float | None:
