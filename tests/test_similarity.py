@@ -142,7 +142,8 @@ def test_text_and_html_list_the_pairs_and_the_csv_and_verdicts_stay():
     text = out.getvalue().splitlines()
     at = text.index("similarity: identical after comments and whitespace (a report, not a verdict):")
     assert text[at + 1:] == ["  phong:", "    class/alice is identical to class/bob",
-                             "  skybox:", f"    class/eve is identical to {REFERENCE}"]
+                             "  skybox:", f"    class/eve is identical to {REFERENCE}",
+                             "2 of 3 techniques pass; 2 of 3 submissions pass every technique"]
     page = class_report(subs)
     assert '<section id="similarity">' in page
     assert ('<li data-technique="phong" data-kind="submissions"><strong>phong</strong>: class/alice is identical to '

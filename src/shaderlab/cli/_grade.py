@@ -167,8 +167,8 @@ def _print_text(subs: list[SubmissionResult], args: argparse.Namespace) -> None:
     summary = f"{passed} of {techniques} techniques pass"
     if len(subs) > 1:
         summary += f"; {sum(1 for s in subs if s.passed)} of {len(subs)} submissions pass every technique"
+    _print_similarity(subs)  # above the summary, which stays the last word
     print(summary)
-    _print_similarity(subs)
     for out in args.output:
         print(f"wrote {out}")
 

@@ -1,5 +1,6 @@
 """The class report: one self-contained, sortable HTML page, a row per student, a column per
-technique with its verdict, figures and thumbnails of each view's render and heat map. No GL.
+technique with its verdict, figures and thumbnails of each view's render and heat map, and below
+it the similarity report (:mod:`shaderlab.course._similarity`). No GL.
 
 Every picture is a ``data:`` URI and the sorting is a few lines of inline script, so the page is
 one file that opens anywhere with nothing beside it. Clicking a column's header sorts by it
@@ -101,9 +102,9 @@ def class_report(submissions: Sequence[SubmissionResult], *, title: str = "shade
         '<table id="class"><thead><tr>' + "".join(head) + "</tr></thead><tbody>",
         *rows,
         "</tbody></table>",
-        _similarity_section(submissions),
         '<p class="legend">Each view shows the render, then its heat map: equal pixels show the render darkened; '
         "differing ones run from blue (1 level) through red (15) and yellow (63) to white (255).</p>",
+        _similarity_section(submissions),
         f"<script>{_SCRIPT}</script>",
         "</body></html>",
     ]) + "\n"

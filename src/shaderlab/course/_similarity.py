@@ -6,7 +6,7 @@ pairs and decides. Each technique's fingerprint is a SHA-256 over its ``shaders/
 ``.frag`` normalized by :func:`normalize_glsl`: comments (``//`` and ``/* */``) go, the text is
 cut into tokens and joined by single spaces, and a preprocessor line keeps its end (``#define A
 1`` then ``float`` is not ``#define A 1 float``). So a copy that was only re-indented or
-re-commented matches; one token changed does not. Files a shader ``#include`` s are not part of it.
+re-commented matches; one token changed does not. The files a shader includes are not part of it.
 
 The reference is the solution plain ``shaderlab init`` writes (what
 :func:`shaderlab.course._render.solution_shaders` gives without a mistake). A technique handed in
