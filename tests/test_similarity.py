@@ -149,7 +149,7 @@ def test_text_and_html_list_the_pairs_and_the_csv_and_verdicts_stay():
     assert ('<li data-technique="phong" data-kind="submissions"><strong>phong</strong>: class/alice is identical to '
             "class/bob</li>") in page
     assert "None found." in class_report(subs[:1])
-    assert results_csv(subs).splitlines()[0] == "path,technique,status,passed,psnr,off_share,cause,error"
+    assert results_csv(subs).splitlines()[0] == "path,technique,status,passed,psnr,off_share,cause,error,found_in"
     # All identical to the reference and all passing: still exit 0 (a report, not a verdict).
     copied = [SubmissionResult("class/eve", [TechniqueResult("skybox", "pass", 50.0, 0.0)],
                                fingerprints=dict(reference_fingerprints()))]
