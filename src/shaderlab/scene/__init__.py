@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from shaderlab.scene._loader import SHAPES, load_scene, parse_scene, resolve_scene_source
     from shaderlab.scene._model import (
         Camera,
+        ClockUniform,
         CullMode,
         Light,
         Material,
@@ -40,7 +41,7 @@ if TYPE_CHECKING:
 # which `shaderlab list` (the names of the built-ins) should not pay for.
 _LAZY = {
     **dict.fromkeys(("SHAPES", "load_scene", "parse_scene", "resolve_scene_source"), "_loader"),
-    **dict.fromkeys(("Camera", "CullMode", "Light", "Material", "Node", "ProgramSpec", "RenderSettings", "Scene",
+    **dict.fromkeys(("Camera", "ClockUniform", "CullMode", "Light", "Material", "Node", "ProgramSpec", "RenderSettings", "Scene",
                      "ShapeSpec", "TextureSpec", "UniformValue"), "_model"),
     **dict.fromkeys(("apply_edits", "kept_edits", "save_scene", "scene_edits"), "_save"),
     "parse_uniform_value": "_text",
@@ -55,6 +56,7 @@ if not TYPE_CHECKING:
 __all__ = [
     "SHAPES",
     "Camera",
+    "ClockUniform",
     "CullMode",
     "Light",
     "Material",

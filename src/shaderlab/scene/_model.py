@@ -34,6 +34,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Camera",
+    "ClockUniform",
     "BlendMode",
     "CullMode",
     "Light",
@@ -52,7 +53,36 @@ CullMode = Literal["none", "back", "front"]
 BlendMode = Literal["none", "alpha", "additive"]
 # A number, a vector or array by its values, or nested tuples: an array of vectors, a matrix by
 # rows, an array of matrices.
-UniformValue = bool | int | float | tuple[float, ...] | tuple[int, ...] | tuple[Any, ...]
+ClockName = Literal["seconds", "frame"]
+
+
+@dataclass(frozen=True)
+class ClockUniform:
+    """A uniform the renderer sets each frame from the clock: the seconds (or the frame number)
+    times ``scale`` plus ``offset``. A scene file writes it ``t = { clock = "seconds", scale = 2.0 }``.
+
+    The node's packed values stay as they are from frame to frame; only this value is written per draw.
+    """
+
+    clock: ClockName = "seconds"
+    scale: float = 1.0
+    offset: float = 0.0
+
+    def at(self, time: float, frame: int) -> float:
+        """The value at ``time`` seconds, frame number ``frame``."""
+        return (time if self.clock == "seconds" else float(frame)) * self.scale + self.offset
+
+    def table(self) -> dict[str, Any]:
+        """As a scene file writes it: the clock, and scale and offset where they are not the defaults."""
+        out: dict[str, Any] = {"clock": self.clock}
+        if self.scale != 1.0:
+            out["scale"] = self.scale
+        if self.offset != 0.0:
+            out["offset"] = self.offset
+        return out
+
+
+UniformValue = bool | int | float | tuple[float, ...] | tuple[int, ...] | tuple[Any, ...] | ClockUniform
 
 
 @dataclass

@@ -13,9 +13,10 @@ from typing import Any
 from shaderlab.assets import ModelData, load_model, model_files
 from shaderlab.errors import AssetError
 from shaderlab.scene._checks import _Checks
-from shaderlab.scene._model import Material, Node, ShapeSpec, TextureSpec
+from shaderlab.scene._model import ClockUniform, Material, Node, ShapeSpec, TextureSpec
 from shaderlab.scene._shapes import MODEL, SHAPES, ShapeProblem, check_builds, shape_parameters, shape_params
-from shaderlab.scene._text import _show, uniform_entries
+from shaderlab.scene._text import _show, is_clock_table, uniform_entries
+from shaderlab.scene._values import number_problem
 from shaderlab.shaders._include import is_inside
 
 __all__ = ["_NodeParser"]
@@ -25,6 +26,8 @@ _NODE_KEYS = (
     "translate", "rotate", "scale", "cull", "instances", "blend", "depth_write", "view_translation",
     "visible", "children",
 )
+_CLOCK_KEYS = ("clock", "scale", "offset")
+_CLOCKS = ("seconds", "frame")
 _MATERIAL_KEYS = ("ambient", "diffuse", "specular", "emissive", "shininess")
 _CULL_MODES = ("none", "back", "front")
 _BLEND_MODES = ("none", "alpha", "additive")
@@ -75,6 +78,8 @@ class _NodeParser(_Checks):
             uline = self.loc.key("uniforms", anchor)
             for key, uval in self.table(raw["uniforms"], f"{label} uniforms", uline).items():
                 for uname, parsed, shown in uniform_entries(key, uval):
+                    if is_clock_table(shown):
+                        parsed = self.clock(shown, f"{label} uniforms.{uname}", self.loc.key(key, uline) or uline)
                     if parsed is None:
                         raise self.fail(uline, f"{label} uniforms.{uname}",
                                         "must be a number, a bool, a list of numbers, a list of equal lists of numbers "
@@ -112,6 +117,25 @@ class _NodeParser(_Checks):
                                            child=True))
         self.node_lines[id(node)] = (line, anchor)
         return node
+
+    def clock(self, raw: dict[str, Any], where: str, line: int | None) -> ClockUniform:
+        """``{ clock = "seconds" | "frame", scale = 1.0, offset = 0.0 }``: a uniform the clock sets."""
+        example = 'e.g. { clock = "seconds", scale = 2.0, offset = 0.0 }'
+        for key in raw:
+            if key not in _CLOCK_KEYS:
+                raise self.fail(line, where, f"unknown key '{key}' in a clock table; valid keys: "
+                                             f"{', '.join(_CLOCK_KEYS)}, {example}")
+        if raw["clock"] not in _CLOCKS:
+            raise self.fail(line, f"{where} clock", f"must be one of {', '.join(_CLOCKS)}, got {_show(raw['clock'])} "
+                                                    f"({example})")
+        numbers = {}
+        for key in ("scale", "offset"):
+            if key in raw:
+                problem = number_problem(raw[key])
+                if problem is not None:
+                    raise self.fail(line, f"{where} {key}", f"{problem} ({example})")
+                numbers[key] = float(raw[key])
+        return ClockUniform(raw["clock"], **numbers)
 
     def shape(self, value: Any, label: str, line: int | None) -> ShapeSpec:
         where = f"{label} shape"

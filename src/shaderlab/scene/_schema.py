@@ -53,14 +53,21 @@ def _shape_schemas() -> list[dict[str, Any]]:
 def scene_schema() -> dict[str, Any]:
     """The schema as a dict (JSON Schema draft 2020-12)."""
     from shaderlab.assets import CUBE_FACES
-    from shaderlab.scene._nodes import _BLEND_MODES, _CULL_MODES, _MATERIAL_KEYS, _NODE_KEYS
+    from shaderlab.scene._nodes import _BLEND_MODES, _CLOCKS, _CULL_MODES, _MATERIAL_KEYS, _NODE_KEYS
     from shaderlab.scene._sections import _CAMERA_KEYS, _LIGHT_NUMBERS, _LIGHT_VECTORS, _TOP_KEYS
 
     camera = {k: (_VEC3 if k in ("position", "target", "up") else _NUMBER) for k in _CAMERA_KEYS}
     light = {**{k: _VEC3 for k in _LIGHT_VECTORS}, **{k: _NUMBER for k in _LIGHT_NUMBERS}}
     material = {k: (_NUMBER if k == "shininess" else _VEC3) for k in _MATERIAL_KEYS}
     define = {"type": ["string", "number", "boolean"]}
-    uniform: dict[str, Any] = {"type": ["number", "boolean", "array", "object"]}
+    # A table whose clock is a string is set from the clock; any other table is a struct.
+    clock = _table({"clock": {"enum": list(_CLOCKS)}, "scale": _NUMBER, "offset": _NUMBER}, ["clock"],
+                   description='Set each frame from the clock: seconds (or the frame number) * scale + offset, '
+                               'e.g. { clock = "seconds", scale = 2.0 }')
+    uniform: dict[str, Any] = {"type": ["number", "boolean", "array", "object"],
+                               "if": {"type": "object", "properties": {"clock": {"type": "string"}},
+                                      "required": ["clock"]},
+                               "then": clock}
     node_props: dict[str, Any] = {
         "name": {"type": "string", "minLength": 1},
         "shape": {"oneOf": _shape_schemas()},

@@ -14,7 +14,8 @@ from shaderlab.errors import SceneError
 from shaderlab.scene._model import UniformValue
 from shaderlab.scene._values import show as _show
 
-__all__ = ["_Locator", "_did_you_mean", "_show", "_toml_key", "_uniform_value", "_vec", "parse_uniform_value", "uniform_entries"]
+__all__ = ["_Locator", "_did_you_mean", "_show", "_toml_key", "_uniform_value", "_vec", "is_clock_table", "parse_uniform_value",
+           "uniform_entries"]
 
 
 def parse_uniform_value(text: str) -> UniformValue:
@@ -94,11 +95,19 @@ def uniform_entries(name: str, value: Any) -> list[tuple[str, UniformValue | Non
     tables an array of structs: ``lights = [{ position = [0, 1, 0] }]`` sets ``lights[0].position``.
     A quoted dotted key (``"material.shininess" = 32.0``) means the same member.
     """
+    if is_clock_table(value):  # checked by the parser, which can name its line
+        return [(name, None, value)]
     if isinstance(value, dict):
         return [entry for key, member in value.items() for entry in uniform_entries(f"{name}.{key}", member)]
     if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
         return [entry for i, member in enumerate(value) for entry in uniform_entries(f"{name}[{i}]", member)]
     return [(name, _uniform_value(value), value)]
+
+
+def is_clock_table(value: Any) -> bool:
+    """Whether a ``uniforms`` entry is a clock table (``{ clock = "seconds" }``) rather than a struct:
+    a struct member named ``clock`` would be a number, never a string."""
+    return isinstance(value, dict) and isinstance(value.get("clock"), str)
 
 
 class _Locator:

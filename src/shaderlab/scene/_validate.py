@@ -8,9 +8,9 @@ from typing import TYPE_CHECKING, Protocol
 from shaderlab.assets import load_model
 from shaderlab.errors import AssetError, SceneError, ShaderError
 from shaderlab.scene._builtins import builtin_programs
-from shaderlab.scene._model import Node, ProgramSpec, Scene, ShapeSpec
+from shaderlab.scene._model import ClockUniform, Node, ProgramSpec, Scene, ShapeSpec
 from shaderlab.scene._text import _did_you_mean, _Locator, _toml_key, parse_uniform_value
-from shaderlab.shaders import load_source
+from shaderlab.shaders import declarations, load_source
 
 if TYPE_CHECKING:
     from shaderlab.assets import ModelData
@@ -64,10 +64,36 @@ def validate_scene(scene: Scene, parser: _Parser | None = None) -> None:
                 known = ", ".join(sorted(scene.textures)) or "none (add a [textures.NAME] table)"
                 raise fail(node, f"texture '{sampler}' refers to '{tex}'{_did_you_mean(tex, list(scene.textures))}; "
                                  f"known textures: {known}", key="textures")
+        for uniform, value in node.uniforms.items():
+            if isinstance(value, ClockUniform):
+                declared = _declared_type(specs.get(node.program), uniform)
+                if declared is not None and declared not in _CLOCK_TYPES:
+                    raise fail(node, f"uniforms.{uniform}: {value.table()} is set from the clock (one number), but "
+                                     f"program '{node.program}' declares '{uniform}' {declared}; declare it float "
+                                     "(or int for a frame count), or give it a fixed value", key=uniform.split(".")[0])
         if node.shape.type == _MODEL:
             problem = _normal_map_without_texcoords(node, specs.get(node.program), parser)
             if problem:
                 raise fail(node, problem, key="shape")
+
+
+# The GLSL types a clock's one number can be sent to.
+_CLOCK_TYPES = ("float", "int", "uint")
+
+
+def _declared_type(program: ProgramSpec | None, uniform: str) -> str | None:
+    """How ``program``'s stages declare ``uniform`` (as written, ``vec3`` or ``float[2]``), or None."""
+    if program is None:
+        return None
+    for stage, path in (("vertex", program.vertex), ("fragment", program.fragment)):
+        try:
+            source = load_source(path, stage, include_dirs=program.include_dirs, root=program.root)
+        except ShaderError:  # a broken shader is the compiler's to report, not the scene's
+            continue
+        for decl in declarations(source).named("uniform"):
+            if decl.name == uniform:
+                return decl.type
+    return None
 
 
 def _normal_map_without_texcoords(node: Node, program: ProgramSpec | None, parser: _Parser | None) -> str | None:
