@@ -9,7 +9,7 @@ depends on the camera (``modelViewMatrix``, ``MVP``... and the block members tha
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,9 +24,9 @@ from shaderlab.math import compose
 from shaderlab.render._bindings import BlockBinding, ProgramBindings, block_member_bytes, uniform_bytes
 from shaderlab.render._resources import SceneResources
 from shaderlab.render._semantics import VIEW_DEPENDENT, fit, material_values, node_values
-from shaderlab.scene import Camera, Node
+from shaderlab.scene import Camera, ClockUniform, Node
 
-__all__ = ["NodeState", "material_key", "ordered", "pack", "visible", "write_block"]
+__all__ = ["NodeState", "material_key", "ordered", "pack", "visible", "write_block", "write_clock"]
 
 
 @dataclass
@@ -48,6 +48,8 @@ class NodeState:
     frame_overrides: frozenset[str] = frozenset()
     # Per uniform block: its node-scope bytes, then the members the node's uniforms set.
     blocks: dict[str, tuple[bytes, list[tuple[int, bytes]], frozenset[int]]] = field(default_factory=dict)
+    # Uniforms the clock sets (``{ clock = "seconds" }``): written per draw, the rest stays packed.
+    clock_writes: list[tuple[UniformInfo, ClockUniform]] = field(default_factory=list)
     instance_bytes: bytes = b""  # model and normal matrices for an instanced draw
     instance_version: int = -1
 
@@ -143,14 +145,21 @@ def pack(res: SceneResources, node: Node, state: NodeState, prog: Program, b: Pr
             put(name, 1 if name[4:] in bound_samplers or name[4:] in node.textures else 0)
     for name, default in DEFAULT_UNIFORMS.items():
         put(name, default)
+    clock_writes: list[tuple[UniformInfo, ClockUniform]] = []
     for name, value in node.uniforms.items():
-        put(name, value)
+        if isinstance(value, ClockUniform):
+            clock_info = uniforms.get(name)
+            if clock_info is not None and not clock_info.is_sampler:
+                clock_writes.append((clock_info, value))
+        else:
+            put(name, value)
 
     state.blocks = {}
     for block in b.blocks:
         state.blocks[block.name] = _pack_block(res, block, node, values, prog)
     state.writes = [(uniforms[name].member, data) for name, data in writes.items()]
     state.view_writes = view_writes
+    state.clock_writes = clock_writes
     frame_names = {info.name for info, _ in b.frame}
     state.frame_overrides = frozenset(name for name in node.uniforms if name in frame_names)
     state.textures = [(texture, unit) for _, (texture, unit) in textures]
@@ -217,7 +226,7 @@ def _pack_block(res: SceneResources, block: BlockBinding, node: Node, values: di
     parts: list[tuple[int, bytes]] = []
     for name, given in node.uniforms.items():
         found = block.names.get(name)
-        if found is None:
+        if found is None or isinstance(given, ClockUniform):  # a block member is not set from the clock
             continue
         packed = block_member_bytes(found, np.asarray(given, dtype=np.float64))
         if packed is None:
@@ -253,6 +262,24 @@ def write_block(block: BlockBinding, state: NodeState, frame: dict[str, np.ndarr
         data[offset:offset + len(packed)] = packed
     block.buffer.write(bytes(data))
     block.buffer.bind_to_uniform_block(block.binding)
+
+
+def write_clock(node: Node, state: NodeState, frame: dict[str, np.ndarray], strict: bool,
+                report: Callable[[str], None], where: Path | str) -> None:
+    """Write the node's clock-set uniforms for this frame (``frame`` holds its time and frame number)."""
+    time, number = float(frame["time"]), int(frame["frame"])
+    for info, clock in state.clock_writes:
+        value = clock.at(time, number)
+        try:
+            data = pack_uniform(info, value if info.type_name == "float" else round(value))
+        except UniformError as exc:
+            problem = (f"{where}: node '{node.name}': uniform '{info.name}' is set from the clock ({clock.table()}), "
+                       f"but {exc}; declare it float")
+            if strict:
+                raise UniformError(problem) from None
+            report(problem + "; the value is not sent")
+            continue
+        info.member.write(data)
 
 
 def _active_part(info: UniformInfo, value: Any, declared: int | None) -> Any:

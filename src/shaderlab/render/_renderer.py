@@ -28,7 +28,7 @@ from shaderlab.errors import ShaderError
 from shaderlab.gl import Program
 from shaderlab.render._batching import Batches, alike, batch_key, instance_bytes
 from shaderlab.render._bindings import ProgramBindings, frame_writes, uniform_bytes
-from shaderlab.render._node_state import NodeState, material_key, ordered, pack, visible, write_block
+from shaderlab.render._node_state import NodeState, material_key, ordered, pack, visible, write_block, write_clock
 from shaderlab.render._resources import SceneResources
 from shaderlab.render._semantics import VIEW_SEMANTICS, FrameInputs, frame_values, node_values, without_translation
 from shaderlab.scene import Camera, Node, Scene
@@ -265,6 +265,8 @@ class Renderer(SceneResources):
                 run.bound[unit] = tex
         for member, data in state.writes:
             member.write(data)
+        if state.clock_writes:
+            write_clock(node, state, run.frame, self.strict, self.report_once, self.scene.path or self.scene.name)
         return b, node_frame
 
     def _draw_node(self, run: _Run, node: Node, state: NodeState, prog: Program) -> None:
