@@ -24,7 +24,7 @@ from tomlkit.items import InlineTable, Table
 
 from shaderlab._atomic import atomic_file
 from shaderlab.errors import SceneError
-from shaderlab.scene._model import Camera, Node, Scene
+from shaderlab.scene._model import Camera, ClockUniform, Node, Scene
 
 __all__ = ["Key", "apply_edits", "camera_toml", "kept_edits", "save_scene", "scene_edits", "scene_values", "toml_value"]
 
@@ -119,6 +119,10 @@ def apply_edits(scene: Scene, edits: Mapping[Key, Any]) -> list[Key]:
 
 def toml_value(value: Any) -> Any:
     """A scene value as TOML writes it: tuples as lists, floats to 7 significant digits."""
+    if isinstance(value, ClockUniform):  # written back as the inline table a scene file gives it
+        table = tomlkit.inline_table()
+        table.update({k: toml_value(v) for k, v in value.table().items()})
+        return table
     if isinstance(value, bool | str):
         return value
     if isinstance(value, int):

@@ -19,7 +19,7 @@ import numpy as np
 import tomlkit
 
 from shaderlab.errors import SceneError
-from shaderlab.scene._model import Camera, Light, Material, Node, RenderSettings, Scene, ShapeSpec
+from shaderlab.scene._model import Camera, ClockUniform, Light, Material, Node, RenderSettings, Scene, ShapeSpec
 
 __all__ = ["scene_text"]
 
@@ -32,6 +32,8 @@ def _value(value: Any) -> Any:
         value = value.tolist()
     if isinstance(value, np.generic):
         value = value.item()
+    if isinstance(value, ClockUniform):  # the table it was written as: { clock = "seconds", scale = 2.0 }
+        return _value(value.table())
     if isinstance(value, bool | str):
         return value
     if isinstance(value, int):
