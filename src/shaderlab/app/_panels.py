@@ -21,6 +21,7 @@ from shaderlab.app._scene_panel import draw_scene_panel
 from shaderlab.app._state import PICK_RADIUS, ViewerApi
 from shaderlab.app._time_panel import draw_time_panel
 from shaderlab.app._uniform_widgets import (
+    clock_text,
     default_value,
     describe_value,
     drag_speed,
@@ -28,7 +29,7 @@ from shaderlab.app._uniform_widgets import (
     slider_range,
     widget_value,
 )
-from shaderlab.scene import Node
+from shaderlab.scene import ClockUniform, Node
 
 __all__ = ["HELP", "draw", "tooltip_place"]
 
@@ -277,6 +278,10 @@ def _uniform_widget(viewer: ViewerApi, node: Node, prog: Any, name: str, spec: A
             wrapped(COLOURS["warning"], f"{name} ({spec.type_name}): {bound} is {what}; left unbound")
         else:
             imgui.text_wrapped(f"{name} ({spec.type_name}): {bound}")
+        return
+    clock = node.uniforms.get(name)
+    if isinstance(clock, ClockUniform):  # a widget's edit would replace the clock with one number
+        wrapped(COLOURS[None], clock_text(name, info.type_name, clock, _driver_value(info)))
         return
     if spec.kind in ("matrix", "readonly"):
         held = _driver_value(info)

@@ -15,13 +15,14 @@ from typing import Any
 import numpy as np
 
 from shaderlab.conventions import SAMPLER_ALIASES, renderer_uniforms, uniform_convention
-from shaderlab.scene import Node
+from shaderlab.scene import ClockUniform, Node
 
 __all__ = [
     "MATERIAL_FIELDS",
     "TEXTURE_FOR",
     "UniformWidgets",
     "WidgetSpec",
+    "clock_text",
     "default_value",
     "describe_value",
     "drag_speed",
@@ -209,6 +210,14 @@ def default_value(spec: WidgetSpec) -> Any:
     if spec.kind == "drag_int":
         return [0] * spec.components
     return [0.0] * spec.components
+
+
+def clock_text(name: str, type_name: str, clock: ClockUniform, held: Any) -> str:
+    """The Uniforms panel's read-only line for a uniform the clock sets (no widget: an edit would
+    replace the clock with one number, and Ctrl+S would write that number over the table)."""
+    now = "?" if held is None else describe_value(held)
+    return (f"{name} ({type_name}) = {now}, from the clock: {clock.clock} x {clock.scale:g} + {clock.offset:g} "
+            "(edit the scene file to change it)")
 
 
 def describe_value(value: Any, limit: int = 60) -> str:
