@@ -16,7 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from shaderlab.course._handin import MAX_FILES, find_submission, open_handin
+from shaderlab.course import _handin
+from shaderlab.course._handin import find_submission, open_handin
 from shaderlab.errors import ShaderlabError
 
 
@@ -107,16 +108,19 @@ def test_an_entry_leaving_the_folder_refuses_the_archive(tmp_path: Path, name: s
     assert not (tmp_path / "escape.txt").exists()
 
 
-def test_too_many_entries_or_a_bomb_is_refused(tmp_path: Path) -> None:
-    many = _zip(tmp_path / "many.zip", {f"f{i}": b"" for i in range(MAX_FILES + 1)})
-    with pytest.raises(ShaderlabError, match=rf"more than {MAX_FILES} entries"):
+def test_too_many_entries_or_a_bomb_is_refused(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # The limits made small, so the test builds kilobytes, not the real 20,000 entries and 256 MiB.
+    monkeypatch.setattr(_handin, "MAX_FILES", 50)
+    monkeypatch.setattr(_handin, "MAX_BYTES", 1024 * 1024)
+    many = _zip(tmp_path / "many.zip", {f"f{i}": b"" for i in range(51)})
+    with pytest.raises(ShaderlabError, match=r"more than 50 entries"):
         with open_handin(many):
             pass
     bomb = tmp_path / "bomb.zip"
     with zipfile.ZipFile(bomb, "w", compression=zipfile.ZIP_DEFLATED) as zf:
-        zf.writestr("zeros", b"\0" * (300 * 1024 * 1024))
-    assert bomb.stat().st_size < 2 * 1024 * 1024
-    with pytest.raises(ShaderlabError, match=r"more than 256 MiB unpacked"):
+        zf.writestr("zeros", b"\0" * (3 * 1024 * 1024))
+    assert bomb.stat().st_size < 64 * 1024
+    with pytest.raises(ShaderlabError, match=r"more than 1 MiB unpacked"):
         with open_handin(bomb):
             pass
 

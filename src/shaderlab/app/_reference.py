@@ -94,9 +94,6 @@ class ReferenceMode:
     def current(self) -> Comparison | None:
         return self.results[self.index] if self.active and self.index < len(self.results) else None
 
-    def available(self, scene: Scene) -> bool:
-        return bool(find_references(scene))
-
     def press(self, ctx: moderngl.Context, scene: Scene, program: str | None) -> str:
         """G: enter for the technique ``program`` names (or the first one with references), else
         show the next picture. Returns a line for the Log."""
@@ -115,8 +112,8 @@ class ReferenceMode:
         self.refresh(ctx, scene)
         return f"reference mode: {self.describe()}"
 
-    def next_view(self, ctx: moderngl.Context, scene: Scene) -> str:
-        """V: the technique's next view."""
+    def next_view(self) -> str:
+        """V: the technique's next view (all were rendered on entering or the last save)."""
         if not self.active:
             return "reference mode is off: G turns it on"
         self.index = (self.index + 1) % len(self.targets)

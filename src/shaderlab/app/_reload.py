@@ -204,7 +204,7 @@ class Reloader:
     def reference_next_view(self) -> None:
         """V: the technique's next graded view."""
         core = self._core
-        core.log.note("info", core.reference.next_view(core.ctx, core.file_scene))
+        core.log.note("info", core.reference.next_view())
 
     def leave_reference(self) -> None:
         self._core.reference.leave()
