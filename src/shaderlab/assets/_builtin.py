@@ -8,9 +8,9 @@ package is installed. The files live in ``shaderlab/assets/data/`` and are made 
 
 from __future__ import annotations
 
-import difflib
 from pathlib import Path, PurePosixPath
 
+from shaderlab._close import close_matches
 from shaderlab.errors import AssetError
 
 __all__ = ["BUILTIN_PREFIX", "builtin_root", "list_builtin_assets", "resolve_builtin"]
@@ -71,7 +71,7 @@ def resolve_builtin(ref: str) -> Path:
         raise AssetError(f"builtin asset {ref!r} leads outside the shipped data folder {root}")
     if not path.exists():
         available = list_builtin_assets()
-        close = difflib.get_close_matches(f"{BUILTIN_PREFIX}{rel}", available, n=1)
+        close = close_matches(f"{BUILTIN_PREFIX}{rel}", available, n=1)
         hint = f"did you mean {close[0]}? " if close else ""
         raise AssetError(
             f"builtin asset not found: {ref!r}; {hint}available builtin assets: "

@@ -9,8 +9,9 @@ usage line, one message, exit status 2 (:class:`~shaderlab.cli._common.ExitStatu
 from __future__ import annotations
 
 import argparse
-import difflib
 from collections.abc import Mapping, Sequence
+
+from shaderlab._close import close_matches
 
 __all__ = ["check_command", "check_extras", "closest"]
 
@@ -21,7 +22,7 @@ _CUTOFF = 0.6
 
 def closest(word: str, names: Sequence[str]) -> str | None:
     """The name in ``names`` nearest to ``word``, or None when none is close."""
-    found = difflib.get_close_matches(word, names, n=1, cutoff=_CUTOFF)
+    found = close_matches(word, names, n=1, cutoff=_CUTOFF)
     return found[0] if found else None
 
 

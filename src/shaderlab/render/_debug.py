@@ -10,7 +10,6 @@ for those draws (a value is what the shader computed, not what the framebuffer b
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -19,6 +18,7 @@ import moderngl
 import numpy as np
 from numpy.typing import NDArray
 
+from shaderlab._close import close_matches
 from shaderlab.errors import SceneError, ShaderError, ShaderlabError
 from shaderlab.gl import Program, create_headless_context
 from shaderlab.gl._debug import DebugTargets, RewrittenProgram, max_draw_buffers
@@ -102,7 +102,7 @@ def named_node(scene: Scene, name: str) -> Node:
     nodes = {n.name: n for n in scene.all_nodes()}
     if name in nodes:
         return nodes[name]
-    close = difflib.get_close_matches(name, list(nodes), n=1)
+    close = close_matches(name, list(nodes), n=1)
     hint = f"did you mean '{close[0]}'? " if close else ""
     raise SceneError(f"--node {name}: the scene '{scene.name}' has no node of that name; {hint}"
                      f"nodes: {', '.join(nodes) or 'none'}")

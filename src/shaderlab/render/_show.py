@@ -15,7 +15,6 @@ where the chosen point did not run (a branch not taken) a dark grey checkerboard
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -24,6 +23,7 @@ import moderngl
 import numpy as np
 from numpy.typing import NDArray
 
+from shaderlab._close import close_matches
 from shaderlab.errors import ShaderError, ShaderlabError
 from shaderlab.gl import create_headless_context
 from shaderlab.gl._debug import DebugTargets, max_draw_buffers
@@ -241,7 +241,7 @@ def _compile_message(expression: str, exc: ShaderError, made: dict[str, ShowProg
     words = set(re.findall(r"[A-Za-z_]\w*", expression))
     hints = []
     for word in sorted(words - shown.names):
-        close = difflib.get_close_matches(word, sorted(shown.names), n=1)
+        close = close_matches(word, sorted(shown.names), n=1)
         if close:
             hints.append(f"did you mean '{close[0]}' for '{word}'?")
     others = "" if node is not None or len(programs) == 1 else \

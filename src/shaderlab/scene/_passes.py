@@ -32,6 +32,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from shaderlab._close import close_matches
+
 # As the scene model's (``_model`` names this module's PassSpec, so this one imports nothing of it).
 BlendMode = Literal["none", "alpha", "additive"]
 
@@ -180,9 +182,7 @@ def parse_reference(text: str) -> tuple[str, int, bool]:
 
 
 def _close(word: str, options: Sequence[str]) -> str:
-    import difflib
-
-    found = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
+    found = close_matches(word, list(options), n=1, cutoff=0.6)
     return f" (did you mean '{found[0]}'?)" if found else ""
 
 

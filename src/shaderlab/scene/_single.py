@@ -17,12 +17,12 @@ bound by sampler name (``iChannel0=noise.png``, ``u_tex0=photo.jpg``); a Shadert
 
 from __future__ import annotations
 
-import difflib
 import os
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from shaderlab._close import close_matches
 from shaderlab.assets._formats import MODEL_FORMATS
 from shaderlab.errors import AssetError, SceneError, ShaderError, what_is
 from shaderlab.scene._loader import load_scene
@@ -163,14 +163,14 @@ def _texture_options(name: str, given: str) -> tuple[Path, dict[str, str]]:
             break
         key = key.strip()
         if key not in _TEXTURE_OPTIONS:
-            close = difflib.get_close_matches(key, list(_TEXTURE_OPTIONS), n=1, cutoff=0.6)
+            close = close_matches(key, list(_TEXTURE_OPTIONS), n=1, cutoff=0.6)
             if not close:
                 break
             raise SceneError(f"--texture {name}={given}: unknown option '{key}' (did you mean '{close[0]}'?); "
                              f"options: wrap={'|'.join(TEXTURE_WRAPS)}, filter={'|'.join(TEXTURE_FILTERS)}")
         value = value.strip()
         if value not in _TEXTURE_OPTIONS[key]:
-            close = difflib.get_close_matches(value, list(_TEXTURE_OPTIONS[key]), n=1, cutoff=0.6)
+            close = close_matches(value, list(_TEXTURE_OPTIONS[key]), n=1, cutoff=0.6)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise SceneError(f"--texture {name}={given}: {key} must be one of {', '.join(_TEXTURE_OPTIONS[key])}, "
                              f"got '{value}'{hint}")

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import bisect
-import difflib
 import math
 import re
 import tomllib
 from collections.abc import Sequence
 from typing import Any
 
+from shaderlab._close import close_matches
 from shaderlab.errors import SceneError
 from shaderlab.scene._model import UniformValue
 from shaderlab.scene._values import show as _show
@@ -228,7 +228,7 @@ def _add(index: dict[str, list[int]], word: str, line: int) -> None:
 
 def _did_you_mean(word: str, options: Sequence[str]) -> str:
 
-    close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
+    close = close_matches(word, list(options), n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 

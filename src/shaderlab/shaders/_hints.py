@@ -31,10 +31,10 @@ driver's message and adds a :class:`~shaderlab._diagnostic.Hint`:
 
 from __future__ import annotations
 
-import difflib
 import re
 from dataclasses import replace
 
+from shaderlab._close import close_matches
 from shaderlab._diagnostic import Diagnostic, Hint
 from shaderlab.shaders._builtins import FUNCTIONS, KEYWORDS, TYPES, VARIABLES
 from shaderlab.shaders._hosts import host_hint
@@ -255,7 +255,7 @@ class _Context:
                 self._known = calls | variables
                 self._pools = {True: sorted(calls), False: sorted(variables), None: sorted(self._known)}
             # A name that exists gets none: the trouble is elsewhere (its arguments, its scope).
-            close = [] if name in self._known else difflib.get_close_matches(
+            close = [] if name in self._known else close_matches(
                 name, self._pools[called], n=1, cutoff=CUTOFF)
             self._suggestions[key] = close[0] if close else None
         return self._suggestions[key]

@@ -18,9 +18,9 @@ driver's message counts, ours adds the places). Limits: see :mod:`shaderlab.shad
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Collection, Sequence
 
+from shaderlab._close import close_matches
 from shaderlab._lazy import lazy_pattern
 from shaderlab.shaders._declarations import Declaration, InterfaceBlock, StageDeclarations, declarations
 from shaderlab.shaders._diagnostics import Diagnostic
@@ -35,7 +35,7 @@ def _diagnostic(severity: str, message: str, at: Declaration | InterfaceBlock, s
 
 def _hint(name: str, options: Sequence[Declaration | InterfaceBlock], what: str) -> str:
     by_name = {o.name: o for o in options}
-    close = difflib.get_close_matches(name, list(by_name), n=1, cutoff=0.6)
+    close = close_matches(name, list(by_name), n=1, cutoff=0.6)
     if not close:
         return ""
     other = by_name[close[0]]

@@ -15,11 +15,11 @@ expects it to be optional) unless a bound name is close to it (a misspelling). W
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
+from shaderlab._close import close_matches
 from shaderlab._lazy import lazy_pattern
 from shaderlab.conventions import (
     SAMPLER_ALIASES,
@@ -70,7 +70,7 @@ _ELEMENT = lazy_pattern(r"\[\d+\]")
 def _close(word: str, options: Iterable[str], first: Iterable[str] = ()) -> str | None:
     """The closest of ``first`` (the course's names and the scene's), else of ``options``."""
     for group in (first, options):
-        found = difflib.get_close_matches(word, sorted(set(group)), n=1, cutoff=0.6)
+        found = close_matches(word, sorted(set(group)), n=1, cutoff=0.6)
         if found:
             return found[0]
     return None
