@@ -22,7 +22,14 @@ from collections.abc import Sequence
 from types import ModuleType
 from typing import Any, NoReturn
 
-from shaderlab.cli._common import ExitStatus, UsageError, add_common_flags, exit_status_help
+from shaderlab.cli._common import (
+    ExitStatus,
+    Parser,
+    RawDescriptionHelpFormatter,
+    UsageError,
+    add_common_flags,
+    exit_status_help,
+)
 from shaderlab.cli._signals import Terminated, stop_on_signals
 from shaderlab.cli._suggest import check_command, check_extras
 from shaderlab.errors import ShaderlabError
@@ -35,8 +42,9 @@ log = logging.getLogger(__name__)
 _OWN_LOGGER = "shaderlab"
 
 # The command modules, in the order `shaderlab --help` lists them, with the commands each registers.
-# A command line that names one imports only its module (the others are names for --help and
-# did-you-mean): `check` of one shader pair, run on every save, skips grade's and render's imports.
+# A command line that names one imports and registers only its module (the others matter only to
+# --help and did-you-mean, which a known command needs neither of): `check` of one shader pair, run
+# on every save, skips grade's and render's imports and their parsers.
 _COMMANDS = (("_render", ("render", "bench", "list")), ("_view", ("view",)), ("_compare", ("compare",)),
              ("_report", ("report",)), ("_init", ("init",)), ("_check", ("check",)), ("_grade", ("grade",)),
              ("_exercise", ("exercise",)), ("_debug", ("debug",)))
@@ -74,19 +82,17 @@ class _VersionAction(argparse.Action):
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The command line's parser: every command's, or with ``only`` (a command's name) that
-    command's module's in full and the other commands by name alone."""
+    command's module's alone (the commands a module registers: ``render`` comes with ``bench``
+    and ``list``). Its subparsers are :class:`~shaderlab.cli._common.Parser` too."""
     # RawDescription: the exit status table keeps its lines.
-    parser = argparse.ArgumentParser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.",
-                                     epilog=exit_status_help(), formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = Parser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.",
+                    epilog=exit_status_help(), formatter_class=RawDescriptionHelpFormatter)
     parser.add_argument("--version", action=_VersionAction)
     add_common_flags(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for module, names in _COMMANDS:
         if only is None or only in names:
             _module(module).register(sub)
-        else:
-            for name in names:
-                sub.add_parser(name)
     return parser
 
 
@@ -151,13 +157,16 @@ def entry() -> NoReturn:
     :func:`main`, then out.
 
     A finished command has nothing left for the interpreter's tear-down to do but free memory and
-    unload the GL driver, which costs a cold ``render`` about 50 ms of CPU (a tenth of it). So once
-    the exit handlers have run (logging flushed, the compile worker stopped) and stdout and stderr
-    are flushed, the process ends at once, provided no other thread runs. ``main()`` called
-    directly (the tests call it inside pytest) returns as it always has."""
+    unload the GL driver, which costs a cold ``render`` about 50 ms of CPU (a tenth of it), and
+    ``check`` of one pair 20 ms. So once the exit handlers have run (logging flushed, the compile
+    worker stopped) and stdout and stderr are flushed, the process ends at once, provided no
+    thread but daemons runs: a daemon (the compile worker's reader, until the handlers stop the
+    worker) is left behind by an ordinary exit too. ``main()`` called directly (the tests call it
+    inside pytest) returns as it always has."""
     status = main()
-    if threading.active_count() > 1:  # a thread still working must finish the ordinary way
-        sys.exit(status)
+    if any(thread.is_alive() and not thread.daemon for thread in threading.enumerate()
+           if thread is not threading.main_thread()):
+        sys.exit(status)  # a thread still working must finish the ordinary way: joined, then the handlers
     atexit._run_exitfuncs()
     for stream in (sys.stdout, sys.stderr):
         with contextlib.suppress(OSError, ValueError):  # closed, or a pipe whose reader left

@@ -6,10 +6,11 @@ from __future__ import annotations
 import argparse
 import logging
 import os
+import sys
 from collections.abc import Callable
 from enum import IntEnum
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from shaderlab.errors import ShaderlabError, what_is
 
@@ -18,7 +19,8 @@ if TYPE_CHECKING:
 
 __all__ = ["DEFAULT_OUT_DIR", "EXIT_MEANINGS", "ExitStatus", "UsageError", "add_common_flags", "add_scene_arguments",
            "check_png", "define_arg", "exit_status_help", "include_dir", "levels", "load_scene_from_args",
-           "positive_int", "shader_dir", "single_file_args", "size", "worker_ahead"]
+           "positive_int", "shader_dir", "single_file_args", "size", "worker_ahead", "HelpFormatter", "Parser",
+           "RawDescriptionHelpFormatter"]
 
 DEFAULT_OUT_DIR = Path("shaderlab-out")
 
@@ -68,6 +70,44 @@ def exit_status_help(width: int = 79) -> str:
     rows = (textwrap.fill(EXIT_MEANINGS[s], width, initial_indent=f"  {int(s):>3}  ", subsequent_indent=" " * 7)
             for s in ExitStatus)
     return "exit status:\n" + "\n".join(rows)
+
+
+def _columns() -> int:
+    """The terminal's width as :func:`shutil.get_terminal_size` reads it: ``COLUMNS``, else the
+    terminal of standard output, else 80."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """argparse's, sized as argparse sizes it, without importing shutil: argparse makes a formatter
+    for every argument added (to check its metavar), and shutil's import (with bz2, lzma and zlib)
+    cost every command about 2 ms before it did anything."""
+
+    def __init__(self, prog: str, indent_increment: int = 2, max_help_position: int = 24,
+                 width: int | None = None) -> None:
+        super().__init__(prog, indent_increment, max_help_position, _columns() - 2 if width is None else width)
+
+
+class RawDescriptionHelpFormatter(HelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """:class:`HelpFormatter` keeping the description's and epilog's lines (the exit status table)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """The parser of the command line and of each command (their subparsers are of this class
+    too): :class:`HelpFormatter` unless told otherwise."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
 
 
 class UsageError(ShaderlabError):
