@@ -17,7 +17,8 @@ dies with us   ``PR_SET_PDEATHSIG`` (Linux  no                           no
 ============== ============================ ============================ ==============================
 
 The time limit is the parent's on every platform: it reads the child's lines with a deadline
-(:class:`LineReader`, a thread per pipe, since ``select`` works on pipes only on POSIX) and kills
+(:class:`LineReader`, in :mod:`shaderlab._lines`: a thread per pipe, since ``select`` works on pipes only on
+POSIX) and kills
 the tree when one passes. Nothing here imports ``resource`` or calls ``os.killpg`` on Windows.
 """
 
@@ -25,15 +26,16 @@ from __future__ import annotations
 
 import ntpath
 import os
-import queue
 import signal
-import subprocess
 import sys
-import threading
-import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import IO, Any
+from typing import TYPE_CHECKING, Any
+
+from shaderlab._lines import LineReader
+
+if TYPE_CHECKING:
+    import subprocess
 
 __all__ = ["ChildPolicy", "LineReader", "die_with_parent", "exit_text", "kill_command", "kill_tree",
            "limit_memory", "no_window_flag", "platform_name", "policy"]
@@ -157,6 +159,8 @@ def kill_tree(proc: subprocess.Popen[bytes], platform: str | None = None, *, run
             if proc.poll() is None:
                 proc.kill()
     elif proc.poll() is None:  # taskkill finds the tree through the live parent: only while it runs
+        import subprocess  # here: a forked compile worker imports this module for limit_memory alone
+
         try:
             (run or subprocess.run)(command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                 check=False, creationflags=CREATE_NO_WINDOW)
@@ -188,48 +192,4 @@ def exit_text(code: int | None, platform: str | None = None) -> str:
             name = f"signal {-code}"
         return f"killed by {name}" + (" (out of memory?)" if name == "SIGKILL" else "")
     return f"exit status {code}"
-
-
-class LineReader:
-    """Lines from a child's pipe, each waited for with a deadline, the same way on every platform.
-
-    A daemon thread reads the pipe line by line into a queue (``select`` on a pipe is POSIX only)
-    and closes it at its end; so the reader is done when the child and everything holding the
-    pipe's other end are gone, which killing the tree ensures."""
-
-    def __init__(self, stream: IO[bytes]) -> None:
-        self._lines: queue.Queue[str] = queue.Queue()
-        self._ended = False
-        self._thread = threading.Thread(target=self._pump, args=(stream,), name="shaderlab-child-lines", daemon=True)
-        self._thread.start()
-
-    def _pump(self, stream: IO[bytes]) -> None:
-        try:
-            for line in iter(stream.readline, b""):
-                self._lines.put(line.decode("utf-8", "replace"))
-        except (OSError, ValueError):  # the pipe broke or was closed: the stream ends here
-            pass
-        finally:
-            self._lines.put("")
-            try:
-                stream.close()
-            except OSError:
-                pass
-
-    def next(self, deadline: float) -> str | None:
-        """The next line (with its ``\\n``, but for a last one without); None once ``deadline``
-        (:func:`time.monotonic`) passes first; ``""`` at the end of the stream, and after it."""
-        if self._ended:
-            return ""
-        try:
-            line = self._lines.get(timeout=max(0.0, deadline - time.monotonic()))
-        except queue.Empty:
-            return None
-        self._ended = line == ""
-        return line
-
-    def join(self, timeout: float | None = None) -> bool:
-        """Wait for the pipe's end (up to ``timeout`` seconds); whether it came."""
-        self._thread.join(timeout)
-        return not self._thread.is_alive()
 

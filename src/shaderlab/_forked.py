@@ -22,7 +22,6 @@ from __future__ import annotations
 import gc
 import os
 import signal
-import subprocess
 import sys
 import threading
 import time
@@ -99,12 +98,21 @@ class ForkedChild:
                 except ChildProcessError:
                     self.returncode = -signal.SIGKILL
             return code
+        code = self.wait_for(timeout)
+        if code is None:
+            import subprocess  # only for this error: the compile worker asks wait_for, and never imports it
+
+            raise subprocess.TimeoutExpired(f"forked worker {self.pid}", timeout)
+        return code
+
+    def wait_for(self, timeout: float) -> int | None:
+        """Its exit status, waiting up to ``timeout`` seconds; None when it is still running then."""
         deadline = time.monotonic() + timeout
         pause = 0.0005
         while (code := self.poll()) is None:
             left = deadline - time.monotonic()
             if left <= 0:
-                raise subprocess.TimeoutExpired(f"forked worker {self.pid}", timeout)
+                return None
             time.sleep(min(pause, left))  # a child that was just killed ends within a few of these
             pause = min(pause * 2, 0.05)
         return code

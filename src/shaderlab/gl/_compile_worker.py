@@ -44,25 +44,24 @@ a worker that cannot start (its failure is logged once, and the caller compiles 
 
 from __future__ import annotations
 
-import array
 import atexit
 import json
 import logging
 import os
-import subprocess
 import sys
 import threading
 import time
 from collections import OrderedDict
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import IO, TYPE_CHECKING
+from typing import IO, TYPE_CHECKING, NamedTuple
 
-from shaderlab._child import LineReader, no_window_flag
 from shaderlab._forked import ForkedChild, can_fork
+from shaderlab._lines import LineReader
 from shaderlab.gl._build_logs import BuildLogs
 
 if TYPE_CHECKING:  # the caller's side never needs moderngl here: only the worker draws
+    import subprocess
+
     import moderngl
 
 __all__ = ["COMPILE_MEMORY_MB", "COMPILE_TIMEOUT_S", "WorkerFailure", "checked_build_logs", "compile_timeout",
@@ -79,8 +78,7 @@ COMPILE_MEMORY_MB = 4096
 _START_TIMEOUT_S = 60.0
 
 
-@dataclass(frozen=True)
-class WorkerFailure:
+class WorkerFailure(NamedTuple):
     """The worker did not answer: ``crashed`` (with the signal, where one killed it) or timed out."""
 
     crashed: bool
@@ -102,6 +100,10 @@ class _Worker:
         if can_fork():
             self.proc = ForkedChild(_serve_streams, {"SHADERLAB_COMPILE_WORKER": "0"})
         else:
+            import subprocess  # only here: a forked worker's caller (check, on every save) skips its import
+
+            from shaderlab._child import no_window_flag
+
             env = {**os.environ, "SHADERLAB_COMPILE_WORKER": "0"}
             self.proc = subprocess.Popen(
                 [sys.executable, "-m", "shaderlab.gl._compile_worker"],
@@ -150,12 +152,21 @@ class _Worker:
             return WorkerFailure(crashed=True)
         return answer if isinstance(answer, dict) else WorkerFailure(crashed=True)
 
-    def _died(self) -> WorkerFailure:
+    def _wait(self, timeout: float) -> int | None:
+        """Its exit status, waiting up to ``timeout`` seconds; None while it still runs."""
+        if isinstance(self.proc, ForkedChild):
+            return self.proc.wait_for(timeout)
+        import subprocess  # imported already: it started this worker
+
         try:
-            code = self.proc.wait(timeout=5)
+            return self.proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
+            return None
+
+    def _died(self) -> WorkerFailure:
+        code = self._wait(5)
+        if code is None:
             self.kill()  # which waits for the reader too
-            code = None
         else:
             self.lines.join(5)  # its reader ends with the pipe: the next worker may then be forked
         return WorkerFailure(crashed=True, signal=-code if code is not None and code < 0 else None)
@@ -163,10 +174,7 @@ class _Worker:
     def kill(self) -> None:
         if self.proc.poll() is None:
             self.proc.kill()
-        try:
-            self.proc.wait(timeout=5)
-        except subprocess.TimeoutExpired:
-            pass
+        self._wait(5)
         if self.proc.stdin is not None:  # standard output is the reader's to close, at its end
             try:
                 self.proc.stdin.close()
@@ -336,6 +344,8 @@ def _trial_draw(ctx: moderngl.Context, stages: Sequence[tuple[str, str]]
     type, and its active vertex inputs (:func:`~shaderlab.gl._types.active_attributes`). What
     cannot be drawn here (a moderngl error, then None) is the caller's to report: its own context
     builds the same program next."""
+    import array
+
     import moderngl
 
     from shaderlab.gl._types import SAMPLER_TYPES, active_attributes, uniform_type_name
