@@ -16,15 +16,15 @@ nothing on stdout); 2 on a wrong command line.
 from __future__ import annotations
 
 import argparse
-import difflib
 import json
 import os
 import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
+from shaderlab._close import close_matches
 from shaderlab._lazy import lazy_pattern
 from shaderlab.cli._common import ExitStatus, add_common_flags, include_dir, shader_dir
 from shaderlab.cli._progress import load_progress
@@ -77,8 +77,7 @@ def _define(text: str) -> tuple[str, str]:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
-@dataclass
-class _Job:
+class _Job(NamedTuple):
     """One program to build: its files, how to prepare them, and what sets its uniforms."""
 
     program: str
@@ -96,14 +95,13 @@ class _Job:
                 tuple(sorted(self.defines.items())), self.alone, self.style, self.vertex_mode)
 
 
-@dataclass
-class _Finding:
+class _Finding(NamedTuple):
     diagnostic: Diagnostic
     program: str | None
     sources: tuple[ShaderSource, ...] = ()
 
 
-@dataclass
+@dataclass(eq=False)  # a run's state: compared by identity
 class _Run:
     args: argparse.Namespace
     glslang: str | None
@@ -158,15 +156,16 @@ def _stem(path: Path) -> str:
     return split_shader_name(path)[0]
 
 
-_STAGE_WORDS = lazy_pattern(r"(?i)(vertex|fragment|vert|frag|pixel|shader|vs|fs)(?=[A-Z_\-.]|$)|[_\-.]+$")
+# Matched in the lower-cased stem: as fast to compile as a case-insensitive pattern is slow (1 ms).
+_STAGE_WORDS = lazy_pattern(r"(vertex|fragment|vert|frag|pixel|shader|vs|fs)(?=[a-z_\-.]|$)|[_\-.]+$")
 
 
 def _pair_key(path: Path) -> str:
     """What a vertex and a fragment file of one program share: the stem without stage words, so
     opengl-tutorial's SimpleVertexShader.vertexshader pairs with SimpleFragmentShader.fragmentshader."""
-    stem = _stem(path)
-    key = _STAGE_WORDS.sub("", stem).strip("_-.").lower()
-    return key or stem.lower()
+    stem = _stem(path).lower()
+    key = _STAGE_WORDS.sub("", stem).strip("_-.")
+    return key or stem
 
 
 def _pairs(paths: list[Path]) -> dict[str, dict[str, Path]]:
@@ -371,7 +370,7 @@ def _jobs(run: _Run) -> list[_Job]:
                                  "shader file")
         else:
             scenes = builtin_scenes()
-            close = difflib.get_close_matches(target, scenes, n=1, cutoff=0.6)
+            close = close_matches(target, scenes, n=1, cutoff=0.6)
             hint = f" (did you mean '{close[0]}'?)" if close else ""
             raise ShaderlabError(f"{target}: no such file or folder, and no built-in scene of that name{hint}; "
                                  f"built-in scenes: {', '.join(scenes)}")

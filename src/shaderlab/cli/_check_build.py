@@ -25,7 +25,7 @@ if TYPE_CHECKING:
 __all__ = ["WorkerBuilt", "build_in_worker"]
 
 
-@dataclass
+@dataclass(eq=False)  # filled in as the answer is read: compared by identity
 class WorkerBuilt:
     """What ``check`` reads of a :class:`~shaderlab.gl.Program`, from the worker's answer."""
 

@@ -3,13 +3,12 @@ the compile worker that only reads answers (``check``'s own process) imports nei
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 __all__ = ["BuildLogs"]
 
 
-@dataclass(frozen=True)
-class BuildLogs:
+class BuildLogs(NamedTuple):
     """The info log of every stage (by stage name) and of the link; ``ok`` whether all succeeded."""
 
     stages: dict[str, str]

@@ -25,7 +25,6 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable
-from dataclasses import dataclass
 
 from shaderlab._lazy import lazy_pattern
 from shaderlab.errors import ShaderError
@@ -106,13 +105,15 @@ def parse_define(text: str) -> tuple[str, str]:
     return name, define_text(name, value, where)
 
 
-@dataclass
 class _Parser:
     """A Pratt parser over preprocessor tokens; every value is an int, or None for unknown."""
 
-    tokens: list[str]
-    pos: int = 0
-    depth: int = 0
+    __slots__ = ("depth", "pos", "tokens")
+
+    def __init__(self, tokens: list[str]) -> None:
+        self.tokens = tokens
+        self.pos = 0
+        self.depth = 0
 
     def peek(self) -> str | None:
         return self.tokens[self.pos] if self.pos < len(self.tokens) else None
@@ -267,11 +268,13 @@ def evaluate(expression: str, macros: Macros) -> bool | None:
     return value != 0
 
 
-@dataclass
 class _Frame:
-    branch: bool | None  # the current branch: taken, skipped, or unknown
-    seen: bool | None  # whether an earlier branch was taken (None: perhaps)
-    outer: bool | None  # whether the text around this conditional is compiled
+    __slots__ = ("branch", "outer", "seen")
+
+    def __init__(self, branch: bool | None, seen: bool | None, outer: bool | None) -> None:
+        self.branch = branch  # the current branch: taken, skipped, or unknown
+        self.seen = seen  # whether an earlier branch was taken (None: perhaps)
+        self.outer = outer  # whether the text around this conditional is compiled
 
     @property
     def active(self) -> bool | None:

@@ -16,6 +16,7 @@ import bisect
 import functools
 import re
 from dataclasses import dataclass
+from typing import NamedTuple
 
 from shaderlab._lazy import lazy_pattern
 from shaderlab.shaders._conditionals import ConditionStack, DirectiveLimitError
@@ -97,10 +98,9 @@ class StageDeclarations:
         return [b for b in self.blocks if b.storage == storage]
 
 
-@dataclass(frozen=True)
-class _Token:
+class _Token(NamedTuple):
     text: str
-    index: int  # line of the prepared text, 0-based
+    row: int  # line of the prepared text, 0-based
     column: int  # 1-based
 
 
@@ -266,7 +266,7 @@ class _Reader:
         self.origins = _Origins(source)
 
     def place(self, token: _Token) -> tuple[str | None, int | None, int | None, int | None]:
-        origin = self.origins(token.index)
+        origin = self.origins(token.row)
         if origin is None:
             return None, None, None, None
         number, line = origin

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from shaderlab._diagnostic import Diagnostic
 from shaderlab._lazy import lazy_pattern
@@ -40,8 +40,7 @@ from shaderlab.shaders._source import ShaderSource
 __all__ = ["HOSTS", "Host", "host_hint", "host_names", "host_notes", "hosts_for", "prelude_text"]
 
 
-@dataclass(frozen=True)
-class Host:
+class Host(NamedTuple):
     """One host: ``key`` (names its prelude file), ``title``, ``marks`` (names that recognise it),
     and per stage name -> (declaration as GLSL 4.1 text, names it needs declared too)."""
 

@@ -13,13 +13,13 @@ file (symbolic links followed) lies elsewhere, is an error naming the directive.
 
 from __future__ import annotations
 
-import difflib
 import os
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
+from shaderlab._close import close_matches
 from shaderlab._lazy import lazy_pattern
 from shaderlab.errors import ShaderError
 from shaderlab.shaders._diagnostics import Diagnostic, format_diagnostic
@@ -67,8 +67,7 @@ class IncludeError(ShaderError):
         self.paths: tuple[Path, ...] = tuple(paths)
 
 
-@dataclass(frozen=True)
-class IncludeDirective:
+class IncludeDirective(NamedTuple):
     """An ``#include`` line: the ``name`` between the quotes (or angle brackets) and the 1-based
     ``column`` of that name's first character."""
 
@@ -103,8 +102,7 @@ def _display(path: Path) -> str:
     return os.path.normpath(path)
 
 
-@dataclass(frozen=True)
-class _Candidate:
+class _Candidate(NamedTuple):
     path: Path
     base: Path
     why: str
@@ -158,7 +156,7 @@ def _nearby(name: str, tried: Sequence[_Candidate]) -> str | None:
             options += [(parent / f.name).as_posix() for f in folder.iterdir() if f.is_file()]
         except OSError:
             continue
-    close = difflib.get_close_matches(Path(name).as_posix(), options, n=1, cutoff=0.6)
+    close = close_matches(Path(name).as_posix(), options, n=1, cutoff=0.6)
     return close[0] if close else None
 
 

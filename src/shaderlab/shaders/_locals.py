@@ -24,7 +24,7 @@ a desktop driver leaves them undefined (Mesa: striped garbage). So:
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from shaderlab._diagnostic import Diagnostic
 from shaderlab._lazy import lazy_pattern
@@ -45,8 +45,7 @@ _MAX_SCAN = 20000
 _BASIC = frozenset(t for t in TYPES if t != "void" and not any(s in t for s in ("sampler", "image", "atomic")))
 
 
-@dataclass(frozen=True)
-class _Token:
+class _Token(NamedTuple):
     text: str
     start: int  # offset in the text
     line: int  # 1-based
@@ -111,8 +110,7 @@ def _close(tokens: list[_Token], i: int) -> int:
     return len(tokens) - 1
 
 
-@dataclass(frozen=True)
-class _Declarator:
+class _Declarator(NamedTuple):
     type: str
     name: _Token
     size: str  # the array size as written, "" for none
@@ -120,7 +118,7 @@ class _Declarator:
     initialised: bool
     statement: int  # index of the statement's first token
     depth: int  # brace depth of the block
-    index: int  # index of the name's token
+    at: int  # index of the name's token
 
 
 def _locals(tokens: list[_Token], types: set[str]) -> list[_Declarator]:
@@ -211,7 +209,7 @@ def _declaration(tokens: list[_Token], i: int, types: set[str], depth: int) -> l
 
 def replace_end(d: _Declarator, end: int) -> _Declarator:
     """``d`` with the statement's last token as its end (so scanning resumes after it)."""
-    return _Declarator(d.type, d.name, d.size, end, d.initialised, d.statement, d.depth, d.index)
+    return _Declarator(d.type, d.name, d.size, end, d.initialised, d.statement, d.depth, d.at)
 
 
 def _name_index(tokens: list[_Token], last: int) -> int:
@@ -227,8 +225,7 @@ def _name_index(tokens: list[_Token], last: int) -> int:
     return last
 
 
-@dataclass(frozen=True)
-class ZeroInit:
+class ZeroInit(NamedTuple):
     """The rewritten text, how many locals it gave a zero, and what it left as written: (line of
     the text, ``'name' (type)``)."""
 
@@ -262,7 +259,7 @@ def zero_initialise(text: str, *, arrays: bool = True) -> ZeroInit:
 
 def _after_declarator(tokens: list[_Token], d: _Declarator) -> int:
     """The text offset just after declarator ``d``'s name and its own array size."""
-    i = d.index
+    i = d.at
     last = tokens[i]
     while i + 1 < len(tokens) and tokens[i + 1].text == "[":
         i = _close(tokens, i + 1)

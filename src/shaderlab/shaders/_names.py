@@ -13,7 +13,7 @@ itself). Macros are names too: ``#define SCALE 2.0`` declares ``SCALE``.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from shaderlab._lazy import lazy_pattern
 from shaderlab.shaders._builtins import KEYWORDS, TYPES
@@ -29,8 +29,7 @@ _NOT_NAMES = frozenset(KEYWORDS) | frozenset(TYPES)
 _OPEN, _CLOSE = "([{", ")]}"
 
 
-@dataclass(frozen=True)
-class DeclaredNames:
+class DeclaredNames(NamedTuple):
     """What a stage declares: ``functions`` (and struct types, both called like functions) and
     ``variables`` (and macros)."""
 

@@ -23,8 +23,8 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 from shaderlab._lazy import lazy_pattern
 from shaderlab.conventions import varying_meaning
@@ -60,8 +60,7 @@ def _blank(found: re.Match[str]) -> str:
     return " " * len(found.group())
 
 
-@dataclass(frozen=True)
-class Wrapping:
+class Wrapping(NamedTuple):
     """How one stage of a style is adapted: library files emitted after ``#version`` (and the
     defines) and after the user's code, and same-length rewrites of the user's lines."""
 
