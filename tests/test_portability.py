@@ -82,8 +82,16 @@ def test_egl_libraries_are_named_where_both_load_and_left_to_glcontext_where_not
     monkeypatch.setattr(sys, "platform", "linux")
     loaded: list[str] = []
     monkeypatch.setattr(ctypes, "CDLL", lambda name: loaded.append(name))
+    # glvnd's libOpenGL (GL without GLX: no libX11 in a headless process) where it is.
+    assert _context._egl_libraries() == {"libegl": "libEGL.so.1", "libgl": "libOpenGL.so.0"}
+    assert loaded == ["libEGL.so.1", "libOpenGL.so.0"]
+
+    def no_opengl(name: str) -> None:
+        if name == "libOpenGL.so.0":
+            raise OSError(f"{name}: cannot open shared object file")
+
+    monkeypatch.setattr(ctypes, "CDLL", no_opengl)
     assert _context._egl_libraries() == {"libegl": "libEGL.so.1", "libgl": "libGL.so.1"}
-    assert loaded == ["libEGL.so.1", "libGL.so.1"]
 
     def missing(name: str) -> None:
         raise OSError(f"{name}: cannot open shared object file")

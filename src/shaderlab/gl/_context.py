@@ -93,25 +93,30 @@ def create_headless_context(require: int = 410, backend: str | None = None) -> m
     return ctx
 
 
-# The sonames glcontext's EGL backend looks up with ctypes.util.find_library, which on Linux runs
-# `ldconfig -p` once for each (two processes, about 10 ms of CPU per context).
-_EGL_SONAMES = {"libegl": "libEGL.so.1", "libgl": "libGL.so.1"}
+# The sonames glcontext's EGL backend would look up with ctypes.util.find_library, which on Linux
+# runs `ldconfig -p` once for each (two processes, about 10 ms of CPU per context). For GL, glvnd's
+# libOpenGL first: GL without GLX, so a headless context loads neither libGLX nor libX11 (about 2 ms
+# of a compile worker's start); libGL (GLX's) where there is no libOpenGL.
+_EGL_SONAMES = (("libEGL.so.1", "libOpenGL.so.0"), ("libEGL.so.1", "libGL.so.1"))
 
 
 def _egl_libraries() -> dict[str, str]:
-    """The EGL and GL libraries by soname where both load as they are (Linux, the usual case),
-    which spares glcontext its search; else nothing, and it searches as before. Its own
-    ``GLCONTEXT_LINUX_LIBEGL`` / ``GLCONTEXT_LINUX_LIBGL`` still win over these."""
+    """The EGL and GL libraries by soname, the first pair of :data:`_EGL_SONAMES` that both load
+    as they are (Linux, the usual case), which spares glcontext its search; else nothing, and it
+    searches as before. Its own ``GLCONTEXT_LINUX_LIBEGL`` / ``GLCONTEXT_LINUX_LIBGL`` still win
+    over these."""
     if not sys.platform.startswith("linux"):
         return {}
     import ctypes
 
-    try:
-        for name in _EGL_SONAMES.values():
-            ctypes.CDLL(name)  # loaded now as glcontext would load it next
-    except OSError:
-        return {}
-    return dict(_EGL_SONAMES)
+    for egl, gl in _EGL_SONAMES:
+        try:
+            for name in (egl, gl):
+                ctypes.CDLL(name)  # loaded now as glcontext would load it next
+        except OSError:
+            continue
+        return {"libegl": egl, "libgl": gl}
+    return {}
 
 
 def describe_context(ctx: moderngl.Context) -> str:
