@@ -80,13 +80,23 @@ class _VersionAction(argparse.Action):
         parser.exit()
 
 
+class _TopParser(Parser):
+    """The command line's own parser, whose help ends with the exit status table: wrapped when
+    the help is asked for, not on every command line."""
+
+    def format_help(self) -> str:
+        if self.epilog is None:
+            self.epilog = exit_status_help()
+        return super().format_help()
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The command line's parser: every command's, or with ``only`` (a command's name) that
     command's module's alone (the commands a module registers: ``render`` comes with ``bench``
     and ``list``). Its subparsers are :class:`~shaderlab.cli._common.Parser` too."""
     # RawDescription: the exit status table keeps its lines.
-    parser = Parser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.",
-                    epilog=exit_status_help(), formatter_class=RawDescriptionHelpFormatter)
+    parser = _TopParser(prog="shaderlab", description="Write GLSL shaders against real 3D scenes.",
+                        formatter_class=RawDescriptionHelpFormatter)
     parser.add_argument("--version", action=_VersionAction)
     add_common_flags(parser, top=True)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

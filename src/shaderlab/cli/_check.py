@@ -20,7 +20,6 @@ import json
 import os
 import re
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -101,19 +100,21 @@ class _Finding(NamedTuple):
     sources: tuple[ShaderSource, ...] = ()
 
 
-@dataclass(eq=False)  # a run's state: compared by identity
 class _Run:
-    args: argparse.Namespace
-    glslang: str | None
-    findings: list[_Finding] = field(default_factory=list)
-    programs: int = 0
-    scenes: list[tuple[Scene, Path]] = field(default_factory=list)
-    # Vertex + fragment pairs named as files, drawn on the single-file scene's sphere once built.
-    pairs: list[_Job] = field(default_factory=list)
-    progress: Callable[[str, int, int], None] | None = None  # told how loading goes (a bar past a second)
-    # Made on first need (a scene's frame, a program the compile worker cannot build): a pair of
-    # shader files is checked in the worker alone, and this process imports no GL and no numpy.
-    ctx: moderngl.Context | None = None
+    """One check's state, filled in as it goes."""
+
+    def __init__(self, args: argparse.Namespace, glslang: str | None) -> None:
+        self.args = args
+        self.glslang = glslang
+        self.findings: list[_Finding] = []
+        self.programs = 0
+        self.scenes: list[tuple[Scene, Path]] = []
+        # Vertex + fragment pairs named as files, drawn on the single-file scene's sphere once built.
+        self.pairs: list[_Job] = []
+        self.progress: Callable[[str, int, int], None] | None = None  # told how loading goes (a bar past a second)
+        # Made on first need (a scene's frame, a program the compile worker cannot build): a pair of
+        # shader files is checked in the worker alone, and this process imports no GL and no numpy.
+        self.ctx: moderngl.Context | None = None
 
     def context(self) -> moderngl.Context:
         if self.ctx is None:

@@ -12,7 +12,6 @@ and ``check`` builds a :class:`~shaderlab.gl.Program` in its own context as befo
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -25,18 +24,19 @@ if TYPE_CHECKING:
 __all__ = ["WorkerBuilt", "build_in_worker"]
 
 
-@dataclass(eq=False)  # filled in as the answer is read: compared by identity
 class WorkerBuilt:
-    """What ``check`` reads of a :class:`~shaderlab.gl.Program`, from the worker's answer."""
+    """What ``check`` reads of a :class:`~shaderlab.gl.Program`, from the worker's answer (filled
+    in as the answer is read)."""
 
-    files: tuple[Path, ...]
-    source_files: tuple[Path, ...]
-    sources: tuple[ShaderSource, ShaderSource] | None = None
-    error: ShaderError | None = None
-    warnings: list[Diagnostic] = field(default_factory=list)
-    uniform_types: dict[str, str] = field(default_factory=dict)  # active uniform -> GLSL type
-    # The active vertex inputs as the worker told them (name, location, size, integer), if it did.
-    input_rows: tuple[tuple[str, int, int, bool], ...] | None = None
+    def __init__(self, files: tuple[Path, ...], source_files: tuple[Path, ...]) -> None:
+        self.files = files
+        self.source_files = source_files
+        self.sources: tuple[ShaderSource, ShaderSource] | None = None
+        self.error: ShaderError | None = None
+        self.warnings: list[Diagnostic] = []
+        self.uniform_types: dict[str, str] = {}  # active uniform -> GLSL type
+        # The active vertex inputs as the worker told them (name, location, size, integer), if it did.
+        self.input_rows: tuple[tuple[str, int, int, bool], ...] | None = None
 
     @property
     def inputs(self) -> dict[str, VertexInput] | None:
