@@ -15,7 +15,7 @@ whose name says nothing reads the course's array at its ``layout(location = N)``
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from shaderlab._lazy import lazy_pattern
 
@@ -48,8 +48,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True)
-class Semantic:
+class Semantic(NamedTuple):
     """What a value means. ``scope`` is ``"frame"`` (one value per frame: camera, light, clock,
     screen) or ``"node"`` (per draw: matrices of the node, its material); ``glsl`` the type the
     renderer computes it as (a ``mat4`` fits a ``mat3`` uniform as its upper-left block, a ``vec3``
@@ -145,8 +144,7 @@ _MATRIX = ("mat4", "mat3")
 _VEC3 = ("vec3", "vec4")
 
 
-@dataclass(frozen=True)
-class UniformConvention:
+class UniformConvention(NamedTuple):
     """One row: uniform ``name`` (``light.position`` for a struct member) declared as one of
     ``types`` gets ``semantic``; ``family`` says whose convention it is."""
 
@@ -156,7 +154,7 @@ class UniformConvention:
     family: str
     # For an indexed semantic: the light list element this name is (``pointLights[2]`` -> 2), None
     # for the row itself (``pointLights[i].position``) and for a name without an index.
-    index: int | None = None
+    element: int | None = None
 
 
 CONVENTION_FAMILIES: dict[str, str] = {
@@ -400,7 +398,7 @@ _INDEX = lazy_pattern(r"\[(\d+)\]")
 
 def uniform_convention(name: str, names: Iterable[str] | None = None) -> UniformConvention | None:
     """The row for uniform ``name`` (``light.position`` for a struct member), or None. An element
-    of a light list (``pointLights[2].position``) gets its row's copy with that ``index``.
+    of a light list (``pointLights[2].position``) gets its row's copy with that ``element``.
 
     For a name of :data:`FAMILY_DEPENDENT`, ``names`` (the other uniforms the program declares)
     decide: any of that family's names gives its meaning, else the other one (family
@@ -429,7 +427,7 @@ def semantic_key(row: UniformConvention, *, whole_array: bool = False) -> str:
     declared as an array, ``vec3 lightPositions[4]``) keeps ``[i]``: the whole list."""
     if not SEMANTICS[row.semantic].indexed or whole_array:
         return row.semantic
-    return row.semantic.replace("[i]", f"[{row.index or 0}]", 1)
+    return row.semantic.replace("[i]", f"[{row.element or 0}]", 1)
 
 
 def sets(name: str) -> bool:
