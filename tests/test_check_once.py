@@ -37,16 +37,31 @@ def _env(**extra: str) -> dict[str, str]:
     return {**os.environ, "PYTHONPATH": str(ROOT / "src"), **extra}
 
 
+# What check of one pair never needs in its own process, with the reason: each was imported once.
+# (Not difflib: the unset uniform's warning looks for a set name near it, a misspelling.)
+_NOT_IMPORTED = {
+    "numpy": "the worker compiled, drew and reflected the program: nothing here did",
+    "moderngl": "the same",
+    "logging": "nothing was logged (shaderlab._log imports it on the first record)",
+    "shutil": "argparse's formatter sized without it (cli._common.HelpFormatter)",
+    "subprocess": "the worker was forked (shaderlab._forked), not started as a new interpreter",
+}
+
+
 def test_a_folder_is_checked_without_numpy_or_moderngl_in_checks_own_process(tmp_path: Path) -> None:
     _pair(tmp_path)
     code = ("import sys\nfrom shaderlab.cli import main\n"
             f"status = main(['check', {str(tmp_path)!r}])\n"
-            "print('numpy' in sys.modules, 'moderngl' in sys.modules, status)\n")
+            f"print(status, [m for m in {sorted(_NOT_IMPORTED)!r} if m in sys.modules])\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=_env(), timeout=120)
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert lines[-2] == "checked 1 program: 0 errors, 1 warning"  # 'u', active in the worker's program
-    assert lines[-1] == "False False 0"  # the worker compiled, drew and reflected it: nothing here did
+    imported = eval(lines[-1].split(" ", 1)[1])
+    if sys.platform == "linux":  # elsewhere the worker is a new interpreter, started through subprocess
+        assert lines[-1].startswith("0 ") and imported == [], {m: _NOT_IMPORTED[m] for m in imported}
+    else:
+        assert lines[-1].startswith("0 ") and set(imported) <= {"subprocess"}
 
 
 def test_each_program_goes_to_the_worker_once_and_no_program_is_built_here(tmp_path: Path, monkeypatch,

@@ -14,7 +14,6 @@ import argparse
 import atexit
 import contextlib
 import importlib
-import logging
 import os
 import sys
 import threading
@@ -22,6 +21,7 @@ from collections.abc import Sequence
 from types import ModuleType
 from typing import Any, NoReturn
 
+from shaderlab import _log
 from shaderlab.cli._common import (
     ExitStatus,
     Parser,
@@ -36,7 +36,7 @@ from shaderlab.errors import ShaderlabError
 
 __all__ = ["build_parser", "commands", "entry", "main"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 # The logger whose hierarchy -v and --debug open up; every other library's stays at WARNING.
 _OWN_LOGGER = "shaderlab"
@@ -145,8 +145,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return int(ExitStatus.USAGE)
-    own = logging.getLogger(_OWN_LOGGER)
-    level_before = own.level
+    level_before = _own_level()
     _configure_logging(args)
     if args.debug:
         import shaderlab
@@ -159,7 +158,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Terminated as exc:  # one that came as _run returned
         return int(_stopped(exc))
     finally:
-        own.setLevel(level_before)  # main() called again in one process (tests) starts as a fresh run
+        _restore_own_level(level_before)  # main() called again in one process (tests) starts as a fresh run
 
 
 def entry() -> NoReturn:
@@ -186,13 +185,31 @@ def entry() -> NoReturn:
 
 def _configure_logging(args: argparse.Namespace) -> None:
     """Warnings on stderr; ``-q`` errors only. ``-v`` and ``--debug`` lower the level of shaderlab's
-    own loggers only: Pillow's PNG chunk lines, trimesh's and other libraries' debug logs stay out."""
-    level = logging.ERROR if args.quiet else logging.WARNING
-    debug_format = "%(levelname)s %(name)s: %(message)s"
-    logging.basicConfig(level=level, format=debug_format if args.debug else "%(levelname)s: %(message)s",
-                        stream=sys.stderr)
-    own = level if args.quiet else logging.DEBUG if args.debug else logging.INFO if args.verbose else logging.WARNING
-    logging.getLogger(_OWN_LOGGER).setLevel(own)
+    own loggers only: Pillow's PNG chunk lines, trimesh's and other libraries' debug logs stay out.
+    Applied when logging is imported (now, if it is: :func:`shaderlab._log.configure`)."""
+    quiet, debug, verbose = args.quiet, args.debug, args.verbose
+
+    def apply(logging: ModuleType) -> None:
+        level = logging.ERROR if quiet else logging.WARNING
+        debug_format = "%(levelname)s %(name)s: %(message)s"
+        logging.basicConfig(level=level, format=debug_format if debug else "%(levelname)s: %(message)s",
+                            stream=sys.stderr)
+        own = level if quiet else logging.DEBUG if debug else logging.INFO if verbose else logging.WARNING
+        logging.getLogger(_OWN_LOGGER).setLevel(own)
+
+    _log.configure(apply)
+
+
+def _own_level() -> int | None:
+    """The level of shaderlab's own logger, None while logging is not imported (a fresh one's)."""
+    logging = sys.modules.get("logging")
+    return None if logging is None else int(logging.getLogger(_OWN_LOGGER).level)
+
+
+def _restore_own_level(level: int | None) -> None:
+    logging = sys.modules.get("logging")
+    if logging is not None:
+        logging.getLogger(_OWN_LOGGER).setLevel(level or 0)  # 0: NOTSET, as it was before any run
 
 
 def _stopped(exc: Terminated) -> ExitStatus:

@@ -4,7 +4,6 @@ loading a scene."""
 from __future__ import annotations
 
 import argparse
-import logging
 import os
 import sys
 from collections.abc import Callable
@@ -12,6 +11,7 @@ from enum import IntEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from shaderlab import _log
 from shaderlab.errors import ShaderlabError, what_is
 
 if TYPE_CHECKING:
@@ -24,7 +24,7 @@ __all__ = ["DEFAULT_OUT_DIR", "EXIT_MEANINGS", "ExitStatus", "UsageError", "add_
 
 DEFAULT_OUT_DIR = Path("shaderlab-out")
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 
 class ExitStatus(IntEnum):

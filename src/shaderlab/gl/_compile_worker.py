@@ -46,7 +46,6 @@ from __future__ import annotations
 
 import atexit
 import json
-import logging
 import os
 import sys
 import threading
@@ -55,6 +54,7 @@ from collections import OrderedDict
 from collections.abc import Sequence
 from typing import IO, TYPE_CHECKING, NamedTuple
 
+from shaderlab import _log
 from shaderlab._forked import ForkedChild, can_fork
 from shaderlab._lines import LineReader
 from shaderlab.gl._build_logs import BuildLogs
@@ -67,7 +67,7 @@ if TYPE_CHECKING:  # the caller's side never needs moderngl here: only the worke
 __all__ = ["COMPILE_MEMORY_MB", "COMPILE_TIMEOUT_S", "WorkerFailure", "checked_build_logs", "compile_timeout",
            "isolated_build_logs", "prestart", "shutdown_worker"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 #: Seconds the worker may take over one program, and again over its trial draw, before it counts as hung.
 COMPILE_TIMEOUT_S = 10.0
