@@ -12,8 +12,14 @@ lit surface, 40 lines, no includes, which glslangValidator cannot follow). CPU t
 system of the process and its children: check's compile worker included) and wall time, minimum
 and median over the rounds; the machine is shared, so the minimum is the figure compared with
 the bound. ``--baseline-src`` also times another checkout's ``src`` (an older shaderlab) the same
-way. Also says whether check's own process imported numpy or moderngl, and how long ``check
---watch`` takes from a save to the new report.
+way. Also says which of numpy, moderngl, logging, shutil and subprocess check's own process
+imported, and how long ``check --watch`` takes from a save to the new report.
+
+Those rows check the same files every round, so Mesa's shader cache (on disk, across processes)
+has their programs' machine code from the second round on, as it has for a CI job or a course's
+self-check run again. ``check_edited`` is a save in an editor: a folder whose fragment shader
+gets a new constant before each round, so llvmpipe generates its code again in the worker's trial
+draw (what bounds a shader that would take minutes to draw); its ratio is stated beside the others.
 """
 
 from __future__ import annotations
@@ -93,13 +99,22 @@ def _run(cmd: list[str], env: dict[str, str]) -> tuple[float, float]:
     return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), wall
 
 
+_PROBED = ("numpy", "moderngl", "logging", "shutil", "subprocess")
+
+
 def _imports(files: list[str], env: dict[str, str]) -> dict[str, bool]:
     code = ("import sys\nfrom shaderlab.cli import main\n"
             f"main(['check', *{files!r}])\n"
-            "print(int('numpy' in sys.modules), int('moderngl' in sys.modules))")
+            f"print(*(int(m in sys.modules) for m in {_PROBED!r}))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
-    words = out.stdout.split()
-    return {"numpy": words[-2] == "1", "moderngl": words[-1] == "1"}
+    words = out.stdout.split()[-len(_PROBED):]
+    return {name: word == "1" for name, word in zip(_PROBED, words)}
+
+
+def _edit(folder: Path, round_: int) -> None:
+    """A save: the fragment shader with a constant no earlier round (nor run) has compiled."""
+    fresh = f"{0.5 + (time.time_ns() % 10**9) * 1e-10 + round_ * 1e-12:.12f}"
+    (folder / "a.frag").write_text(FRAG.replace("1.0);\n}", f"{fresh});\n}}"))
 
 
 def _watch_latency(folder: Path, env: dict[str, str], saves: int) -> list[float]:
@@ -168,16 +183,23 @@ def main(argv: list[str] | None = None) -> int:
         files = [str(folder / "a.vert"), str(folder / "a.frag")]
         base_env = {**os.environ, "PYTHONPATH": str(args.baseline_src.resolve())} if args.baseline_src else None
         commands: dict[str, tuple[list[str], dict[str, str]]] = {"glslang": ([glslang, "-l", *files], env)}
+        edited = folder / "edited"
+        edited.mkdir()
+        (edited / "a.vert").write_text(VERT)
         for label, target in (("check", [str(folder)]), ("check_files", files)):
             commands[label] = ([sys.executable, "-m", "shaderlab", "check", *target], env)
             if base_env is not None:
                 commands[f"baseline_{label}"] = ([sys.executable, "-m", "shaderlab", "check", *target], base_env)
+        commands["check_edited"] = ([sys.executable, "-m", "shaderlab", "check", str(edited)], env)
+        _edit(edited, -1)
         for cmd, cmd_env in commands.values():  # warm the file cache
             _run(cmd, cmd_env)
         names = list(commands)
         times: dict[str, list[tuple[float, float]]] = {name: [] for name in names}
         for i in range(args.rounds):
             for name in (names if i % 2 == 0 else names[::-1]):
+                if name == "check_edited":
+                    _edit(edited, i)
                 times[name].append(_run(*commands[name]))
         imports = _imports([str(folder)], env)
         watch = _watch_latency(folder, env, args.saves) if args.saves else []

@@ -154,5 +154,8 @@ def test_check_speed_benchmark_times_both_checkers_and_a_watched_save(tmp_path):
     assert run.returncode == 0, run.stderr
     result = json.loads(out.read_text())
     assert result["check"]["cpu_min_s"] > 0 and result["glslang"]["cpu_min_s"] > 0
-    assert result["check_imports"] == {"numpy": False, "moderngl": False}
+    assert result["check_edited"]["cpu_min_s"] > 0 and result["cpu_ratios"]["check_edited"] > 0
+    # What check's own process imported: none of these (subprocess where the worker is forked).
+    assert result["check_imports"] == {"numpy": False, "moderngl": False, "logging": False, "shutil": False,
+                                       "subprocess": sys.platform != "linux"}
     assert result["watch_save_to_report_s"]["min"] > 0

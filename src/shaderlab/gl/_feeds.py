@@ -20,10 +20,10 @@ fit the input's type (an error: the renderer refuses it as it refuses a uniform 
 
 from __future__ import annotations
 
-import re
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
+from shaderlab._lazy import lazy_pattern
 from shaderlab.conventions import (
     ATTRIBUTE_LOCATIONS,
     attribute_array,
@@ -34,7 +34,7 @@ from shaderlab.conventions import (
 
 __all__ = ["Feed", "Finding", "VertexInput", "explicit_locations", "glsl_type", "resolve_feeds", "vertex_inputs"]
 
-_LAYOUT_IN = re.compile(r"layout\s*\(\s*location\s*=\s*(\d+)\s*\)\s*in\s+(?:\w+\s+)*?\w+\s+(\w+)\s*[;\[]")
+_LAYOUT_IN = lazy_pattern(r"layout\s*\(\s*location\s*=\s*(\d+)\s*\)\s*in\s+(?:\w+\s+)*?\w+\s+(\w+)\s*[;\[]")
 
 
 def explicit_locations(vertex_text: str) -> dict[str, int]:
@@ -69,8 +69,7 @@ def glsl_type(components: int, integer: bool) -> str:
     return found or f"{components} numbers"
 
 
-@dataclass(frozen=True)
-class VertexInput:
+class VertexInput(NamedTuple):
     """An active vertex input: its name, its location (a mat4 takes it and the three after it),
     its numbers per element (16 for a mat4), whether they are integers, and its own
     ``layout(location = N)`` if the source gives one."""
@@ -90,8 +89,7 @@ class VertexInput:
         return 4 if self.components == 16 else 3 if self.components == 9 else 1
 
 
-@dataclass(frozen=True)
-class Feed:
+class Feed(NamedTuple):
     """What feeds one input: ``source`` is one of the five arrays (``positions``...),
     ``colours``, ``white`` (a colour input of a mesh without colours), ``mesh`` (the mesh's array
     ``key``) or ``instance`` (the node's per-instance array ``key``); ``components`` numbers per
@@ -108,8 +106,7 @@ class Feed:
         return self.source == "instance"
 
 
-@dataclass(frozen=True)
-class Finding:
+class Finding(NamedTuple):
     """A problem with one input's feed: ``problem`` says what feeds it and what would feed it
     right, naming no place (the caller adds the file, program and node)."""
 

@@ -19,9 +19,9 @@ draws on the sphere with nothing to add, so the scene is skipped; any other is d
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping
 
+from shaderlab._lazy import lazy_pattern
 from shaderlab.conventions import semantic_key, uniform_convention
 from shaderlab.gl._feeds import VertexInput, resolve_feeds
 
@@ -35,7 +35,7 @@ _KIND_OF_SAMPLER = {"sampler2D": "2d", "sampler2DShadow": "2d", "samplerCube": "
 
 #: The semantic key of the scene light's attenuation constant, and the one of a light list's member.
 LIGHT_CONSTANT_KEY = "light_constant"
-LIGHT_LIST_CONSTANT = re.compile(r"^(\w+)\[(\d+)\]\.constant$")
+LIGHT_LIST_CONSTANT = lazy_pattern(r"^(\w+)\[(\d+)\]\.constant$")
 
 
 def is_light_constant(key: str) -> bool:
