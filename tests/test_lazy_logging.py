@@ -73,3 +73,24 @@ def test_configured_at_once_where_logging_is_imported() -> None:
                 "_log.get('shaderlab.x').error('shown')\n")
     assert done.returncode == 0, done.stderr
     assert done.stderr == "ERROR: shown\n"
+
+
+def test_a_record_below_the_level_imports_nothing_and_one_at_it_imports_logging() -> None:
+    done = _run(_flags() + "log = _log.get('shaderlab.gl._context')\n"
+                "log.debug('dropped'); log.info('dropped too')\n"
+                "assert not log.isEnabledFor(20) and 'logging' not in sys.modules\n"
+                "log.warning('kept %d', 1)\n"
+                "assert 'logging' in sys.modules and log.isEnabledFor(30)\n")
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == "WARNING: kept 1\n"
+
+
+def test_without_a_command_line_the_defaults_are_loggings_own() -> None:
+    code = ("import sys\nfrom shaderlab import _log\n"
+            "log = _log.get('shaderlab.x')\nlog.info('dropped')\nassert 'logging' not in sys.modules\n"
+            "import logging\nlogging.basicConfig(level=logging.INFO, format='%(name)s %(message)s')\n"
+            "log.info('shown once logging is set up')\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                          env={**os.environ, "PYTHONPATH": str(ROOT / "src")})
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == "shaderlab.x shown once logging is set up\n"

@@ -1,9 +1,10 @@
-"""Loggers for modules that a light command imports, with :mod:`logging` imported on first use.
+"""shaderlab's loggers, with :mod:`logging` imported on their first record.
 
 Importing :mod:`logging` costs about 8 ms of CPU (its formatters compile nine regular expressions,
 and it brings in ``traceback``, ``textwrap`` and ``string``), a twentieth of what ``check`` of one
-shader pair costs, and that check logs nothing when nothing is wrong. So the modules on its path
-take their logger from :func:`get`, whose methods import logging when a record is first made.
+shader pair costs, and that check logs nothing when nothing is wrong; nor does its compile worker,
+which would otherwise import it for itself. So every module takes its logger from :func:`get`,
+whose methods import logging when a record is first made.
 
 The command line's configuration (:func:`configure`: the level, the format, shaderlab's own
 level) must still hold for every record, shaderlab's or another library's. Where logging is
@@ -26,8 +27,15 @@ if TYPE_CHECKING:
 __all__ = ["Logger", "configure", "get"]
 
 
+# Until logging is imported, no handler can have been set but the command line's: a record below
+# the level it gives shaderlab's loggers (logging's own default, WARNING, where it gave none)
+# would be dropped, so it is dropped without importing logging.
+_DEBUG, _INFO, _WARNING, _ERROR = 10, 20, 30, 40
+_threshold = _WARNING
+
+
 class Logger:
-    """A :class:`logging.Logger` by name, looked up (and logging imported) at its first use."""
+    """A :class:`logging.Logger` by name, looked up (and logging imported) at its first record."""
 
     __slots__ = ("_logger", "name")
 
@@ -43,17 +51,32 @@ class Logger:
             self._logger = logging.getLogger(self.name)
         return self._logger
 
+    def isEnabledFor(self, level: int) -> bool:  # noqa: N802 - logging.Logger's name
+        """Whether a record of ``level`` would be handled; False without importing logging for
+        one below the command line's level while logging is not imported."""
+        if self._logger is None and "logging" not in sys.modules and level < _threshold:
+            return False
+        return self.real().isEnabledFor(level)
+
+    def log(self, level: int, msg: object, *args: object, **kwargs: Any) -> None:
+        if self.isEnabledFor(level):
+            self.real().log(level, msg, *args, stacklevel=2, **kwargs)
+
     def debug(self, msg: object, *args: object, **kwargs: Any) -> None:
-        self.real().debug(msg, *args, stacklevel=2, **kwargs)
+        if self.isEnabledFor(_DEBUG):
+            self.real().debug(msg, *args, stacklevel=2, **kwargs)
 
     def info(self, msg: object, *args: object, **kwargs: Any) -> None:
-        self.real().info(msg, *args, stacklevel=2, **kwargs)
+        if self.isEnabledFor(_INFO):
+            self.real().info(msg, *args, stacklevel=2, **kwargs)
 
     def warning(self, msg: object, *args: object, **kwargs: Any) -> None:
-        self.real().warning(msg, *args, stacklevel=2, **kwargs)
+        if self.isEnabledFor(_WARNING):
+            self.real().warning(msg, *args, stacklevel=2, **kwargs)
 
     def error(self, msg: object, *args: object, **kwargs: Any) -> None:
-        self.real().error(msg, *args, stacklevel=2, **kwargs)
+        if self.isEnabledFor(_ERROR):
+            self.real().error(msg, *args, stacklevel=2, **kwargs)
 
 
 def get(name: str) -> Logger:
@@ -61,9 +84,12 @@ def get(name: str) -> Logger:
     return Logger(name)
 
 
-def configure(apply: Callable[[ModuleType], None]) -> None:
+def configure(apply: Callable[[ModuleType], None], own_level: int) -> None:
     """Run ``apply(logging)`` now if logging is imported, else as soon as it is (see the module
-    docstring). A configuration still pending is replaced."""
+    docstring); ``own_level`` is the level it gives shaderlab's loggers. A configuration still
+    pending is replaced."""
+    global _threshold
+    _threshold = own_level
     for finder in [f for f in sys.meta_path if isinstance(f, _WhenImported)]:
         sys.meta_path.remove(finder)
     module = sys.modules.get("logging")

@@ -17,17 +17,18 @@ they shrink, down to :data:`MIN_SIDE` and :data:`MIN_BOTTOM`, before the view ge
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass
 from pathlib import Path
 
 import platformdirs
 from imgui_bundle import ImVec2, imgui
 
+from shaderlab import _log
+
 __all__ = ["DOCKED_PANELS", "MIN_GUI_SIZE", "MIN_VIEW", "Layout", "ViewRect", "config_dir", "initial_window_size",
            "share", "view_region"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 DOCKED_PANELS = ("Scene", "Uniforms", "Stats", "Time", "Log")
 # Room the panels take around the 3D view when the window opens (ImGui units = window pixels at

@@ -19,7 +19,6 @@ written version is reported, so a half-done save never shows as an "empty file" 
 
 from __future__ import annotations
 
-import logging
 import os
 import threading
 import time
@@ -29,9 +28,11 @@ from pathlib import Path
 from watchdog.events import FileSystemEvent, FileSystemEventHandler
 from watchdog.observers import Observer
 
+from shaderlab import _log
+
 __all__ = ["FileWatcher"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 
 class _Handler(FileSystemEventHandler):

@@ -7,7 +7,6 @@ so the window and ImGui's glfw backend use the same library.
 from __future__ import annotations
 
 import ctypes
-import logging
 import os
 import sys
 import time
@@ -17,11 +16,12 @@ from imgui_bundle import imgui  # noqa: F401  (before glfw: see the module docst
 
 import glfw  # isort: skip
 
+from shaderlab import _log
 from shaderlab.errors import ShaderlabError
 
 __all__ = ["Window", "WindowEvents", "context_hints", "is_command"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 
 # glfw.init() can fail for a moment on a display that is starting or busy (seen under Xvfb on a

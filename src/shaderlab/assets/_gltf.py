@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import base64
 import json
-import logging
 import struct
 from pathlib import Path
 from typing import Any
@@ -26,11 +25,12 @@ from urllib.parse import unquote
 
 import numpy as np
 
+from shaderlab import _log
 from shaderlab.errors import AssetError
 
 __all__ = ["gltf_json", "gltf_node_cycle", "gltf_tangents"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 _FLOAT, _BYTE, _SHORT = 5126, 5120, 5122
 # componentType: (numpy dtype, divisor). KHR_mesh_quantization lets a TANGENT be normalized bytes or

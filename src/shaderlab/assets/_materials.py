@@ -18,7 +18,6 @@ scene actually binds it, so a scene that overrides that sampler still loads.
 
 from __future__ import annotations
 
-import logging
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,13 +26,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from shaderlab import _log
 from shaderlab.assets._images import ImageData, _to_array
 from shaderlab.assets._scan import marked
 from shaderlab.errors import AssetError
 
 __all__ = ["ModelMaterial", "ModelTexture", "material_from_pbr", "mtl_texture_files", "read_obj_materials"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 Vec3 = tuple[float, float, float]
 

@@ -23,7 +23,6 @@ cloud, lines, faces with fewer than three corners).
 from __future__ import annotations
 
 import functools
-import logging
 import os
 import re
 from dataclasses import dataclass
@@ -34,6 +33,7 @@ from urllib.parse import unquote
 import numpy as np
 from numpy.typing import NDArray
 
+from shaderlab import _log
 from shaderlab.assets._builtin import BUILTIN_PREFIX, resolve_builtin
 from shaderlab.assets._dependencies import check_model_files
 from shaderlab.assets._formats import MODEL_FORMATS
@@ -52,7 +52,7 @@ from shaderlab.geometry import MeshData, crease_normals, generate_tangents
 
 __all__ = ["MODEL_FORMATS", "ModelData", "load_model", "mesh_from_trimesh"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 @dataclass(frozen=True, eq=False)
 class ModelData:

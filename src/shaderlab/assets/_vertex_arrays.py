@@ -9,14 +9,15 @@ where a part has none). No GL.
 
 from __future__ import annotations
 
-import logging
 from typing import Any
 
 import numpy as np
 
+from shaderlab import _log
+
 __all__ = ["joined_arrays", "joined_extra", "part_arrays", "part_colours"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 # PLY vertex properties that are the mesh's own arrays, not further attributes.
 _PLY_OWN = frozenset({"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue", "alpha", "r", "g", "b", "a", "s", "t",

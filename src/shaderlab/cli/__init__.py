@@ -187,17 +187,16 @@ def _configure_logging(args: argparse.Namespace) -> None:
     """Warnings on stderr; ``-q`` errors only. ``-v`` and ``--debug`` lower the level of shaderlab's
     own loggers only: Pillow's PNG chunk lines, trimesh's and other libraries' debug logs stay out.
     Applied when logging is imported (now, if it is: :func:`shaderlab._log.configure`)."""
-    quiet, debug, verbose = args.quiet, args.debug, args.verbose
+    level = 40 if args.quiet else 30  # logging's ERROR, WARNING (their values, without its import)
+    own = level if args.quiet else 10 if args.debug else 20 if args.verbose else 30  # DEBUG, INFO
+    debug_format = "%(levelname)s %(name)s: %(message)s"
+    form = debug_format if args.debug else "%(levelname)s: %(message)s"
 
     def apply(logging: ModuleType) -> None:
-        level = logging.ERROR if quiet else logging.WARNING
-        debug_format = "%(levelname)s %(name)s: %(message)s"
-        logging.basicConfig(level=level, format=debug_format if debug else "%(levelname)s: %(message)s",
-                            stream=sys.stderr)
-        own = level if quiet else logging.DEBUG if debug else logging.INFO if verbose else logging.WARNING
+        logging.basicConfig(level=level, format=form, stream=sys.stderr)
         logging.getLogger(_OWN_LOGGER).setLevel(own)
 
-    _log.configure(apply)
+    _log.configure(apply, own)
 
 
 def _own_level() -> int | None:

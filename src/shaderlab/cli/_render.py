@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 import math
 import sys
 import time
@@ -16,6 +15,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, TypeVar
 
+from shaderlab import _log
 from shaderlab.cli._common import (
     DEFAULT_OUT_DIR,
     ExitStatus,
@@ -41,7 +41,7 @@ DEFAULT_FRAMES = 60
 
 _T = TypeVar("_T")
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:

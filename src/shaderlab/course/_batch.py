@@ -34,6 +34,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
+from shaderlab import _log
 from shaderlab._child import ChildPolicy, LineReader, exit_text, kill_tree, policy
 from shaderlab.course._builtin import ASSIGNMENT3
 from shaderlab.course._definition import Exercise
@@ -45,7 +46,7 @@ from shaderlab.errors import ShaderlabError
 
 __all__ = ["STARTUP_SECONDS", "Limits", "default_jobs", "grade_batch", "grade_submission"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 #: Seconds a worker may take to start (import, make its GL context) before it is killed.
 STARTUP_SECONDS = 120.0

@@ -11,11 +11,11 @@ from __future__ import annotations
 import csv
 import io
 import json
-import logging
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from shaderlab import _log
 from shaderlab._csv import csv_text
 from shaderlab.course._points import DEFAULT_POINTS, Points, format_points
 from shaderlab.course._results import SubmissionResult, TechniqueResult
@@ -23,7 +23,7 @@ from shaderlab.errors import ShaderlabError
 
 __all__ = ["gradescope_json", "points_csv", "read_roster"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 ROSTER_COLUMNS = ("folder", "student_id")
 

@@ -8,17 +8,16 @@ renderer's rule about how many a shader means (:mod:`shaderlab.render._vertex_dr
 
 from __future__ import annotations
 
-import logging
-
 import moderngl
 import numpy as np
 from numpy.typing import NDArray
 
+from shaderlab import _log
 from shaderlab.gl._program import Program
 
 __all__ = ["AttributelessDraws"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 
 class AttributelessDraws:

@@ -8,7 +8,6 @@ moderngl's platform standalone context (CGL, WGL). ``SHADERLAB_GL_BACKEND`` over
 
 from __future__ import annotations
 
-import logging
 import os
 import sys
 from collections.abc import Mapping
@@ -16,13 +15,14 @@ from typing import Any
 
 import moderngl
 
+from shaderlab import _log
 from shaderlab._child import platform_name as _platform_name  # one owner of "which system is this"
 from shaderlab.errors import ContextError
 
 __all__ = ["BACKEND_ENV", "GL_TEXTURE_CUBE_MAP_SEAMLESS", "create_headless_context", "describe_context",
            "headless_backend", "install_hint"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 GL_TEXTURE_CUBE_MAP_SEAMLESS = 0x884F
 BACKEND_ENV = "SHADERLAB_GL_BACKEND"
@@ -89,7 +89,8 @@ def create_headless_context(require: int = 410, backend: str | None = None) -> m
             f"{wanted} or newer. {install_hint(chosen)}"
         )
     ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
-    log.debug("headless context (%s): %s", label, describe_context(ctx))
+    if log.isEnabledFor(10):  # DEBUG: describing it reads the driver's strings
+        log.debug("headless context (%s): %s", label, describe_context(ctx))
     return ctx
 
 

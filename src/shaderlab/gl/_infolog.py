@@ -19,16 +19,16 @@ logs are then unknown, and the caller shows no warnings rather than crashing.
 from __future__ import annotations
 
 import ctypes
-import logging
 import os
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from shaderlab import _log
 from shaderlab.gl._build_logs import BuildLogs
 
 __all__ = ["BuildLogs", "build_logs", "context_loader"]  # BuildLogs: gl/_build_logs.py
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 _SHADER_TYPES = {
     "vertex": 0x8B31, "fragment": 0x8B30, "geometry": 0x8DD9,

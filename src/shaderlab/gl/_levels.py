@@ -11,18 +11,18 @@ again, so no binding the renderer relies on changes.
 from __future__ import annotations
 
 import ctypes
-import logging
 from collections.abc import Sequence
 from typing import Any
 
 import moderngl
 import numpy as np
 
+from shaderlab import _log
 from shaderlab.gl._infolog import context_loader
 
 __all__ = ["upload_levels"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 _TEXTURE_2D = 0x0DE1
 _CUBE_MAP_POSITIVE_X = 0x8515

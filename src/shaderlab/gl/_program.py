@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import logging
 import os
 import re
 from collections.abc import Mapping, Sequence
@@ -11,6 +10,7 @@ from typing import Any
 
 import moderngl
 
+from shaderlab import _log
 from shaderlab.conventions import ATTRIBUTE_LOCATIONS
 from shaderlab.errors import ShaderError
 from shaderlab.gl._build_report import (
@@ -39,7 +39,7 @@ from shaderlab.shaders import (
 
 __all__ = ["ATTRIBUTE_SLOTS", "Program"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 # Mesh vertex arrays by attribute location, as in the course framework.
 ATTRIBUTE_SLOTS = ATTRIBUTE_LOCATIONS

@@ -8,13 +8,13 @@ and with it the picture, is the same as one draw per node.
 
 from __future__ import annotations
 
-import logging
 from dataclasses import dataclass, field
 from typing import Any
 
 import moderngl
 import numpy as np
 
+from shaderlab import _log
 from shaderlab.errors import ShaderError
 from shaderlab.gl import GpuMesh, Program
 from shaderlab.math import normal_matrix
@@ -25,7 +25,7 @@ from shaderlab.scene import Node, Scene, builtin_programs
 
 __all__ = ["INSTANCE_ATTRIBUTES", "Batch", "Batches", "alike", "batch_key", "instance_bytes"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 # The instanced variant's per-instance inputs (see glsl/shaderlab/model_to_world.glsl).
 INSTANCE_ATTRIBUTES = ("shaderlab_instance_model_to_world", "shaderlab_instance_normal_model_to_world")

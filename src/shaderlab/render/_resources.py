@@ -8,12 +8,12 @@ texture, and the fix. :class:`~shaderlab.render.Renderer` draws with what this h
 
 from __future__ import annotations
 
-import logging
 from collections.abc import Callable
 from pathlib import Path
 
 import moderngl
 
+from shaderlab import _log
 from shaderlab.assets import load_cube_faces, load_image, load_model
 from shaderlab.errors import AssetError, GeometryError, SceneError, ShaderError
 from shaderlab.gl import (
@@ -44,7 +44,7 @@ from shaderlab.scene import (
 
 __all__ = ["SceneResources"]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 
 class SceneResources(Releasable):

@@ -16,7 +16,6 @@ extra; :mod:`shaderlab.render._mp4` checks how it ended) or as ``frame_0000.png`
 
 from __future__ import annotations
 
-import logging
 import math
 import os
 from collections.abc import Iterable, Iterator
@@ -28,6 +27,7 @@ import moderngl
 import numpy as np
 from numpy.typing import NDArray
 
+from shaderlab import _log
 from shaderlab._atomic import atomic_file, atomic_path
 from shaderlab.clock import inputs_at
 from shaderlab.errors import ShaderlabError, cannot_write, what_is
@@ -48,7 +48,7 @@ __all__ = [
     "write_frames",
 ]
 
-log = logging.getLogger(__name__)
+log = _log.get(__name__)
 
 #: Seconds the clock advances per frame unless told otherwise: one frame at 30 fps.
 DEFAULT_TIME_STEP = 1.0 / 30.0
