@@ -7,7 +7,7 @@ package. :mod:`shaderlab.shaders` parses logs into it and exports it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 __all__ = ["Diagnostic", "Hint"]
 
@@ -26,8 +26,7 @@ def _place(file: str | None, source: int | None, line: int | None, column: int |
     return ":".join(place) + ": " if place else ""
 
 
-@dataclass(frozen=True)
-class Hint:
+class Hint(NamedTuple):
     """What shaderlab reads into a driver message: a likely fix, and the place it is about.
 
     The place may differ from the message's: a missing ``;`` is reported at the next line's first
@@ -46,8 +45,7 @@ class Hint:
         return f"{_place(self.file, self.source, self.line, self.column)}hint: {self.message}"
 
 
-@dataclass(frozen=True)
-class Diagnostic:
+class Diagnostic(NamedTuple):
     """One driver message.
 
     ``severity`` is ``"error"``, ``"warning"`` or ``"info"``. ``file`` is the display path of the

@@ -9,7 +9,6 @@ it neither imports the GL layer nor compiles the program a second time in its ow
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -169,7 +168,7 @@ def lacks_main_file(d: Diagnostic, vs: ShaderSource, fs: ShaderSource) -> Diagno
     if d.file is not None or match is None:
         return d
     source = vs if match.group(1) == "vertex" else fs
-    return replace(d, file=source.files[0], message=f"{d.message}: define void main() in it")
+    return d._replace(file=source.files[0], message=f"{d.message}: define void main() in it")
 
 
 _QUOTED_NAME = lazy_pattern(r"[`'\"]([A-Za-z_]\w*)['\"]")

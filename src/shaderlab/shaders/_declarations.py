@@ -15,7 +15,6 @@ from __future__ import annotations
 import bisect
 import functools
 import re
-from dataclasses import dataclass
 from typing import NamedTuple
 
 from shaderlab._lazy import lazy_pattern
@@ -41,8 +40,7 @@ _QUALIFIERS = frozenset({
 })
 
 
-@dataclass(frozen=True)
-class Declaration:
+class Declaration(NamedTuple):
     """One declared variable (or block member): ``storage`` is ``in``, ``out`` or ``uniform``
     (``varying`` is read as ``out`` in a vertex and ``in`` in a fragment shader), ``type`` the
     type as written with any array size (``vec3[2]``), ``location`` its ``layout(location = N)``.
@@ -65,8 +63,7 @@ class Declaration:
         return f"{self.file}:{self.line}" if self.file is not None else "<unknown place>"
 
 
-@dataclass(frozen=True)
-class InterfaceBlock:
+class InterfaceBlock(NamedTuple):
     """An interface block ``storage NAME { members } instance;``; the place is the block name's."""
 
     storage: str
@@ -83,8 +80,7 @@ class InterfaceBlock:
         return f"{self.file}:{self.line}" if self.file is not None else "<unknown place>"
 
 
-@dataclass(frozen=True)
-class StageDeclarations:
+class StageDeclarations(NamedTuple):
     """Every global declaration of one stage, in text order."""
 
     stage: str

@@ -44,7 +44,6 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import replace
 
 from shaderlab._diagnostic import Diagnostic, Hint
 from shaderlab._lazy import lazy_pattern
@@ -222,7 +221,7 @@ def _same_place(a: Diagnostic, b: Diagnostic) -> bool:
 
 
 def _continued(previous: Diagnostic, text: str, raw: str) -> Diagnostic:
-    return replace(previous, message=f"{previous.message}\n{text}", raw=f"{previous.raw}\n{raw}")
+    return previous._replace(message=f"{previous.message}\n{text}", raw=f"{previous.raw}\n{raw}")
 
 
 def parse_log(
@@ -316,14 +315,14 @@ def format_diagnostic(d: Diagnostic, source: Sources = None) -> str:
     chosen = _source_for(d, source)
     if chosen is not None and d.file is None and d.source is not None and d.line is not None:
         mapped = chosen.origin(d.source, d.line)  # parsed without the source: map it now
-        d = replace(d, source=mapped[0], line=mapped[1])
+        d = d._replace(source=mapped[0], line=mapped[1])
     return _with_line(d, chosen)
 
 
 def _with_line(d: Diagnostic, source: ShaderSource | None) -> str:
     number = _file_number(d, source) if source is not None else None
     if source is not None and number is not None and d.file is None:
-        d = replace(d, file=source.files[number])
+        d = d._replace(file=source.files[number])
     return _quoted(d.format(), d, source) + _hint(d, source)
 
 
@@ -346,7 +345,7 @@ def _hint(d: Diagnostic, source: ShaderSource | None) -> str:
     if hint is None:
         return ""
     if hint.file is None and hint.source is None:
-        hint = replace(hint, file=d.file, source=d.source)
+        hint = hint._replace(file=d.file, source=d.source)
     if (hint.file, hint.line) == (d.file, d.line):
         return f"\n{hint.format()}"
     return "\n" + _quoted(hint.format(), hint, source)

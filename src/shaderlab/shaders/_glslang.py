@@ -15,7 +15,6 @@ from __future__ import annotations
 import shutil
 import subprocess
 import sys
-from dataclasses import replace
 from pathlib import Path
 
 from shaderlab.shaders._diagnostics import Diagnostic, parse_log
@@ -64,6 +63,6 @@ def run_glslang(source: ShaderSource, executable: str, timeout: float = 60.0) ->
     for d in diagnostics:
         if d.message == "'' : compilation terminated":
             # Not a second error: glslang stops here, so later errors show once this one is fixed.
-            d = replace(d, severity="info", message="compilation terminated (glslang stops at the error above)")
-        out.append(d if d.message.startswith("glslang:") else replace(d, message=f"glslang: {d.message}"))
+            d = d._replace(severity="info", message="compilation terminated (glslang stops at the error above)")
+        out.append(d if d.message.startswith("glslang:") else d._replace(message=f"glslang: {d.message}"))
     return out

@@ -32,7 +32,6 @@ driver's message and adds a :class:`~shaderlab._diagnostic.Hint`:
 from __future__ import annotations
 
 import re
-from dataclasses import replace
 
 from shaderlab._close import close_matches
 from shaderlab._diagnostic import Diagnostic, Hint
@@ -275,10 +274,10 @@ def _hinted(d: Diagnostic, context: _Context) -> Diagnostic:
     if d.file is None or number is None or not 0 <= number < len(context.source.files) or line is None:
         number = line = None
     if _SYNTAX_RE.search(d.message):
-        d = replace(d, message=_with_words(d.message))
+        d = d._replace(message=_with_words(d.message))
         code = None if number is None else context.lines(number)
         hint = None if code is None or line is None else _missing_semicolon(d, line, code)
-        return d if hint is None else replace(d, hint=hint)
+        return d if hint is None else d._replace(hint=hint)
     name = _undeclared(d.message)
     if name is None:
         return d
@@ -288,8 +287,8 @@ def _hinted(d: Diagnostic, context: _Context) -> Diagnostic:
     column = d.column if d.column is not None or place is None else place[0]
     host = host_hint(name, context.source.stage)
     if host is not None:  # a name a host declares: what was meant is that host's declaration
-        return replace(d, hint=Hint(host, d.file, d.line, column, d.source))
+        return d._replace(hint=Hint(host, d.file, d.line, column, d.source))
     meant = context.suggestion(name, None if place is None else place[1])
     if meant is None:
         return d
-    return replace(d, hint=Hint(f"did you mean '{meant}'?", d.file, d.line, column, d.source))
+    return d._replace(hint=Hint(f"did you mean '{meant}'?", d.file, d.line, column, d.source))

@@ -537,7 +537,7 @@ def instrument(source: ShaderSource, pixel: tuple[int, int], *, max_draw_buffers
     outs += f" uniform highp vec2 {PIXEL};"
     here = f"all(equal(floor(gl_FragCoord.xy), {PIXEL}))"
     text = finish(ins, mains[0], [var for var, _ in out.outputs], slots, outs, here)
-    return Instrumented(replace(source, text=text), tuple(ins.watches), slots, location, pixel, min(WINDOW, slots - 1))
+    return Instrumented(source._replace(text=text), tuple(ins.watches), slots, location, pixel, min(WINDOW, slots - 1))
 
 
 def finish(ins: _Instrumenter, main: Function, outputs: list[Variable], slots: int, declarations: str,

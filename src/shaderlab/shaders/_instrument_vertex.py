@@ -10,8 +10,6 @@ of the triangle under the pixel. Every vertex records (there is no pixel to test
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 from shaderlab.shaders._instrument import PREFIX, Instrumented, _Instrumenter, finish, fragment_outline
 from shaderlab.shaders._record import WINDOW
 from shaderlab.shaders._source import ShaderSource
@@ -38,4 +36,4 @@ def instrument_vertex(source: ShaderSource, slots: int) -> Instrumented:
         outputs.append(ins.lookup("gl_Position") or out.variables["gl_Position"])
     declarations = " ".join(f"out highp vec4 {name};" for name in varyings(slots))
     text = finish(ins, main, outputs, slots, declarations, "true")
-    return Instrumented(replace(source, text=text), tuple(ins.watches), slots, 0, (0, 0), min(WINDOW, slots - 1))
+    return Instrumented(source._replace(text=text), tuple(ins.watches), slots, 0, (0, 0), min(WINDOW, slots - 1))

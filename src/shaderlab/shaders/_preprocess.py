@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
 from pathlib import Path
 
 from shaderlab._lazy import lazy_pattern
@@ -275,13 +274,13 @@ def preprocess(
     if found:
         preludes = [(f"shaderlab/{key}_declarations.glsl", prelude_text(key, stage, names, es=profile == "es"))
                     for key, names in found.items()]
-        source = replace(_prepare(text, path, stage, default_version, include_dirs, injected, root, wrap, preludes),
-                         hosts=tuple(found))
+        source = _prepare(text, path, stage, default_version, include_dirs, injected, root, wrap,
+                          preludes)._replace(hosts=tuple(found))
     if declared is None or profile == "es" or number == 100 or style == "shadertoy":
         # Written for WebGL, whose locals start at zero (see shaderlab.shaders._locals).
         zeroed = zero_initialise(source.text, arrays=number != 100)
         skipped = tuple((*file_place(source, at), what) for at, what in zeroed.skipped)
-        source = replace(source, text=zeroed.text, webgl=True, webgl_zeroed=zeroed.zeroed, webgl_skipped=skipped)
+        source = source._replace(text=zeroed.text, webgl=True, webgl_zeroed=zeroed.zeroed, webgl_skipped=skipped)
     return source
 
 

@@ -13,7 +13,7 @@ instrumentation (:mod:`shaderlab.shaders._instrument`), all the code sits on exi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from shaderlab.errors import ShaderError
 from shaderlab.shaders._instrument import MAGIC, PREFIX, _Instrumenter, fragment_outline, free_location
@@ -112,4 +112,4 @@ def instrument_show(source: ShaderSource, expression: str, line: int | None = No
     ins.edits.before(toks[first_function.start], outs + _packers())
     wrapper = f" void main() {{ {SHOW} = vec4(0.0); {META} = vec4(0.0, 0.0, 0.0, {MAGIC}); {PREFIX}main(); }}"
     ins.edits.after(toks[-1], wrapper)
-    return ShowProgram(replace(source, text=ins.edits.apply(source.text)), expression, line, location, place, names)
+    return ShowProgram(source._replace(text=ins.edits.apply(source.text)), expression, line, location, place, names)

@@ -21,9 +21,9 @@ from __future__ import annotations
 import functools
 import os
 import re
-from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
+from typing import NamedTuple
 
 from shaderlab._lazy import lazy_pattern
 from shaderlab.errors import ShaderError, what_is
@@ -71,8 +71,21 @@ _VERSION_DIRECTIVE_RE = lazy_pattern(r"^[ \t]*#[ \t]*version\b[ \t]*(?P<arg>[^\n
 _VERSION_ARG_RE = lazy_pattern(r"^\s*(\d+)(?:\s+(core|compatibility|es))?\s*$")
 
 
-@dataclass(frozen=True)
-class ShaderSource:
+class _SourceFields(NamedTuple):
+    text: str
+    files: tuple[str, ...]
+    originals: tuple[str, ...]
+    stage: str
+    paths: tuple[Path, ...] = ()
+    stride: int = LINE_STRIDE
+    hosts: tuple[str, ...] = ()
+    webgl: bool = False  # written for WebGL: its locals start at zero (see shaderlab.shaders._locals)
+    webgl_zeroed: int = 0  # locals given WebGL's zero
+    webgl_skipped: tuple[tuple[str, int, str], ...] = ()  # locals left as written: (file, line, "'name' (type)")
+    line_maps: tuple[tuple[tuple[int, int], ...], ...] = ()
+
+
+class ShaderSource(_SourceFields):
     """One shader stage's text as sent to the driver, and the files it came from.
 
     ``text`` is what the driver compiles. ``files[n]`` is the display path of source-string number
@@ -89,24 +102,21 @@ class ShaderSource:
     with its own ``#line``: see :func:`user_line`).
     """
 
-    text: str
-    files: tuple[str, ...]
-    originals: tuple[str, ...]
-    stage: str
-    paths: tuple[Path, ...] = ()
-    stride: int = LINE_STRIDE
-    hosts: tuple[str, ...] = ()
-    webgl: bool = False  # written for WebGL: its locals start at zero (see shaderlab.shaders._locals)
-    webgl_zeroed: int = 0  # locals given WebGL's zero
-    webgl_skipped: tuple[tuple[str, int, str], ...] = ()  # locals left as written: (file, line, "'name' (type)")
-    line_maps: tuple[tuple[tuple[int, int], ...], ...] = ()
+    # An immutable record of its fields (a NamedTuple: ``_replace`` makes a changed copy), with an
+    # instance dictionary of its own for the cached split lines. Not a dataclass: check of one pair
+    # then imports neither dataclasses nor inspect (about 8 ms of its CPU).
 
-    def __post_init__(self) -> None:
-        if not self.files or len(self.files) != len(self.originals):
+    def __new__(cls, text: str, files: tuple[str, ...], originals: tuple[str, ...], stage: str,
+                paths: tuple[Path, ...] = (), stride: int = LINE_STRIDE, hosts: tuple[str, ...] = (),
+                webgl: bool = False, webgl_zeroed: int = 0, webgl_skipped: tuple[tuple[str, int, str], ...] = (),
+                line_maps: tuple[tuple[tuple[int, int], ...], ...] = ()) -> ShaderSource:
+        if not files or len(files) != len(originals):
             raise ValueError(
-                f"ShaderSource needs one original text per file, got {len(self.files)} files "
-                f"and {len(self.originals)} originals"
+                f"ShaderSource needs one original text per file, got {len(files)} files "
+                f"and {len(originals)} originals"
             )
+        return super().__new__(cls, text, files, originals, stage, paths, stride, hosts, webgl, webgl_zeroed,
+                               webgl_skipped, line_maps)
 
     def original_line(self, number: int, line: int) -> str | None:
         """Line ``line`` (1-based) of file ``number``, without its newline; None if there is none."""

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from shaderlab._close import close_matches
 from shaderlab._lazy import lazy_pattern
@@ -37,8 +37,7 @@ from shaderlab.shaders._source import ShaderSource
 __all__ = ["UniformSetters", "check_uniforms", "toml_example"]
 
 
-@dataclass(frozen=True)
-class UniformSetters:
+class UniformSetters(NamedTuple):
     """What sets one program's uniforms besides the renderer.
 
     ``scene`` is the scene's name (None: no scene, the framework's names only), ``nodes`` the nodes
