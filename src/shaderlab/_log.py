@@ -109,13 +109,15 @@ class _WhenImported:
     def find_spec(self, name: str, path: Any = None, target: Any = None) -> importlib.machinery.ModuleSpec | None:
         if name != "logging":
             return None
-        if self in sys.meta_path:
-            sys.meta_path.remove(self)
         import importlib.machinery
 
         spec = importlib.machinery.PathFinder.find_spec(name, path)
-        if spec is not None and spec.loader is not None:
-            spec.loader = _ThenApply(spec.loader, self.apply)  # type: ignore[assignment]  # a Loader by its methods
+        if spec is None or spec.loader is None:
+            return None  # the finders after this one look as they would have
+        # Gone before the import goes on (the import system stops at the spec returned here).
+        if self in sys.meta_path:
+            sys.meta_path.remove(self)
+        spec.loader = _ThenApply(spec.loader, self.apply)  # type: ignore[assignment]  # a Loader by its methods
         return spec
 
 
