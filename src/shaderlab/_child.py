@@ -17,9 +17,8 @@ dies with us   ``PR_SET_PDEATHSIG`` (Linux  no                           no
 ============== ============================ ============================ ==============================
 
 The time limit is the parent's on every platform: it reads the child's lines with a deadline
-(:class:`LineReader`, in :mod:`shaderlab._lines`: a thread per pipe, since ``select`` works on pipes only on
-POSIX) and kills
-the tree when one passes. Nothing here imports ``resource`` or calls ``os.killpg`` on Windows.
+(:class:`LineReader`, in :mod:`shaderlab._lines`: a thread per pipe, since ``select`` works on
+pipes only on POSIX) and kills the tree when one passes. Nothing here imports ``resource`` or calls ``os.killpg`` on Windows.
 """
 
 from __future__ import annotations

@@ -5,9 +5,9 @@ Starting ``python -m shaderlab.gl._compile_worker`` costs a Python start and its
 process as it is (its modules already imported) in about a millisecond. It is safe only where
 the copy is whole: on Linux, while this process runs one thread, its own or a library's (a fork
 copies only the calling thread, and a lock another thread holds would stay locked in the child
-for ever) and has not
-loaded an OpenGL driver (a driver's threads and state do not survive a fork). Everywhere else,
-or when either is not so, :func:`can_fork` says no and the caller starts a new interpreter.
+for ever), and has not loaded an OpenGL driver (a driver's threads and state do not survive a
+fork). Everywhere else, or when either is not so, :func:`can_fork` says no and the caller starts
+a new interpreter.
 
 :class:`ForkedChild` answers what the compile worker asks of a :class:`subprocess.Popen`
 (``stdin``, ``stdout``, ``pid``, ``poll``, ``wait``, ``kill``, ``returncode``). The child gets

@@ -24,14 +24,16 @@ if TYPE_CHECKING:
     import importlib.machinery
     import logging
 
-__all__ = ["Logger", "configure", "get"]
+__all__ = ["DEBUG", "ERROR", "INFO", "WARNING", "Logger", "configure", "get"]
 
+
+#: logging's levels, by value: named here so that code need not import logging to name one.
+DEBUG, INFO, WARNING, ERROR = 10, 20, 30, 40
 
 # Until logging is imported, no handler can have been set but the command line's: a record below
 # the level it gives shaderlab's loggers (logging's own default, WARNING, where it gave none)
 # would be dropped, so it is dropped without importing logging.
-_DEBUG, _INFO, _WARNING, _ERROR = 10, 20, 30, 40
-_threshold = _WARNING
+_threshold = WARNING
 
 
 class Logger:
@@ -60,23 +62,20 @@ class Logger:
 
     def log(self, level: int, msg: object, *args: object, **kwargs: Any) -> None:
         if self.isEnabledFor(level):
-            self.real().log(level, msg, *args, stacklevel=2, **kwargs)
+            # stacklevel 2: the record names the caller of this method (or of the one below).
+            self.real().log(level, msg, *args, stacklevel=kwargs.pop("stacklevel", 2), **kwargs)
 
     def debug(self, msg: object, *args: object, **kwargs: Any) -> None:
-        if self.isEnabledFor(_DEBUG):
-            self.real().debug(msg, *args, stacklevel=2, **kwargs)
+        self.log(DEBUG, msg, *args, stacklevel=3, **kwargs)
 
     def info(self, msg: object, *args: object, **kwargs: Any) -> None:
-        if self.isEnabledFor(_INFO):
-            self.real().info(msg, *args, stacklevel=2, **kwargs)
+        self.log(INFO, msg, *args, stacklevel=3, **kwargs)
 
     def warning(self, msg: object, *args: object, **kwargs: Any) -> None:
-        if self.isEnabledFor(_WARNING):
-            self.real().warning(msg, *args, stacklevel=2, **kwargs)
+        self.log(WARNING, msg, *args, stacklevel=3, **kwargs)
 
     def error(self, msg: object, *args: object, **kwargs: Any) -> None:
-        if self.isEnabledFor(_ERROR):
-            self.real().error(msg, *args, stacklevel=2, **kwargs)
+        self.log(ERROR, msg, *args, stacklevel=3, **kwargs)
 
 
 def get(name: str) -> Logger:

@@ -187,8 +187,8 @@ def _configure_logging(args: argparse.Namespace) -> None:
     """Warnings on stderr; ``-q`` errors only. ``-v`` and ``--debug`` lower the level of shaderlab's
     own loggers only: Pillow's PNG chunk lines, trimesh's and other libraries' debug logs stay out.
     Applied when logging is imported (now, if it is: :func:`shaderlab._log.configure`)."""
-    level = 40 if args.quiet else 30  # logging's ERROR, WARNING (their values, without its import)
-    own = level if args.quiet else 10 if args.debug else 20 if args.verbose else 30  # DEBUG, INFO
+    level = _log.ERROR if args.quiet else _log.WARNING
+    own = level if args.quiet else _log.DEBUG if args.debug else _log.INFO if args.verbose else _log.WARNING
     debug_format = "%(levelname)s %(name)s: %(message)s"
     form = debug_format if args.debug else "%(levelname)s: %(message)s"
 

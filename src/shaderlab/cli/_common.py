@@ -17,10 +17,10 @@ from shaderlab.errors import ShaderlabError, what_is
 if TYPE_CHECKING:
     from shaderlab.scene import Scene
 
-__all__ = ["DEFAULT_OUT_DIR", "EXIT_MEANINGS", "ExitStatus", "UsageError", "add_common_flags", "add_scene_arguments",
-           "check_png", "define_arg", "exit_status_help", "include_dir", "levels", "load_scene_from_args",
-           "positive_int", "shader_dir", "single_file_args", "size", "worker_ahead", "HelpFormatter", "Parser",
-           "RawDescriptionHelpFormatter"]
+__all__ = ["DEFAULT_OUT_DIR", "EXIT_MEANINGS", "ExitStatus", "HelpFormatter", "Parser", "RawDescriptionHelpFormatter",
+           "UsageError", "add_common_flags", "add_scene_arguments", "check_png", "define_arg", "exit_status_help",
+           "include_dir", "levels", "load_scene_from_args", "positive_int", "shader_dir", "single_file_args", "size",
+           "worker_ahead"]
 
 DEFAULT_OUT_DIR = Path("shaderlab-out")
 

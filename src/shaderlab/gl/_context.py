@@ -89,7 +89,7 @@ def create_headless_context(require: int = 410, backend: str | None = None) -> m
             f"{wanted} or newer. {install_hint(chosen)}"
         )
     ctx.enable_direct(GL_TEXTURE_CUBE_MAP_SEAMLESS)
-    if log.isEnabledFor(10):  # DEBUG: describing it reads the driver's strings
+    if log.isEnabledFor(_log.DEBUG):  # describing it reads the driver's strings
         log.debug("headless context (%s): %s", label, describe_context(ctx))
     return ctx
 

@@ -20,7 +20,7 @@ fit the input's type (an error: the renderer refuses it as it refuses a uniform 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping
 from typing import NamedTuple
 
 from shaderlab._lazy import lazy_pattern
@@ -42,18 +42,17 @@ def explicit_locations(vertex_text: str) -> dict[str, int]:
     return {m.group(2): int(m.group(1)) for m in _LAYOUT_IN.finditer(vertex_text)}
 
 
-def vertex_inputs(active: Iterable[Sequence[object]], vertex_text: str) -> dict[str, VertexInput]:
+def vertex_inputs(active: Iterable[tuple[str, int, int, bool]], vertex_text: str) -> dict[str, VertexInput]:
     """The program's :class:`VertexInput` by name, from the driver's active attributes as
     (name, location, numbers per element, integer) rows and the vertex shader's text; the
     driver's ``gl_`` inputs and shaderlab's own per-instance matrices are left out."""
     explicit = explicit_locations(vertex_text)
     out: dict[str, VertexInput] = {}
     # By location, then name: the same order whoever read the driver's list (its order is its own).
-    for name, location, components, integer in sorted(active, key=lambda row: (int(str(row[1])), str(row[0]))):
-        name = str(name)
+    for name, location, components, integer in sorted(active, key=lambda row: (row[1], row[0])):
         if name.startswith(("gl_", "shaderlab_instance_")):  # shaderlab_instance_*: fed by the renderer
             continue
-        out[name] = VertexInput(name, int(str(location)), int(str(components)), bool(integer), explicit.get(name))
+        out[name] = VertexInput(name, location, components, integer, explicit.get(name))
     return out
 
 _FLOAT_TYPES = {1: "float", 2: "vec2", 3: "vec3", 4: "vec4", 9: "mat3", 16: "mat4"}
